@@ -1,0 +1,11 @@
+"""Analyses of the linear model: modal, Campbell, critical speeds, stability."""
+from .campbell import CampbellResult, campbell, mac, track_modes
+from .critical import (CriticalSpeed, CriticalSpeedMap, ThresholdResult, critical_speed_map, critical_speeds,
+                       stability_threshold, synchronous_critical_speeds)
+from .linear import LinearModel, linear_model, state_matrix
+from .modal import BACKWARD, FORWARD, MIXED, ModalResult, modal
+
+__all__ = ["CampbellResult", "campbell", "mac", "track_modes", "CriticalSpeed", "CriticalSpeedMap",
+           "ThresholdResult", "critical_speed_map", "critical_speeds", "stability_threshold",
+           "synchronous_critical_speeds", "LinearModel", "linear_model", "state_matrix", "BACKWARD", "FORWARD",
+           "MIXED", "ModalResult", "modal"]

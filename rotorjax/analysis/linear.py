@@ -1,0 +1,139 @@
+"""The linear model in state-space form, with M^-1 applied once.
+
+``A(Omega)`` of thesis 002 eq. 1-5 / thesis 000 eq. 3.62 is affine in the
+speed except for the (few) tabulated bearing coefficients, so
+:func:`linear_model` forms ``M^-1 [K0, C0, G, Kc1]`` once and each speed adds
+only the low-rank bearing terms ``M^-1 P^T K_b(Omega) P``.  The same object
+serves the full model (generalised coordinates = free DOFs) and a reduced
+model (``q = Phi z``; see :mod:`rotorjax.reduction`).
+"""
+from __future__ import annotations
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from .._pytree import pytree_dataclass
+from ..model.assembly import _bearing_blocks, _index_maps, assemble_parts
+
+__all__ = ["LinearModel", "linear_model", "state_matrix", "node_xy_index"]
+
+
+@pytree_dataclass(static=("n_full",))
+class LinearModel:
+    """Speed-independent pieces of the state matrix in generalised coordinates ``z``.
+
+    Physical free-DOF displacements are ``q = T z`` (``T is None``: identity).
+    """
+
+    MiK: object     # M^-1 (K0 + Kh)
+    MiKc1: object   # M^-1 Kc1   (per unit speed)
+    MiC: object     # M^-1 C0
+    MiG: object     # M^-1 G     (per unit speed)
+    MiP: object     # M^-1 P^T   (m, 4 nb)
+    P: object       # (4 nb, m): bearing port displacements
+    bearings: object
+    T: object       # (n_free, m) or None
+    n_full: int
+
+    @property
+    def n(self):
+        """Number of generalised coordinates."""
+        return self.MiK.shape[0]
+
+
+def _port_matrix(rotor):
+    """(4 nb, n_free) selection of bearing port displacements (ground/fixed rows zero)."""
+    idx = _index_maps(rotor.topology)
+    free = {g: i for i, g in enumerate(idx["free"])}
+    ports = np.concatenate([idx["bj"], idx["bo"]], axis=1).reshape(-1)
+    P = np.zeros((ports.size, len(idx["free"])))
+    for r, g in enumerate(ports):
+        if g >= 0 and g in free:
+            P[r, free[g]] = 1.0
+    return P
+
+
+def reduced_parts(rotor):
+    """Assembled speed-independent matrices on the free DOFs and the port matrix."""
+    p = assemble_parts(rotor)
+    free = _index_maps(rotor.topology)["free"]
+    sel = lambda A: A[np.ix_(free, free)]
+    return dict(M=sel(p["M"]), K=sel(p["K0"] + p["Kh"]), C=sel(p["C0"]), G=sel(p["G"]), Kc1=sel(p["Kc1"]),
+                P=jnp.asarray(_port_matrix(rotor)))
+
+
+def linear_model(rotor, basis=None):
+    """Build the :class:`LinearModel` of a rotor, full or projected on ``basis``.
+
+    Parameters
+    ----------
+    rotor : Rotor
+    basis : (n_free, m) array, optional
+        Projection basis ``q = basis @ z``; None for the full model.
+
+    Raises
+    ------
+    ValueError
+        (outside jit) if the mass matrix is singular, e.g. massless DOFs;
+        condense them first (:func:`rotorjax.reduction.guyan`).
+    """
+    d = reduced_parts(rotor)
+    M, K, C, G, Kc1, P = d["M"], d["K"], d["C"], d["G"], d["Kc1"], d["P"]
+    if basis is not None:
+        T = basis
+        M, K, C, G, Kc1 = (T.T @ X @ T for X in (M, K, C, G, Kc1))
+        P = P @ T
+    else:
+        T = None
+    _check_mass(M)
+    lu = jax.scipy.linalg.lu_factor(M)
+    solve = lambda X: jax.scipy.linalg.lu_solve(lu, X)
+    m = M.shape[0]
+    stacked = solve(jnp.concatenate([K, Kc1, C, G, P.T], axis=1))
+    MiK, MiKc1, MiC, MiG, MiP = jnp.split(stacked, np.cumsum([m, m, m, m]), axis=1)
+    return LinearModel(MiK=MiK, MiKc1=MiKc1, MiC=MiC, MiG=MiG, MiP=MiP, P=P, bearings=rotor.bearings[0],
+                       T=T, n_full=rotor.n_dof)
+
+
+def _check_mass(M):
+    if isinstance(M, jax.core.Tracer):
+        return
+    Mn = np.asarray(M)
+    d = np.diag(Mn)
+    if np.any(d <= 0):
+        bad = np.nonzero(d <= 0)[0][:6].tolist()
+        raise ValueError(
+            f"mass matrix: generalised coordinates {bad} carry no mass (singular M); remove them with "
+            "Rotor(fixed=...) or condense them with rotorjax.reduction.guyan before a state-space analysis")
+
+
+def speed_matrices(lm, speed):
+    """``(M^-1 K(Omega), M^-1 (C(Omega) + Omega G))`` at one speed."""
+    Kb, Cb = _bearing_blocks(lm.bearings, speed)
+    nb = Kb.shape[0]
+    if nb:
+        Kbd = jax.scipy.linalg.block_diag(*[Kb[i] for i in range(nb)])
+        Cbd = jax.scipy.linalg.block_diag(*[Cb[i] for i in range(nb)])
+        MiKb = lm.MiP @ Kbd @ lm.P
+        MiCb = lm.MiP @ Cbd @ lm.P
+    else:
+        MiKb = MiCb = 0.0
+    MiK = lm.MiK + speed * lm.MiKc1 + MiKb
+    MiD = lm.MiC + MiCb + speed * lm.MiG
+    return MiK, MiD
+
+
+def state_matrix(lm, speed):
+    """State matrix ``A(Omega)`` for ``z' = A z``, ``z = [q, q']`` (thesis 002 eq. 1-5)."""
+    MiK, MiD = speed_matrices(lm, speed)
+    m = MiK.shape[0]
+    return jnp.block([[jnp.zeros((m, m)), jnp.eye(m)], [-MiK, -MiD]])
+
+
+def node_xy_index(rotor):
+    """Static (n_nodes,) indices of each node's x and y in the free DOFs (-1 where fixed)."""
+    free = {g: i for i, g in enumerate(rotor.topology.free)}
+    ix = np.array([free.get(4 * k, -1) for k in range(rotor.n_nodes)])
+    iy = np.array([free.get(4 * k + 1, -1) for k in range(rotor.n_nodes)])
+    return ix, iy

@@ -1,0 +1,205 @@
+"""Complex modal analysis at one speed (thesis 002 eq. 1-5; thesis 000 eq. 3.61-3.63).
+
+The eigenvalues ``lambda = -zeta wn + i wd`` of the state matrix come in
+conjugate pairs; each oscillatory mode is reported once (``wd > 0``).  Real
+eigenvalues (overdamped motion, rigid-body modes of a free-free rotor) are
+reported once per pair with ``wd = 0``; rigid-body modes (``|lambda|`` below a
+tolerance) get ``wn = zeta = log_dec = 0`` instead of 0/0.  Modes are sorted by
+``wn``.
+
+Whirl direction is read from the node orbits: at a node with complex
+amplitudes ``(X, Y)`` (motion ``Re(X e^{i wd t})``, ...), the orbit is the sum
+of a forward circle of radius ``|X + iY|/2`` and a backward one of radius
+``|X - iY|/2``.  A mode is forward (+1) when every node with significant motion
+whirls forward, backward (-1) when every one whirls backward, mixed (0)
+otherwise.
+"""
+from __future__ import annotations
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from .._config import require_x64
+from .._pytree import pytree_dataclass
+from .._validate import finite
+from ..linalg import eig
+from .linear import linear_model, node_xy_index, state_matrix
+
+__all__ = ["ModalResult", "modal", "modal_core", "FORWARD", "BACKWARD", "MIXED"]
+
+FORWARD, BACKWARD, MIXED = 1, -1, 0
+_RIGID_TOL = 1e-6     # |lambda| below this times sqrt(||A||) is a rigid-body mode
+_NODE_TOL = 1e-3      # nodes with orbit below this fraction of the largest are ignored for whirl
+
+
+@pytree_dataclass(static=("topology",))
+class ModalResult:
+    """Modes at one speed.
+
+    Attributes
+    ----------
+    speed : float
+        Reference speed [rad/s].
+    eigenvalues : (n_modes,) complex
+    wd : (n_modes,) damped natural frequency [rad/s]
+    wn : (n_modes,) undamped natural frequency ``|lambda|`` [rad/s]
+    damping_ratio : (n_modes,) ``-Re(lambda)/|lambda|``
+    log_dec : (n_modes,) logarithmic decrement ``-2 pi Re(lambda)/Im(lambda)``
+        (``inf`` for overdamped modes, 0 for rigid-body modes)
+    whirl : (n_modes,) int, +1 forward, -1 backward, 0 mixed
+    whirl_ratio : (n_modes,) ``sum(rf - rb) / sum(rf + rb)`` over nodes, in [-1, 1]
+    modes : (n_dof, n_modes) complex mode shapes on the free DOFs, largest
+        component 1
+    valid : (n_modes,) bool, False for padding when fewer modes exist
+    """
+
+    speed: object
+    eigenvalues: object
+    wd: object
+    wn: object
+    damping_ratio: object
+    log_dec: object
+    whirl: object
+    whirl_ratio: object
+    modes: object
+    valid: object
+    topology: object = None
+
+    @property
+    def stable(self):
+        """True when every mode has a non-positive real part."""
+        return bool(np.all(np.real(np.asarray(self.eigenvalues))[np.asarray(self.valid)] <= 0))
+
+    def table(self, unit="rad/s"):
+        """A text table of the modes (frequencies in ``unit``)."""
+        from ..units import from_rads
+        names = {1: "forward", -1: "backward", 0: "mixed"}
+        lines = [f"speed {float(from_rads(self.speed, unit)):.6g} {unit}",
+                 f"{'mode':>4} {'wd [' + unit + ']':>14} {'wn [' + unit + ']':>14} {'zeta':>10} {'log dec':>10} whirl"]
+        for i in range(len(np.asarray(self.wd))):
+            if not bool(np.asarray(self.valid)[i]):
+                continue
+            lines.append(f"{i:4d} {float(from_rads(self.wd[i], unit)):14.6g} {float(from_rads(self.wn[i], unit)):14.6g} "
+                         f"{float(self.damping_ratio[i]):10.4g} {float(self.log_dec[i]):10.4g} "
+                         f"{names[int(self.whirl[i])]}")
+        return "\n".join(lines)
+
+    def plot(self, mode=0, rotor=None, ax=None):
+        """3-D mode shape (orbits along the shaft); see :func:`rotorjax.plot.plot_mode_shape`."""
+        from ..plot import plot_mode_shape
+        return plot_mode_shape(self, mode, rotor=rotor, ax=ax)
+
+
+def _select(w, n_keep):
+    """Indices of one eigenvalue per conjugate pair / real pair, sorted by |lambda|."""
+    absw = jnp.abs(w)
+    is_real = jnp.imag(w) == 0
+    key_real = jnp.where(is_real, absw, jnp.inf)
+    order = jnp.argsort(key_real)
+    rank = jnp.zeros(w.shape[0], dtype=int).at[order].set(jnp.arange(w.shape[0]))
+    keep = (jnp.imag(w) > 0) | (is_real & (rank % 2 == 0))
+    key = jnp.where(keep, absw, jnp.inf)
+    idx = jnp.argsort(key)[:n_keep]
+    return idx, jnp.isfinite(key[idx])
+
+
+def _normalise(v):
+    """Scale each column so that its largest-magnitude component is 1 (removes phase and scale)."""
+    k = jnp.argmax(jnp.abs(jax.lax.stop_gradient(v)), axis=0)
+    piv = jnp.take_along_axis(v, k[None, :], axis=0)
+    return v / piv
+
+
+def whirl_of(shapes, ix, iy):
+    """Whirl direction and ratio from mode shapes ``(n, n_modes)`` via node x/y indices."""
+    pad = jnp.concatenate([shapes, jnp.zeros((1, shapes.shape[1]), shapes.dtype)], axis=0)
+    X = pad[jnp.where(ix >= 0, ix, -1)]
+    Y = pad[jnp.where(iy >= 0, iy, -1)]
+    rf = 0.5 * jnp.abs(X + 1j * Y)
+    rb = 0.5 * jnp.abs(X - 1j * Y)
+    size = rf + rb
+    sig = size > _NODE_TOL * jnp.max(size, axis=0, keepdims=True)
+    fwd = jnp.all(jnp.where(sig, rf >= rb, True), axis=0)
+    bwd = jnp.all(jnp.where(sig, rb > rf, True), axis=0)
+    whirl = jnp.where(fwd, FORWARD, jnp.where(bwd, BACKWARD, MIXED))
+    ratio = jnp.sum(jnp.where(sig, rf - rb, 0.0), axis=0) / jnp.sum(jnp.where(sig, size, 1e-300), axis=0)
+    return whirl, ratio
+
+
+def modal_core(lm, speed, n_modes, ix, iy):
+    """Selected eigenvalues, physical mode shapes, reduced shapes and whirl at one speed (traceable).
+
+    Returns a dict with ``eigenvalues, shapes, zshapes, valid, whirl, whirl_ratio``.
+    """
+    A = state_matrix(lm, speed)
+    w, V = eig(A)
+    m = lm.n
+    idx, valid = _select(w, n_modes)
+    lam = w[idx]
+    z = V[:m, idx]
+    q = z if lm.T is None else lm.T.astype(z.dtype) @ z
+    q = _normalise(q)
+    whirl, ratio = whirl_of(q, jnp.asarray(ix), jnp.asarray(iy))
+    scale = jnp.sqrt(jnp.max(jnp.abs(jax.lax.stop_gradient(A))))
+    return dict(eigenvalues=lam, shapes=q, zshapes=z, valid=valid, whirl=whirl, whirl_ratio=ratio,
+                rigid=jnp.abs(lam) < _RIGID_TOL * scale)
+
+
+def modal_quantities(lam, rigid):
+    """``wd, wn, zeta, log_dec`` from eigenvalues, NaN-free for rigid-body and overdamped modes."""
+    wd = jnp.abs(jnp.imag(lam))
+    wn = jnp.abs(lam)
+    safe_wn = jnp.where(rigid, 1.0, wn)
+    zeta = jnp.where(rigid, 0.0, -jnp.real(lam) / safe_wn)
+    osc = wd > 0
+    logdec = jnp.where(osc, -2.0 * jnp.pi * jnp.real(lam) / jnp.where(osc, wd, 1.0),
+                       jnp.where(jnp.real(lam) < 0, jnp.inf, -jnp.inf))
+    logdec = jnp.where(rigid, 0.0, logdec)
+    wn = jnp.where(rigid, 0.0, wn)
+    wd = jnp.where(rigid, 0.0, wd)
+    return wd, wn, zeta, logdec
+
+
+def modal(rotor, speed=0.0, n_modes=None, basis=None):
+    """Complex modes of a rotor at one speed.
+
+    Parameters
+    ----------
+    rotor : Rotor
+    speed : float
+        Reference speed [rad/s] (non-negative).
+    n_modes : int, optional
+        Number of modes to return (default: all, i.e. the number of DOFs).
+    basis : (n_dof, m) array, optional
+        Reduced basis (see :func:`rotorjax.reduction.modal_basis`).
+
+    Returns
+    -------
+    ModalResult
+    """
+    require_x64()
+    if not isinstance(speed, jax.core.Tracer):
+        finite("modal.speed", speed)
+        if float(speed) < 0:
+            raise ValueError(f"modal.speed: must be non-negative, got {speed!r}")
+    m = rotor.n_dof if basis is None else basis.shape[1]
+    n_modes = m if n_modes is None else int(n_modes)
+    if not 1 <= n_modes <= m:
+        raise ValueError(f"modal.n_modes: must be between 1 and {m}, got {n_modes}")
+    from .campbell import _Key
+    ix, iy = node_xy_index(rotor)
+    out = _modal_jit(rotor, jnp.asarray(speed, dtype=float), n_modes, basis, _Key(ix), _Key(iy))
+    return ModalResult(topology=rotor.topology, **out)
+
+
+def _modal_impl(rotor, speed, n_modes, basis, ix, iy):
+    ix, iy = np.asarray(ix), np.asarray(iy)
+    lm = linear_model(rotor, basis)
+    r = modal_core(lm, speed, n_modes, ix, iy)
+    wd, wn, zeta, ld = modal_quantities(r["eigenvalues"], r["rigid"])
+    return dict(speed=speed, eigenvalues=r["eigenvalues"], wd=wd, wn=wn, damping_ratio=zeta, log_dec=ld,
+                whirl=r["whirl"], whirl_ratio=r["whirl_ratio"], modes=r["shapes"], valid=r["valid"])
+
+
+_modal_jit = jax.jit(_modal_impl, static_argnums=(2, 4, 5))

@@ -1,0 +1,185 @@
+"""Global matrices by one precomputed-index scatter per element kind.
+
+``assemble(rotor, speed)`` lifts the pure element kernels (shaft, disk, bearing,
+nodal) to the whole system: kernels are ``vmap``-ed over the elements of one
+kind and their entries scattered with index arrays computed once from the static
+topology.  The equations of motion are
+
+    M q'' + (C(Omega) + Omega G) q' + K(Omega) q = f
+
+with ``G`` already scaled by each shaft's speed ratio and ``K(Omega)`` holding
+the speed-dependent bearings and the circulatory internal-damping terms.
+"""
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from .._pytree import pytree_dataclass
+from .bearing import bearing_coefficients
+from .disk import disk_matrices
+from .shaft import shaft_element_matrices
+
+__all__ = ["System", "assemble", "assemble_parts"]
+
+
+@pytree_dataclass(static=())
+class System:
+    """Assembled system matrices on the free DOFs at one speed.
+
+    Attributes
+    ----------
+    M : (n, n) mass
+    C : (n, n) damping at this speed (bearings, supports, internal viscous damping); without gyroscopics
+    G : (n, n) gyroscopic matrix per unit reference speed (speed ratios included)
+    K : (n, n) stiffness at this speed (shaft, bearings, nodal, circulatory terms)
+    speed : float, reference speed [rad/s]
+    """
+
+    M: object
+    C: object
+    G: object
+    K: object
+    speed: object
+
+    @property
+    def damping(self):
+        """Total velocity matrix ``C + Omega G``."""
+        return self.C + self.speed * self.G
+
+
+@functools.lru_cache(maxsize=64)
+def _index_maps(topo):
+    """Static scatter indices (numpy) for a topology; cached per hashable topology."""
+    el = np.asarray(topo.element_nodes, dtype=int)
+    edofs = (4 * el[:, None] + np.arange(8)[None, :])                     # (n_el, 8)
+    dn = np.asarray(topo.disk_nodes, dtype=int)
+    ddofs = 4 * dn[:, None] + np.arange(4)[None, :]
+    nn = np.asarray(topo.nodal_nodes, dtype=int)
+    ndofs = 4 * nn[:, None] + np.arange(4)[None, :]
+    base_s = 4 * topo.n_nodes
+    # bearing: 4 "ports": journal (x, y) and the other side (node2, support, or ground=-1)
+    bj, bo = [], []
+    for node, node2, s in topo.bearing_nodes:
+        bj.append([4 * node, 4 * node + 1])
+        if node2 >= 0:
+            bo.append([4 * node2, 4 * node2 + 1])
+        elif s >= 0:
+            bo.append([base_s + 2 * s, base_s + 2 * s + 1])
+        else:
+            bo.append([-1, -1])
+    sdofs = base_s + 2 * np.arange(topo.n_supports)[:, None] + np.arange(2)[None, :]
+    return dict(edofs=edofs, ddofs=ddofs, ndofs=ndofs, bj=np.asarray(bj, dtype=int).reshape(-1, 2),
+                bo=np.asarray(bo, dtype=int).reshape(-1, 2), sdofs=sdofs.reshape(-1, 2),
+                free=np.asarray(topo.free, dtype=int), n_all=topo.n_dof_all)
+
+
+def _scatter(n, dofs, blocks):
+    """Sum ``blocks[e]`` (d x d) into an (n, n) matrix at ``dofs[e]``; DOF -1 is ground (dropped)."""
+    if dofs.shape[0] == 0:
+        return jnp.zeros((n, n))
+    dofs = np.asarray(dofs)
+    keep = dofs >= 0
+    r = np.broadcast_to(dofs[:, :, None], blocks.shape)
+    c = np.broadcast_to(dofs[:, None, :], blocks.shape)
+    mask = keep[:, :, None] & keep[:, None, :]
+    return jnp.zeros((n, n)).at[r[mask], c[mask]].add(blocks[mask])
+
+
+def _bearing_blocks(bearings, speed):
+    """(n_b, 4, 4) stiffness and damping blocks on [journal x, y, other x, y]."""
+    if not bearings:
+        z = jnp.zeros((0, 4, 4))
+        return z, z
+    KC = [bearing_coefficients(b, speed) for b in bearings]
+    Kb = jnp.stack([k for k, _ in KC])
+    Cb = jnp.stack([c for _, c in KC])
+    P = jnp.array([[1.0, -1.0], [-1.0, 1.0]])
+    return jnp.kron(P, Kb), jnp.kron(P, Cb)
+
+
+def assemble_parts(rotor):
+    """Speed-independent parts of the model on all DOFs (before removing fixed ones).
+
+    Returns
+    -------
+    dict
+        ``M``, ``K0`` (shaft + nodal + supports stiffness), ``C0`` (internal
+        viscous + nodal + supports damping), ``G`` (speed ratios applied),
+        ``Kc1`` (circulatory stiffness per unit reference speed, internal viscous
+        damping), ``Kh`` (speed-independent hysteretic circulatory stiffness; its
+        sign follows each shaft's spin direction).
+    """
+    topo = rotor.topology
+    idx = _index_maps(topo)
+    n = idx["n_all"]
+    s = rotor.shaft
+    mats = jax.vmap(shaft_element_matrices)(
+        s.L, s.outer_diameter, s.inner_diameter, s.E, s.G, s.rho, s.added_mass, s.axial_force, s.torque,
+        s.shear, s.rotary_inertia, s.gyroscopic)
+    ratio_el = rotor.speed_ratios[np.asarray(topo.element_shaft, dtype=int)]
+    ed = idx["edofs"]
+    M = _scatter(n, ed, mats["M"])
+    K = _scatter(n, ed, mats["K"])
+    G = _scatter(n, ed, ratio_el[:, None, None] * mats["G"])
+    C = _scatter(n, ed, s.eta_v[:, None, None] * mats["Kbs"])
+    Kc1 = _scatter(n, ed, (ratio_el * s.eta_v)[:, None, None] * mats["Kskew"])
+    # hysteretic: equivalent circulatory coefficient eta_h / sqrt(1 + eta_h^2)  (thesis 000 eq. 3.55)
+    h = jnp.sign(ratio_el) * s.eta_h / jnp.sqrt(1.0 + s.eta_h**2)
+    Kh = _scatter(n, ed, h[:, None, None] * mats["Kskew"])
+    if len(topo.disk_nodes):
+        Md, Gd = jax.vmap(disk_matrices)(rotor.disks.m, rotor.disks.Id, rotor.disks.Ip)
+        ratio_d = rotor.speed_ratios[np.asarray([topo.node_shaft[k] for k in topo.disk_nodes], dtype=int)]
+        M = M + _scatter(n, idx["ddofs"], Md)
+        G = G + _scatter(n, idx["ddofs"], ratio_d[:, None, None] * Gd)
+    if len(topo.nodal_nodes):
+        M = M + _scatter(n, idx["ndofs"], rotor.nodal_M)
+        K = K + _scatter(n, idx["ndofs"], rotor.nodal_K)
+        C = C + _scatter(n, idx["ndofs"], rotor.nodal_C)
+    supports = rotor.bearings[1]
+    if supports:
+        sm = jnp.stack([jnp.diag(jnp.stack([sp.m, sp.m])) for sp in supports])
+        sk = jnp.stack([jnp.diag(jnp.stack([sp.kxx, sp.kyy])) for sp in supports])
+        sc = jnp.stack([jnp.diag(jnp.stack([sp.cxx, sp.cyy])) for sp in supports])
+        M = M + _scatter(n, idx["sdofs"], sm)
+        K = K + _scatter(n, idx["sdofs"], sk)
+        C = C + _scatter(n, idx["sdofs"], sc)
+    return dict(M=M, K0=K, C0=C, G=G, Kc1=Kc1, Kh=Kh)
+
+
+def bearing_matrices(rotor, speed):
+    """Bearing stiffness and damping on all DOFs at ``speed`` (n_all x n_all each)."""
+    idx = _index_maps(rotor.topology)
+    Kb, Cb = _bearing_blocks(rotor.bearings[0], speed)
+    ports = np.concatenate([idx["bj"], idx["bo"]], axis=1)
+    n = idx["n_all"]
+    return _scatter(n, ports, Kb), _scatter(n, ports, Cb)
+
+
+def _free(A, free):
+    return A[np.ix_(free, free)]
+
+
+def assemble(rotor, speed=0.0):
+    """Assemble ``System(M, C, G, K)`` on the free DOFs at reference speed ``speed`` [rad/s].
+
+    Parameters
+    ----------
+    rotor : Rotor
+    speed : float
+        Reference (shaft 0) speed [rad/s]; traced.
+
+    Returns
+    -------
+    System
+    """
+    p = assemble_parts(rotor)
+    Kb, Cb = bearing_matrices(rotor, speed)
+    free = _index_maps(rotor.topology)["free"]
+    K = p["K0"] + Kb + speed * p["Kc1"] + p["Kh"]
+    C = p["C0"] + Cb
+    return System(M=_free(p["M"], free), C=_free(C, free), G=_free(p["G"], free), K=_free(K, free),
+                  speed=jnp.asarray(speed, dtype=float))

@@ -1,0 +1,85 @@
+"""Rigid disk (thesis 000 eq. 3.56; thesis 002 eq. 12-13, 21-23)."""
+from __future__ import annotations
+
+import math
+
+import jax.numpy as jnp
+
+from .._pytree import pytree_dataclass
+from .._validate import positive, nonnegative
+from .material import Material
+
+__all__ = ["Disk", "disk_matrices"]
+
+
+def disk_matrices(m, Id, Ip):
+    """Mass and gyroscopic matrices of a rigid disk on DOFs (x, y, alpha, beta).
+
+    ``M = diag(m, m, Id, Id)`` and ``G[2, 3] = Ip = -G[3, 2]`` (thesis 002 eq. 12-13),
+    so that ``M q'' + Omega G q' + K q = 0`` gives forward whirl rising with speed.
+    """
+    z = jnp.zeros_like(m)
+    M = jnp.diag(jnp.stack([m, m, Id, Id]))
+    G = jnp.array([[0.0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 1.0], [0, 0, -1.0, 0]]) * (Ip + z)
+    return M, G
+
+
+@pytree_dataclass(static=("node", "name"))
+class Disk:
+    """Rigid disk at a node.
+
+    Parameters
+    ----------
+    node : int
+        Node number.
+    m : float
+        Mass [kg].
+    Id : float
+        Diametral moment of inertia [kg m^2].
+    Ip : float
+        Polar moment of inertia [kg m^2].
+    name : str, optional
+    """
+
+    node: int
+    m: object
+    Id: object
+    Ip: object
+    name: str = ""
+
+    def __post_init__(self):
+        if int(self.node) != self.node or self.node < 0:
+            raise ValueError(f"Disk.node: must be a non-negative integer, got {self.node!r}")
+        positive("Disk.m", self.m)
+        nonnegative("Disk.Id", self.Id)
+        nonnegative("Disk.Ip", self.Ip)
+
+    @classmethod
+    def from_geometry(cls, node, material, width, outer_diameter, inner_diameter=0.0, name=""):
+        """Disk from its geometry (thesis 002 eq. 21-23, hollow form).
+
+        ``m = rho pi w (R^2 - r^2)``, ``Ip = m (R^2 + r^2) / 2``,
+        ``Id = m (R^2 + r^2) / 4 + m w^2 / 12``.
+
+        Parameters
+        ----------
+        node : int
+        material : Material
+        width : float
+            Axial thickness [m].
+        outer_diameter, inner_diameter : float
+            [m]; the inner diameter must be below the outer one.
+        """
+        if not isinstance(material, Material):
+            raise ValueError(f"Disk.material: expected a Material, got {material!r}")
+        positive("Disk.width", width)
+        positive("Disk.outer_diameter", outer_diameter)
+        nonnegative("Disk.inner_diameter", inner_diameter)
+        if float(inner_diameter) >= float(outer_diameter):
+            raise ValueError(f"Disk.inner_diameter: must be below outer_diameter ({outer_diameter!r}), "
+                             f"got {inner_diameter!r}")
+        R2, r2 = (outer_diameter / 2) ** 2, (inner_diameter / 2) ** 2
+        m = material.rho * math.pi * width * (R2 - r2)
+        Ip = 0.5 * m * (R2 + r2)
+        Id = 0.25 * m * (R2 + r2) + m * width**2 / 12.0
+        return cls(node=node, m=m, Id=Id, Ip=Ip, name=name)

@@ -1,0 +1,117 @@
+"""Reduced-order bases: Guyan condensation and undamped-mode (Ritz) bases.
+
+A basis ``T`` (n_dof x m) maps generalised coordinates to the free DOFs,
+``q = T z``; every analysis that accepts ``basis=`` projects
+``M, K, C, G`` to ``T^T X T`` (Rayleigh-Ritz).
+
+* :func:`guyan`: static condensation onto master DOFs (Guyan 1965).  Exact for
+  slave DOFs that carry no mass, damping or gyroscopic terms, e.g. the massless
+  shaft of the Jeffcott rotor in thesis 002 section 2.3 ("a static reduced system
+  where the disk's degrees of freedom are the master degrees of freedom").
+* :func:`modal_basis`: the lowest undamped modes of ``(K_sym(Omega_ref), M)``
+  from one symmetric ``eigh``, augmented with static attachment shapes at the
+  bearing DOFs (residual flexibility, so speed-dependent or cross-coupled
+  bearing coefficients are represented), re-orthonormalised by a Rayleigh-Ritz
+  step.  The basis is held fixed (``stop_gradient``) under differentiation.
+"""
+from __future__ import annotations
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from ._config import require_x64
+from .model.assembly import assemble
+from .analysis.linear import _port_matrix
+
+__all__ = ["guyan", "modal_basis"]
+
+
+def guyan(rotor, masters, speed=0.0):
+    """Guyan (static) condensation basis onto master DOFs.
+
+    Parameters
+    ----------
+    rotor : Rotor
+    masters : sequence of (node, dof)
+        Master DOFs, e.g. ``[(1, 'x'), (1, 'y'), (1, 'alpha'), (1, 'beta')]``.
+    speed : float
+        Speed at which the stiffness (bearings) is evaluated.
+
+    Returns
+    -------
+    T : (n_dof, n_masters) array with ``T[masters] = I`` and
+        ``T[slaves] = -K_ss^-1 K_sm``.
+    """
+    require_x64()
+    mi = [rotor.dof_index(n, d) for n, d in masters]
+    if len(set(mi)) != len(mi):
+        raise ValueError(f"guyan.masters: repeated DOFs in {masters!r}")
+    K = assemble(rotor, speed).K
+    K = 0.5 * (K + K.T)
+    n = K.shape[0]
+    si = [i for i in range(n) if i not in set(mi)]
+    mi_a, si_a = np.asarray(mi), np.asarray(si, dtype=int)
+    T = jnp.zeros((n, len(mi)))
+    T = T.at[mi_a, np.arange(len(mi))].set(1.0)
+    if si:
+        Kss = K[np.ix_(si_a, si_a)]
+        Ksm = K[np.ix_(si_a, mi_a)]
+        T = T.at[si_a, :].set(-jnp.linalg.solve(Kss, Ksm))
+    return T
+
+
+def modal_basis(rotor, n_basis, speed=0.0, attachment=True, shift=None):
+    """Undamped-mode Ritz basis with bearing attachment shapes.
+
+    Parameters
+    ----------
+    rotor : Rotor
+    n_basis : int
+        Number of undamped modes of ``(K_sym, M)`` kept (about 2-3 times the
+        number of modes to be analysed is a good start).
+    speed : float
+        Reference speed for the bearing stiffness.
+    attachment : bool
+        Add static shapes ``(K + shift M)^-1 P^T`` of the bearing DOFs.
+    shift : float, optional
+        Mass shift for the attachment shapes (needed for free-free rotors);
+        default ``1e-6 * max(diag(K)/diag(M))``.
+
+    Returns
+    -------
+    T : (n_dof, m) M-orthonormal basis (``T^T M T = I``), ``m = n_basis``
+        plus the number of independent attachment shapes.
+    """
+    require_x64()
+    s = assemble(rotor, speed)
+    M = jax.lax.stop_gradient(s.M)
+    K = jax.lax.stop_gradient(0.5 * (s.K + s.K.T))
+    n = M.shape[0]
+    if not 1 <= n_basis <= n:
+        raise ValueError(f"modal_basis.n_basis: must be between 1 and {n}, got {n_basis}")
+    L = jnp.linalg.cholesky(M)
+    if not isinstance(L, jax.core.Tracer) and not np.all(np.isfinite(np.asarray(L))):
+        raise ValueError("modal_basis: the mass matrix is not positive definite (massless DOFs?); use guyan()")
+    Li = jax.scipy.linalg.solve_triangular(L, jnp.eye(n), lower=True)
+    w2, Y = jnp.linalg.eigh(Li @ K @ Li.T)
+    Phi = Li.T @ Y[:, :n_basis]
+    if attachment and len(rotor.bearings[0]):
+        P = jnp.asarray(_port_matrix(rotor))
+        P = P[np.asarray(np.abs(np.asarray(P)).sum(axis=1) > 0)]
+        if P.shape[0]:
+            sh = 1e-6 * jnp.max(jnp.diag(K) / jnp.diag(M)) if shift is None else shift
+            S = jnp.linalg.solve(K + sh * M, P.T)
+            S = S - Phi @ (Phi.T @ (M @ S))           # M-orthogonal to the kept modes
+            # keep independent directions: M-orthonormalise via eigh of the Gram matrix
+            g, U = jnp.linalg.eigh(S.T @ M @ S)
+            keep = np.asarray(g > 1e-12 * jnp.max(g))
+            S = (S @ U[:, keep]) / jnp.sqrt(g[keep])[None, :]
+            Phi = jnp.concatenate([Phi, S], axis=1)
+    # Rayleigh-Ritz: orthonormalise in M and diagonalise K within the subspace
+    Mr = Phi.T @ M @ Phi
+    Kr = Phi.T @ K @ Phi
+    Lr = jnp.linalg.cholesky(0.5 * (Mr + Mr.T))
+    Lri = jax.scipy.linalg.solve_triangular(Lr, jnp.eye(Mr.shape[0]), lower=True)
+    _, Q = jnp.linalg.eigh(Lri @ Kr @ Lri.T)
+    return jax.lax.stop_gradient(Phi @ (Lri.T @ Q))
