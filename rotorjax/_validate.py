@@ -13,13 +13,26 @@ def _is_tracer(x):
     return isinstance(x, jax.core.Tracer)
 
 
+def show(value):
+    """A short, plain rendering of a user value for error messages (``nan``, ``[1.0, 2.0]``)."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        return repr(value)
+    if arr.ndim == 0:
+        return repr(float(arr))
+    if arr.size > 8:
+        return f"array of shape {arr.shape}"
+    return repr(arr.tolist())
+
+
 def finite(name, value):
     """Check that ``value`` (scalar or array) is finite; return it unchanged."""
     if _is_tracer(value):
         return value
     arr = np.asarray(value, dtype=float)
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: must be finite, got {value!r}")
+        raise ValueError(f"{name}: must be finite, got {show(value)}")
     return value
 
 
@@ -27,7 +40,7 @@ def positive(name, value):
     """Check ``value > 0`` and finite."""
     finite(name, value)
     if not _is_tracer(value) and not np.all(np.asarray(value, dtype=float) > 0):
-        raise ValueError(f"{name}: must be positive, got {value!r}")
+        raise ValueError(f"{name}: must be positive, got {show(value)}")
     return value
 
 
@@ -35,7 +48,7 @@ def nonnegative(name, value):
     """Check ``value >= 0`` and finite."""
     finite(name, value)
     if not _is_tracer(value) and not np.all(np.asarray(value, dtype=float) >= 0):
-        raise ValueError(f"{name}: must be non-negative, got {value!r}")
+        raise ValueError(f"{name}: must be non-negative, got {show(value)}")
     return value
 
 
@@ -57,7 +70,7 @@ def speeds_array(name, speeds):
     if arr.ndim != 1:
         raise ValueError(f"{name}: must be a 1-D array of speeds, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: speeds must be finite, got {speeds!r}")
+        raise ValueError(f"{name}: speeds must be finite, got {show(speeds)}")
     if np.any(arr < 0):
-        raise ValueError(f"{name}: speeds must be non-negative, got min {arr.min()!r}")
+        raise ValueError(f"{name}: speeds must be non-negative, got min {float(arr.min())!r}")
     return speeds

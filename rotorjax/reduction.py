@@ -16,6 +16,8 @@ A basis ``T`` (n_dof x m) maps generalised coordinates to the free DOFs,
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import jax
 import jax.numpy as jnp
@@ -44,9 +46,14 @@ def guyan(rotor, masters, speed=0.0):
         ``T[slaves] = -K_ss^-1 K_sm``.
     """
     require_x64()
-    mi = [rotor.dof_index(n, d) for n, d in masters]
+    mi = tuple(rotor.dof_index(n, d) for n, d in masters)
     if len(set(mi)) != len(mi):
         raise ValueError(f"guyan.masters: repeated DOFs in {masters!r}")
+    return _guyan(rotor, jnp.asarray(speed, dtype=float), mi)
+
+
+@functools.partial(jax.jit, static_argnums=2)
+def _guyan(rotor, speed, mi):
     K = assemble(rotor, speed).K
     K = 0.5 * (K + K.T)
     n = K.shape[0]
@@ -84,30 +91,48 @@ def modal_basis(rotor, n_basis, speed=0.0, attachment=True, shift=None):
         plus the number of independent attachment shapes.
     """
     require_x64()
+    n = rotor.n_dof
+    if not 1 <= int(n_basis) <= n:
+        raise ValueError(f"modal_basis.n_basis: must be between 1 and {n}, got {n_basis}")
+    P = _port_matrix(rotor)
+    P = P[np.abs(P).sum(axis=1) > 0] if attachment else P[:0]
+    Phi, S, g, U, ok = _basis_stage1(rotor, jnp.asarray(speed, dtype=float), int(n_basis), jnp.asarray(P),
+                                      None if shift is None else jnp.asarray(shift, dtype=float))
+    if not bool(ok):
+        raise ValueError("modal_basis: the mass matrix is not positive definite (massless DOFs?); use guyan()")
+    keep = np.asarray(g) > 1e-12 * float(np.max(np.asarray(g))) if P.shape[0] else np.zeros(0, bool)
+    return _basis_stage2(rotor, jnp.asarray(speed, dtype=float), Phi, S, g, U, jnp.asarray(np.nonzero(keep)[0]))
+
+
+@functools.partial(jax.jit, static_argnums=2)
+def _basis_stage1(rotor, speed, n_basis, P, shift):
     s = assemble(rotor, speed)
     M = jax.lax.stop_gradient(s.M)
     K = jax.lax.stop_gradient(0.5 * (s.K + s.K.T))
     n = M.shape[0]
-    if not 1 <= n_basis <= n:
-        raise ValueError(f"modal_basis.n_basis: must be between 1 and {n}, got {n_basis}")
     L = jnp.linalg.cholesky(M)
-    if not isinstance(L, jax.core.Tracer) and not np.all(np.isfinite(np.asarray(L))):
-        raise ValueError("modal_basis: the mass matrix is not positive definite (massless DOFs?); use guyan()")
+    ok = jnp.all(jnp.isfinite(L))
     Li = jax.scipy.linalg.solve_triangular(L, jnp.eye(n), lower=True)
-    w2, Y = jnp.linalg.eigh(Li @ K @ Li.T)
+    _, Y = jnp.linalg.eigh(Li @ K @ Li.T)
     Phi = Li.T @ Y[:, :n_basis]
-    if attachment and len(rotor.bearings[0]):
-        P = jnp.asarray(_port_matrix(rotor))
-        P = P[np.asarray(np.abs(np.asarray(P)).sum(axis=1) > 0)]
-        if P.shape[0]:
-            sh = 1e-6 * jnp.max(jnp.diag(K) / jnp.diag(M)) if shift is None else shift
-            S = jnp.linalg.solve(K + sh * M, P.T)
-            S = S - Phi @ (Phi.T @ (M @ S))           # M-orthogonal to the kept modes
-            # keep independent directions: M-orthonormalise via eigh of the Gram matrix
-            g, U = jnp.linalg.eigh(S.T @ M @ S)
-            keep = np.asarray(g > 1e-12 * jnp.max(g))
-            S = (S @ U[:, keep]) / jnp.sqrt(g[keep])[None, :]
-            Phi = jnp.concatenate([Phi, S], axis=1)
+    if P.shape[0] == 0:
+        z = jnp.zeros((n, 0))
+        return Phi, z, jnp.zeros(0), jnp.zeros((0, 0)), ok
+    sh = 1e-6 * jnp.max(jnp.diag(K) / jnp.diag(M)) if shift is None else shift
+    S = jnp.linalg.solve(K + sh * M, P.T)
+    S = S - Phi @ (Phi.T @ (M @ S))           # M-orthogonal to the kept modes
+    g, U = jnp.linalg.eigh(S.T @ M @ S)
+    return Phi, S, g, U, ok
+
+
+@jax.jit
+def _basis_stage2(rotor, speed, Phi, S, g, U, keep):
+    s = assemble(rotor, speed)
+    M = jax.lax.stop_gradient(s.M)
+    K = jax.lax.stop_gradient(0.5 * (s.K + s.K.T))
+    if keep.shape[0]:
+        Sk = (S @ U[:, keep]) / jnp.sqrt(g[keep])[None, :]
+        Phi = jnp.concatenate([Phi, Sk], axis=1)
     # Rayleigh-Ritz: orthonormalise in M and diagonalise K within the subspace
     Mr = Phi.T @ M @ Phi
     Kr = Phi.T @ K @ Phi

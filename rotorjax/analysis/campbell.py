@@ -16,7 +16,7 @@ import jax.numpy as jnp
 from .._config import require_x64
 from .._pytree import pytree_dataclass
 from .._validate import speeds_array
-from .linear import linear_model, node_xy_index
+from .linear import linear_model, node_xy_index, require_mass
 from .modal import modal_core, modal_quantities
 
 __all__ = ["CampbellResult", "campbell", "track_modes", "mac"]
@@ -113,8 +113,10 @@ class CampbellResult:
 
     @property
     def unstable(self):
-        """(n_speeds, n_modes) bool: positive real part."""
-        return np.real(np.asarray(self.eigenvalues)) > 0
+        """(n_speeds, n_modes) bool: damping ratio below ``-1e-9`` (the tolerance of
+        :func:`~rotorjax.stability_threshold`; conservative systems show round-off ~1e-13)."""
+        from .critical import _UNSTABLE_TOL
+        return np.asarray(self.damping_ratio) < -_UNSTABLE_TOL
 
     def table(self, unit="rpm", freq_unit="Hz", every=None):
         """Text table of tracked damped frequencies (rows: speeds) and the critical speeds."""
@@ -217,6 +219,7 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
     m = rotor.n_dof if basis is None else basis.shape[1]
     if not 1 <= int(n_modes) <= m:
         raise ValueError(f"campbell.n_modes: must be between 1 and {m}, got {n_modes}")
+    require_mass(rotor, basis)
     ix, iy = node_xy_index(rotor)
     out = _campbell_jit(rotor, speeds, int(n_modes), basis, _Key(ix), _Key(iy), batch)
     res = CampbellResult(topology=rotor.topology, **out)

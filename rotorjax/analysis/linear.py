@@ -96,6 +96,18 @@ def linear_model(rotor, basis=None):
                        T=T, n_full=rotor.n_dof)
 
 
+def require_mass(rotor, basis=None):
+    """Raise ``ValueError`` (outside jit) if the model's mass matrix has massless coordinates.
+
+    Does nothing when called under a JAX transformation (traced parameters).
+    """
+    from ..model.assembly import assemble
+    if any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((rotor, basis))):
+        return
+    M = assemble(rotor, 0.0).M
+    _check_mass(M if basis is None else basis.T @ M @ basis)
+
+
 def _check_mass(M):
     if isinstance(M, jax.core.Tracer):
         return
@@ -132,8 +144,15 @@ def state_matrix(lm, speed):
 
 
 def node_xy_index(rotor):
-    """Static (n_nodes,) indices of each node's x and y in the free DOFs (-1 where fixed)."""
+    """Static indices, in the free DOFs, of the orbit coordinates used for whirl.
+
+    Returns ``(ix, iy)``, each of length ``2 n_nodes``: entries ``k < n_nodes``
+    are node k's translations (x, y); entries ``n_nodes + k`` are its rotations
+    (beta, alpha), whose orbit is that of the slopes ``(x', y') = (beta, -alpha)``
+    (see :func:`rotorjax.analysis.modal.whirl_of`). -1 marks a fixed DOF.
+    """
     free = {g: i for i, g in enumerate(rotor.topology.free)}
-    ix = np.array([free.get(4 * k, -1) for k in range(rotor.n_nodes)])
-    iy = np.array([free.get(4 * k + 1, -1) for k in range(rotor.n_nodes)])
+    n = rotor.n_nodes
+    ix = np.array([free.get(4 * k, -1) for k in range(n)] + [free.get(4 * k + 3, -1) for k in range(n)])
+    iy = np.array([free.get(4 * k + 1, -1) for k in range(n)] + [free.get(4 * k + 2, -1) for k in range(n)])
     return ix, iy

@@ -24,7 +24,7 @@ from .._config import require_x64
 from .._pytree import pytree_dataclass
 from .._validate import finite
 from ..linalg import eig
-from .linear import linear_model, node_xy_index, state_matrix
+from .linear import linear_model, node_xy_index, require_mass, state_matrix
 
 __all__ = ["ModalResult", "modal", "modal_core", "FORWARD", "BACKWARD", "MIXED"]
 
@@ -112,18 +112,37 @@ def _normalise(v):
 
 
 def whirl_of(shapes, ix, iy):
-    """Whirl direction and ratio from mode shapes ``(n, n_modes)`` via node x/y indices."""
+    """Whirl direction and ratio of mode shapes ``(n, n_modes)``.
+
+    ``ix, iy`` (length ``2 k``) index the orbit coordinates: the first ``k``
+    pairs are node translations ``(x, y)``, the last ``k`` node rotations
+    ``(beta, alpha)`` whose orbit is that of the slopes ``(beta, -alpha)``
+    (see :func:`rotorjax.analysis.linear.node_xy_index`). Each kind of orbit
+    Translations decide, as is usual (ROSS, API 684 orbit plots); the slopes
+    decide only for pure tilt modes, whose translations are negligible
+    (largest below ``1e-6`` of the normalised shape). Orbits below
+    ``_NODE_TOL`` of the largest orbit of their kind are ignored.
+    """
+    k = ix.shape[0] // 2
     pad = jnp.concatenate([shapes, jnp.zeros((1, shapes.shape[1]), shapes.dtype)], axis=0)
     X = pad[jnp.where(ix >= 0, ix, -1)]
-    Y = pad[jnp.where(iy >= 0, iy, -1)]
+    sign = jnp.concatenate([jnp.ones(k), -jnp.ones(k)])[:, None]
+    Y = sign * pad[jnp.where(iy >= 0, iy, -1)]
     rf = 0.5 * jnp.abs(X + 1j * Y)
     rb = 0.5 * jnp.abs(X - 1j * Y)
     size = rf + rb
-    sig = size > _NODE_TOL * jnp.max(size, axis=0, keepdims=True)
+    kind_max = jnp.stack([jnp.max(size[:k], axis=0), jnp.max(size[k:], axis=0)])       # (2, n_modes)
+    kind_on = kind_max > 1e-6 * jnp.max(jnp.abs(shapes), axis=0, keepdims=True)
+    kind_on = kind_on.at[1].set(kind_on[1] & ~kind_on[0])
+    per = jnp.concatenate([jnp.repeat(kind_max[:1], k, 0), jnp.repeat(kind_max[1:], k, 0)])
+    on = jnp.concatenate([jnp.repeat(kind_on[:1], k, 0), jnp.repeat(kind_on[1:], k, 0)])
+    sig = on & (size > _NODE_TOL * per)
     fwd = jnp.all(jnp.where(sig, rf >= rb, True), axis=0)
     bwd = jnp.all(jnp.where(sig, rb > rf, True), axis=0)
     whirl = jnp.where(fwd, FORWARD, jnp.where(bwd, BACKWARD, MIXED))
-    ratio = jnp.sum(jnp.where(sig, rf - rb, 0.0), axis=0) / jnp.sum(jnp.where(sig, size, 1e-300), axis=0)
+    rel = jnp.where(sig, (rf - rb) / jnp.where(per > 0, per, 1.0), 0.0)
+    ratio = jnp.sum(rel, axis=0) / jnp.maximum(jnp.sum(jnp.where(sig, size / jnp.where(per > 0, per, 1.0), 0.0),
+                                                       axis=0), 1e-300)
     return whirl, ratio
 
 
@@ -187,6 +206,7 @@ def modal(rotor, speed=0.0, n_modes=None, basis=None):
     n_modes = m if n_modes is None else int(n_modes)
     if not 1 <= n_modes <= m:
         raise ValueError(f"modal.n_modes: must be between 1 and {m}, got {n_modes}")
+    require_mass(rotor, basis)
     from .campbell import _Key
     ix, iy = node_xy_index(rotor)
     out = _modal_jit(rotor, jnp.asarray(speed, dtype=float), n_modes, basis, _Key(ix), _Key(iy))

@@ -119,7 +119,7 @@ def assemble_parts(rotor):
     s = rotor.shaft
     mats = jax.vmap(shaft_element_matrices)(
         s.L, s.outer_diameter, s.inner_diameter, s.E, s.G, s.rho, s.added_mass, s.axial_force, s.torque,
-        s.shear, s.rotary_inertia, s.gyroscopic)
+        s.shear, s.rotary_inertia, s.gyroscopic, s.inertia)
     ratio_el = rotor.speed_ratios[np.asarray(topo.element_shaft, dtype=int)]
     ed = idx["edofs"]
     M = _scatter(n, ed, mats["M"])
@@ -163,6 +163,19 @@ def _free(A, free):
     return A[np.ix_(free, free)]
 
 
+def _assemble(rotor, speed):
+    p = assemble_parts(rotor)
+    Kb, Cb = bearing_matrices(rotor, speed)
+    free = _index_maps(rotor.topology)["free"]
+    K = p["K0"] + Kb + speed * p["Kc1"] + p["Kh"]
+    C = p["C0"] + Cb
+    return System(M=_free(p["M"], free), C=_free(C, free), G=_free(p["G"], free), K=_free(K, free),
+                  speed=speed)
+
+
+_assemble_jit = jax.jit(_assemble)
+
+
 def assemble(rotor, speed=0.0):
     """Assemble ``System(M, C, G, K)`` on the free DOFs at reference speed ``speed`` [rad/s].
 
@@ -175,11 +188,10 @@ def assemble(rotor, speed=0.0):
     Returns
     -------
     System
+
+    Notes
+    -----
+    Compiled with ``jax.jit`` (one compilation per topology); traceable inside
+    other transformations.
     """
-    p = assemble_parts(rotor)
-    Kb, Cb = bearing_matrices(rotor, speed)
-    free = _index_maps(rotor.topology)["free"]
-    K = p["K0"] + Kb + speed * p["Kc1"] + p["Kh"]
-    C = p["C0"] + Cb
-    return System(M=_free(p["M"], free), C=_free(C, free), G=_free(p["G"], free), K=_free(K, free),
-                  speed=jnp.asarray(speed, dtype=float))
+    return _assemble_jit(rotor, jnp.asarray(speed, dtype=float))

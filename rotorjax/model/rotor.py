@@ -44,6 +44,7 @@ class ShaftParams:
     shear: object
     rotary_inertia: object
     gyroscopic: object
+    inertia: object
 
 
 @pytree_dataclass(static=())
@@ -141,6 +142,14 @@ class Rotor:
             left.append(n)
             nxt[e.shaft] = n + 1
             next_free = max(next_free, n + 2)
+        for sh in range(n_shafts):
+            ln = sorted(n for n, e in zip(left, elements) if e.shaft == sh)
+            if len(set(ln)) != len(ln):
+                raise ValueError(f"Rotor.elements: two elements of shaft {sh} start at the same node")
+            gaps = [b for a, b in zip(ln, ln[1:]) if b != a + 1]
+            if gaps:
+                raise ValueError(f"Rotor.elements: shaft {sh} is not one connected chain of elements "
+                                 f"(no element ends at node {gaps[0]}); give it another shaft index")
         n_nodes = max(left) + 2
         node_shaft = [-1] * n_nodes
         pos = [None] * n_nodes
@@ -220,7 +229,8 @@ class Rotor:
             eta_v=stack([e.eta_v for e in elements]), eta_h=stack([e.eta_h for e in elements]),
             shear=stack([float(e.shear) for e in elements]),
             rotary_inertia=stack([float(e.rotary_inertia) for e in elements]),
-            gyroscopic=stack([float(e.gyroscopic) for e in elements]))
+            gyroscopic=stack([float(e.gyroscopic) for e in elements]),
+            inertia=stack([float(e.inertia) for e in elements]))
         dp = DiskParams(m=stack([d.m for d in disks]), Id=stack([d.Id for d in disks]),
                         Ip=stack([d.Ip for d in disks]))
         brg = tuple(_bearing_leaves(b) for b in bearings)
@@ -298,7 +308,7 @@ class Rotor:
         """Total mass [kg]: shaft (with added mass), disks and nodal point masses."""
         s = self.shaft
         A = math.pi / 4 * (s.outer_diameter**2 - s.inner_diameter**2)
-        return (jnp.sum((s.rho * A + s.added_mass) * s.L) + jnp.sum(self.disks.m)
+        return (jnp.sum(s.inertia * (s.rho * A + s.added_mass) * s.L) + jnp.sum(self.disks.m)
                 + jnp.sum(self.nodal_M[:, 0, 0]))
 
     @property
@@ -306,7 +316,7 @@ class Rotor:
         """Mass of the shaft elements [kg] (structural and added)."""
         s = self.shaft
         A = math.pi / 4 * (s.outer_diameter**2 - s.inner_diameter**2)
-        return jnp.sum((s.rho * A + s.added_mass) * s.L)
+        return jnp.sum(s.inertia * (s.rho * A + s.added_mass) * s.L)
 
     # ---------------------------------------------------- traced replacements
     def with_shaft(self, **changes):

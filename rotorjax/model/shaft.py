@@ -105,7 +105,7 @@ def _expand(vec4, plane):
 
 
 def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0, torque=0.0,
-                           shear=1.0, rotary_inertia=1.0, gyroscopic=1.0):
+                           shear=1.0, rotary_inertia=1.0, gyroscopic=1.0, inertia=1.0):
     """Matrices of one Timoshenko shaft element (pure function, traceable).
 
     Parameters
@@ -123,7 +123,9 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
     shear, rotary_inertia, gyroscopic : float
         Multipliers (1 on, 0 off): ``shear=0`` gives Rayleigh/Euler-Bernoulli
         bending, ``rotary_inertia=0`` drops the rotary inertia matrix,
-        ``gyroscopic=0`` the gyroscopic matrix.
+        ``gyroscopic=0`` the gyroscopic matrix, ``inertia=0`` all of the
+        element's inertia (a massless elastic element, as in the lumped models of
+        thesis 002 sections 2.3-2.4).
 
     Returns
     -------
@@ -181,10 +183,11 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
         c = jnp.outer(dX, -dA) - jnp.outer(dY, dB)
         Kt = Kt + wL * torque * 0.5 * (c + c.T)
     Kbs = Kb + Ks
+    M, Gy = inertia * M, inertia * Gy
     return {"M": M, "G": Gy, "K": Kbs + Kp + Kt, "Kbs": Kbs, "Kskew": Kskew}
 
 
-@pytree_dataclass(static=("n", "shaft", "shear", "rotary_inertia", "gyroscopic"))
+@pytree_dataclass(static=("n", "shaft", "shear", "rotary_inertia", "gyroscopic", "inertia"))
 class ShaftElement:
     """A 2-node Timoshenko shaft element of uniform (possibly hollow) section.
 
@@ -205,6 +208,9 @@ class ShaftElement:
     shear, rotary_inertia, gyroscopic : bool, default True
         Switch shear deformation, rotary inertia and gyroscopic moments
         (``shear=False, rotary_inertia=False`` is Euler-Bernoulli).
+    inertia : bool, default True
+        False makes the element massless (stiffness only): for lumped-parameter
+        comparisons; the massless DOFs must then be condensed (``guyan``).
     added_mass : float, default 0
         Non-structural mass per unit length [kg/m].
     axial_force : float, default 0
@@ -226,6 +232,7 @@ class ShaftElement:
     shear: bool = True
     rotary_inertia: bool = True
     gyroscopic: bool = True
+    inertia: bool = True
     added_mass: object = 0.0
     axial_force: object = 0.0
     torque: object = 0.0
@@ -258,10 +265,10 @@ class ShaftElement:
         return shaft_element_matrices(
             self.L, self.outer_diameter, self.inner_diameter, m.E, m.G, m.rho, self.added_mass,
             self.axial_force, self.torque, float(self.shear), float(self.rotary_inertia),
-            float(self.gyroscopic))
+            float(self.gyroscopic), float(self.inertia))
 
     @property
     def mass(self):
         """Structural plus added mass [kg]."""
         A = math.pi / 4.0 * (self.outer_diameter**2 - self.inner_diameter**2)
-        return (self.material.rho * A + self.added_mass) * self.L
+        return float(self.inertia) * (self.material.rho * A + self.added_mass) * self.L

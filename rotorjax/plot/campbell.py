@@ -1,0 +1,390 @@
+"""Campbell diagram and log-decrement plots of a :class:`~rotorjax.CampbellResult`.
+
+The plots only read the result arrays (``speeds``, ``wd``, ``log_dec``,
+``whirl``, ``eigenvalues``, ``critical``); nothing is recomputed.
+
+Artists carry a ``gid`` so that scripts and tests can find them again:
+
+* ``'mode<j>'``: the pieces (one :class:`~matplotlib.lines.Line2D` per run of
+  constant whirl) of tracked mode ``j``; consecutive pieces share their end
+  point, so the curve is continuous;
+* ``'harmonic<k>'``: the excitation line ``frequency = k * speed`` (``k`` as
+  written by ``'{:g}'``), its label has gid ``'harmonic<k>-label'``;
+* ``'critical'``: the critical-speed markers (one Line2D, in the order of
+  ``result.critical`` after filtering), their annotations ``'critical-label'``;
+* ``'unstable'``: markers on the points with a positive real part.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..units import from_rads, to_rads
+
+__all__ = ["plot_campbell", "plot_campbell_log_dec"]
+
+# ----------------------------------------------------------------- shared style
+WHIRL_STYLE = {
+    1: dict(color="#1f5fa8", linestyle="-", label="Forward whirl"),
+    -1: dict(color="#e0701a", linestyle="--", label="Backward whirl"),
+    0: dict(color="#8c8c8c", linestyle=":", label="Mixed whirl"),
+}
+UNSTABLE_COLOR = "#d62728"
+_UNIT_NAMES = {"rad/s": "rad/s", "rpm": "rpm", "hz": "Hz"}
+
+
+def _unit_name(unit):
+    """Display spelling of a speed/frequency unit (validated through :func:`from_rads`)."""
+    from_rads(1.0, unit)  # raises a clear ValueError for unknown units
+    return _UNIT_NAMES[unit.lower()]
+
+
+def _new_axes(ax, figsize=(8.0, 5.5), projection=None):
+    """``ax`` if given, else the axes of a new figure."""
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+    fig = plt.figure(figsize=figsize, layout="constrained")
+    return fig.add_subplot(projection=projection)
+
+
+def _whirl_runs(whirl):
+    """Runs of constant whirl along a curve.
+
+    Parameters
+    ----------
+    whirl : (n,) int
+
+    Returns
+    -------
+    list of (start, stop, value)
+        Run ``r`` covers points ``start..stop`` inclusive; ``stop`` is the first
+        point of the next run (the segment into it keeps the colour of the run),
+        so consecutive pieces join.
+    """
+    w = np.asarray(whirl).astype(int).reshape(-1)
+    n = w.size
+    if n == 0:
+        return []
+    starts = [0] + [i for i in range(1, n) if w[i] != w[i - 1]]
+    out = []
+    for r, s in enumerate(starts):
+        stop = starts[r + 1] if r + 1 < len(starts) else n - 1
+        out.append((s, stop, int(w[s])))
+    return out
+
+
+def _plot_whirl_line(ax, x, y, whirl, gid, lw=1.8, zorder=3, **kw):
+    """Draw ``y(x)`` in pieces coloured and dashed by whirl; returns the Line2D list."""
+    lines = []
+    for a, b, w in _whirl_runs(whirl):
+        st = WHIRL_STYLE.get(w, WHIRL_STYLE[0])
+        ln, = ax.plot(x[a:b + 1], y[a:b + 1], color=st["color"], linestyle=st["linestyle"], lw=lw,
+                      solid_capstyle="round", dash_capstyle="round", zorder=zorder, gid=gid, label="_nolegend_",
+                      **kw)
+        lines.append(ln)
+    return lines
+
+
+def _whirl_handles(present):
+    """Legend proxy lines for the whirl values in ``present`` (forward, backward, mixed order)."""
+    from matplotlib.lines import Line2D
+    out = []
+    for w in (1, -1, 0):
+        if w in present:
+            st = WHIRL_STYLE[w]
+            out.append(Line2D([], [], color=st["color"], linestyle=st["linestyle"], lw=1.8, label=st["label"]))
+    return out
+
+
+def _fmt_value(v):
+    """Compact number: thousands separators above 1000, 3 significant digits below."""
+    if not math.isfinite(v):
+        return str(v)
+    if abs(v) >= 1000:
+        return f"{v:,.0f}"
+    return f"{v:.3g}"
+
+
+def _harmonic_label(k):
+    """'1X', '2X', '0.5X', ..."""
+    return f"{float(k):g}X"
+
+
+def _n_modes(result, n_modes):
+    total = np.shape(result.wd)[1]
+    if n_modes is None:
+        return total
+    n = int(n_modes)
+    if not 1 <= n <= total:
+        raise ValueError(f"n_modes: must be between 1 and {total}, got {n_modes!r}")
+    return n
+
+
+def _same_harmonic(a, b):
+    return math.isclose(float(a), float(b), rel_tol=1e-9, abs_tol=1e-12)
+
+
+def _annotate_points(ax, px, py, texts, gid, fontsize=8):
+    """Label data points, merging labels of coinciding points and avoiding overlaps (greedy).
+
+    Labels sit next to their point; when pushed away they keep a thin leader line.
+    The limits of ``ax`` must be final (positions are planned in display space).
+    """
+    if len(px) == 0:
+        return []
+    fig = ax.figure
+    k = fig.dpi / 72.0
+    pts = ax.transData.transform(np.column_stack([px, py]))
+    order = np.argsort(pts[:, 0], kind="stable")
+    groups = []  # merge points closer than 6 pt
+    for i in order:
+        for g in groups:
+            if np.hypot(*(pts[g[0]] - pts[i])) < 6 * k:
+                g.append(i)
+                break
+        else:
+            groups.append([i])
+    cands = [(5, 6), (-5, 6), (5, -6), (-5, -6), (5, 18), (-5, 18), (5, -18), (-5, -18), (5, 30), (-5, 30),
+             (5, -30), (-5, -30)]
+    box_ax = ax.get_window_extent()
+    placed, out = [], []
+    for g in groups:
+        text = " / ".join(dict.fromkeys(texts[i] for i in g))
+        X, Y = pts[g].mean(axis=0)
+        w = (0.6 * fontsize * len(text) + 4) * k
+        h = (1.3 * fontsize + 2) * k
+        choice = None
+        for dx, dy in cands:
+            x0 = X + dx * k - (w if dx < 0 else 0.0)
+            y0 = Y + dy * k - (h if dy < 0 else 0.0)
+            box = (x0, y0, x0 + w, y0 + h)
+            inside = box[0] >= box_ax.x0 and box[2] <= box_ax.x1 and box[1] >= box_ax.y0 and box[3] <= box_ax.y1
+            clash = any(not (box[2] < b[0] or box[0] > b[2] or box[3] < b[1] or box[1] > b[3]) for b in placed)
+            if not clash and (inside or choice is None):
+                choice = (dx, dy, box)
+                if inside:
+                    break
+        if choice is None:
+            dx, dy = cands[0]
+            choice = (dx, dy, (X, Y, X + w, Y + h))
+        dx, dy, box = choice
+        placed.append(box)
+        xd, yd = ax.transData.inverted().transform((X, Y))
+        far = abs(dy) > 10
+        out.append(ax.annotate(
+            text, (xd, yd), xytext=(dx, dy), textcoords="offset points", ha="right" if dx < 0 else "left",
+            va="top" if dy < 0 else "bottom", fontsize=fontsize, color="0.1", zorder=7, gid=gid,
+            bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="0.75", lw=0.5, alpha=0.88),
+            arrowprops=dict(arrowstyle="-", color="0.45", lw=0.6, shrinkA=0, shrinkB=4) if far else None))
+    return out
+
+
+# --------------------------------------------------------------------- Campbell
+def plot_campbell(result, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, n_modes=None, annotate=True,
+                  legend=True):
+    """Campbell diagram: damped natural frequencies of the tracked modes against speed.
+
+    Each tracked mode is one curve, drawn solid blue where it whirls forward,
+    dashed orange where it whirls backward and dotted grey where the whirl is
+    mixed (``result.whirl``, point by point). Points with a positive real part
+    (``result.unstable``, beyond round-off: ``Re(lambda) > 1e-9 |lambda|``, the
+    tolerance of :func:`rotorjax.stability_threshold`) are highlighted by a translucent red band with a
+    marker at each point. The excitation lines
+    ``frequency = k * speed`` of ``harmonics`` are drawn and labelled ``'1X'``,
+    ``'2X'``, ``'0.5X'``...; the critical speeds of ``result.critical`` whose
+    harmonic is among ``harmonics`` are marked (and annotated with their speed).
+
+    Parameters
+    ----------
+    result : CampbellResult
+        Output of :func:`rotorjax.campbell` (with ``harmonics=...`` there for the
+        critical speeds to be available).
+    harmonics : sequence of float
+        Excitation orders ``k`` to draw; an empty sequence draws none.
+    unit : {'rpm', 'rad/s', 'Hz'}
+        Unit of the speed axis.
+    freq_unit : {'Hz', 'rad/s', 'rpm'}
+        Unit of the frequency axis.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into (default: a new figure).
+    n_modes : int, optional
+        Plot only the first ``n_modes`` tracked modes (default all).
+    annotate : bool
+        Write the speed next to each critical-speed marker.
+    legend : bool
+        Add the legend (forward / backward / mixed, unstable, critical speed).
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+
+    Notes
+    -----
+    Nothing is recomputed: critical speeds come from ``result.critical`` only
+    (a harmonic without entries there gets its line but no markers). The
+    artists carry gids (see the module docstring) for scripts and tests. On a
+    new figure the legend goes below the axes; on a given ``ax`` inside it.
+
+    Examples
+    --------
+    >>> res = rj.campbell(rotor, jnp.linspace(0, 1000, 101), harmonics=(1, 2))  # doctest: +SKIP
+    >>> ax = plot_campbell(res, harmonics=(1, 2))                               # doctest: +SKIP
+    >>> ax.figure.savefig("campbell.png")                                       # doctest: +SKIP
+    """
+    from matplotlib.lines import Line2D
+
+    un, fn = _unit_name(unit), _unit_name(freq_unit)
+    n = _n_modes(result, n_modes)
+    own = ax is None
+    ax = _new_axes(ax)
+    sp = np.asarray(result.speeds, dtype=float).reshape(-1)
+    x = np.asarray(from_rads(sp, unit), dtype=float)
+    y = np.asarray(from_rads(np.asarray(result.wd, dtype=float)[:, :n], freq_unit), dtype=float)
+    whirl = np.asarray(result.whirl).astype(int)[:, :n]
+    # unstable beyond round-off: CampbellResult.unstable applies the tolerance of stability_threshold
+    unstable = np.asarray(result.unstable)[:, :n]
+
+    for j in range(n):
+        _plot_whirl_line(ax, x, y[:, j], whirl[:, j], gid=f"mode{j}")
+
+    # axis limits from the data (the excitation lines are clipped to them)
+    xmin, xmax = float(x.min()), float(x.max())
+    if xmax <= xmin:
+        xmin, xmax = xmin - 0.5 * max(abs(xmin), 1.0), xmax + 0.5 * max(abs(xmax), 1.0)
+        xmin = max(xmin, 0.0) if float(x.min()) >= 0 else xmin
+    finite_y = y[np.isfinite(y)]
+    ytop = float(finite_y.max()) if finite_y.size else 1.0
+    ytop = 1.08 * ytop if ytop > 0 else 1.0
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(0.0, ytop)
+
+    # excitation lines
+    harmonics = tuple(harmonics or ())
+    for k in harmonics:
+        k = float(k)
+        xs = np.array([xmin, xmax])
+        ys = np.asarray(from_rads(k * to_rads(xs, unit), freq_unit), dtype=float)
+        ax.plot(xs, ys, color="0.3", lw=1.0, linestyle=(0, (6, 2, 1.5, 2)), zorder=2, gid=f"harmonic{k:g}",
+                label="_nolegend_")
+        # label where the line leaves the plot box (right edge or top edge)
+        slope = (ys[1] - ys[0]) / (xs[1] - xs[0])
+        if ys[1] <= ytop:
+            lx, ly, ha, va = xmax, ys[1], "right", "bottom"
+            off = (-3, 3)
+        else:
+            lx = xs[0] + (ytop - ys[0]) / slope if slope > 0 else xmax
+            ly, ha, va = ytop, "right", "top"
+            off = (-4, -3)
+        ax.annotate(_harmonic_label(k), (lx, ly), xytext=off, textcoords="offset points", ha=ha, va=va,
+                    fontsize=9, fontweight="bold", color="0.2", gid=f"harmonic{k:g}-label", zorder=6,
+                    bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
+
+    # instability: a translucent red band under the unstable stretches of each curve
+    handles = _whirl_handles(set(np.unique(whirl).tolist()) | {1, -1})
+    if unstable.any():
+        for j in range(n):
+            u = unstable[:, j]
+            edges = np.flatnonzero(np.diff(np.concatenate([[0], u.astype(int), [0]])))
+            for a, b in zip(edges[::2], edges[1::2]):
+                ax.plot(x[a:b], y[a:b, j], color=UNSTABLE_COLOR, lw=7, alpha=0.3, marker="o", ms=5,
+                        mew=0, solid_capstyle="round", zorder=2.5, gid="unstable", label="_nolegend_")
+        handles.append(Line2D([], [], color=UNSTABLE_COLOR, lw=7, alpha=0.3, solid_capstyle="round",
+                              label="Unstable (Re λ > 0)"))
+
+    # critical speeds
+    crit = [c for c in (result.critical or ())
+            if c.mode < n and any(_same_harmonic(c.harmonic, k) for k in harmonics)]
+    if crit:
+        cx = np.array([float(from_rads(c.speed, unit)) for c in crit])
+        cy = np.array([float(from_rads(c.frequency, freq_unit)) for c in crit])
+        ax.plot(cx, cy, linestyle="none", marker="o", ms=7.5, mfc="white", mec="black", mew=1.4, zorder=5,
+                gid="critical", label="_nolegend_")
+        handles.append(Line2D([], [], linestyle="none", marker="o", ms=7.5, mfc="white", mec="black", mew=1.4,
+                              label="Critical speed"))
+        if annotate:
+            _annotate_points(ax, cx, cy, [_fmt_value(v) for v in cx], gid="critical-label")
+
+    ax.set_xlabel(f"Rotor speed [{un}]")
+    ax.set_ylabel(f"Damped natural frequency [{fn}]")
+    ax.set_title("Campbell diagram")
+    ax.grid(True, which="major", color="0.85", lw=0.8)
+    ax.minorticks_on()
+    ax.grid(True, which="minor", color="0.94", lw=0.5)
+    ax.set_axisbelow(True)
+    if legend:
+        if own:
+            ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), borderaxespad=3.2,
+                      ncol=len(handles), fontsize=9, frameon=False, handlelength=2.6)
+        else:
+            ax.legend(handles=handles, loc="best", fontsize=8.5, framealpha=0.92)
+    return ax
+
+
+# ---------------------------------------------------------------------- log dec
+def plot_campbell_log_dec(result, unit="rpm", ax=None, n_modes=None, legend=True):
+    """Logarithmic decrement of each tracked mode against speed.
+
+    One curve per tracked mode (``result.log_dec[:, j]``, gid ``'mode<j>'``),
+    coloured per mode and drawn solid for modes that mostly whirl forward,
+    dashed for backward and dotted for mixed (``result.mode_whirl``). A zero
+    line is drawn and the unstable region (negative log dec) is shaded red.
+    Infinite values (overdamped modes) are left out.
+
+    Parameters
+    ----------
+    result : CampbellResult
+    unit : {'rpm', 'rad/s', 'Hz'}
+        Unit of the speed axis.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into (default: a new figure).
+    n_modes : int, optional
+        Plot only the first ``n_modes`` tracked modes (default all).
+    legend : bool
+        Add a legend naming the modes.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+    """
+    import matplotlib as mpl
+
+    un = _unit_name(unit)
+    n = _n_modes(result, n_modes)
+    own = ax is None
+    ax = _new_axes(ax)
+    x = np.asarray(from_rads(np.asarray(result.speeds, dtype=float).reshape(-1), unit), dtype=float)
+    ld = np.array(np.asarray(result.log_dec, dtype=float)[:, :n])
+    ld[~np.isfinite(ld)] = np.nan
+    mw = np.asarray(result.mode_whirl).astype(int)[:n]
+    cmap = mpl.colormaps["tab10"]
+    names = {1: "F", -1: "B", 0: "M"}
+    for j in range(n):
+        st = WHIRL_STYLE.get(int(mw[j]), WHIRL_STYLE[0])
+        ax.plot(x, ld[:, j], color=cmap(j % 10), linestyle=st["linestyle"], lw=1.8, gid=f"mode{j}",
+                label=f"mode {j} ({names.get(int(mw[j]), 'M')})", zorder=3)
+    fin = ld[np.isfinite(ld)]
+    lo = min(float(fin.min()), 0.0) if fin.size else 0.0
+    hi = max(float(fin.max()), 0.0) if fin.size else 1.0
+    span = hi - lo if hi > lo else 1.0
+    ymin, ymax = lo - 0.08 * span, hi + 0.08 * span
+    xmin, xmax = float(x.min()), float(x.max())
+    if xmax > xmin:
+        ax.set_xlim(xmin, xmax)
+    ax.axhspan(ymin - span, 0.0, color=UNSTABLE_COLOR, alpha=0.10, lw=0, zorder=0, gid="unstable-region",
+               label="Unstable (log dec < 0)")
+    ax.axhline(0.0, color="black", lw=1.0, zorder=2, gid="zero")
+    ax.set_ylim(ymin, ymax)
+    ax.set_xlabel(f"Rotor speed [{un}]")
+    ax.set_ylabel("Logarithmic decrement [-]")
+    ax.set_title("Modal damping")
+    ax.grid(True, color="0.88", lw=0.8)
+    ax.set_axisbelow(True)
+    if legend:
+        if own:
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8.5, frameon=False,
+                      ncol=2 if n > 14 else 1)
+        else:
+            ax.legend(loc="best", fontsize=8, framealpha=0.92, ncol=2 if n > 6 else 1)
+    return ax
