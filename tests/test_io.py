@@ -182,6 +182,7 @@ elements = [
   { L = 0.2, material = "b", inner_diameter = 0.01, shear = true, gyroscopic = false, rotary_inertia = false, added_mass = 1.5, axial_force = -200.0, eta_v = 1e-4, eta_h = 0.01 },
 ]
 [[shaft]]
+shaft = 1
 start_node = 3
 material = "a"
 outer_diameter = 0.04
@@ -194,7 +195,7 @@ length = 0.1
     ref = rj.Rotor([rj.ShaftElement(0.3, 0.05, material=a, shear=False, torque=50.0),
                     rj.ShaftElement(0.2, 0.05, 0.01, b, shear=True, gyroscopic=False, rotary_inertia=False,
                                     added_mass=1.5, axial_force=-200.0, torque=50.0, eta_v=1e-4, eta_h=0.01),
-                    rj.ShaftElement(0.1, 0.04, material=a, n=3)])
+                    rj.ShaftElement(0.1, 0.04, material=a, n=3, shaft=1)])
     assert r.n_nodes == 5
     assert_same_rotor(r, ref)
 

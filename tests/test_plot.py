@@ -195,7 +195,7 @@ def test_campbell_unstable_points_and_n_modes(camp):
     # round-off positive real parts of a conservative rotor are not flagged
     lam0 = np.array(camp.eigenvalues)
     noisy = camp.replace(eigenvalues=jnp.asarray(1e-12 * np.abs(lam0) + 1j * lam0.imag))
-    assert noisy.unstable.all() and not lines(plot_campbell(noisy), "unstable")
+    assert not noisy.unstable.any() and not lines(plot_campbell(noisy), "unstable")
 
 
 def test_campbell_log_dec(camp):

@@ -116,7 +116,9 @@ class CampbellResult:
         """(n_speeds, n_modes) bool: damping ratio below ``-1e-9`` (the tolerance of
         :func:`~rotorjax.stability_threshold`; conservative systems show round-off ~1e-13)."""
         from .critical import _UNSTABLE_TOL
-        return np.asarray(self.damping_ratio) < -_UNSTABLE_TOL
+        lam = np.asarray(self.eigenvalues)
+        a = np.abs(lam)
+        return np.real(lam) > _UNSTABLE_TOL * np.where(a > 0, a, np.inf)
 
     def table(self, unit="rpm", freq_unit="Hz", every=None):
         """Text table of tracked damped frequencies (rows: speeds) and the critical speeds."""
