@@ -140,3 +140,17 @@ def test_inter_shaft_bearing_couples_two_shafts():
     G1 = np.asarray(rj.assemble(r.with_speed_ratios([1.0, 1.0])).G)
     i, j = r.dof_index(3, "alpha"), r.dof_index(3, "beta")
     assert G[i, j] == pytest.approx(-1.5 * G1[i, j], rel=1e-14)
+
+
+def test_internal_damping_circulatory_matrix_of_a_jeffcott_limit():
+    """Rotating viscous damping in the stationary frame (thesis 000 eq. 3.36-3.48): for a Jeffcott
+    rotor f = -c_i q' - Omega c_i (y, -x), i.e. K_circ = Omega c_i [[0, 1], [-1, 0]]. The element
+    analogue: Kskew applied to an x-plane shape equals minus Kbs applied to the same shape in the
+    y plane (so an x deflection produces a restoring-like force in -y, as in the Jeffcott limit)."""
+    m = shaft_element_matrices(0.3, 0.05, 0.0, 2.1e11, 8.1e10, 7800.0)
+    Kbs, Ksk = np.asarray(m["Kbs"]), np.asarray(m["Kskew"])
+    qx, qy = np.zeros(8), np.zeros(8)
+    qx[4], qy[5] = 1.0, 1.0                 # unit x1 / unit y1 (same shape in the two planes)
+    np.testing.assert_allclose(Ksk @ qx, -(Kbs @ qy), rtol=1e-12, atol=1e-9 * np.abs(Kbs).max())
+    assert (Ksk @ qx)[5] < 0               # Jeffcott sign: K_circ[y, x] = -Omega c_i
+    np.testing.assert_allclose(Ksk, -Ksk.T, atol=1e-9 * np.abs(Kbs).max())

@@ -91,17 +91,13 @@ def _shape(xi, L, phi):
     return Nt, dNt, Nr, dNr
 
 
-def _expand(vec4, plane):
-    """Place a plane's 4 shape-function values into the 8 element DOFs.
-
-    plane 'x': (x0, beta0, x1, beta1) -> DOFs (0, 3, 4, 7), signs (+, +, +, +)
-    plane 'y': (y0, -alpha0, y1, -alpha1) -> DOFs (1, 2, 5, 6), signs (+, -, +, -)
-    """
-    z = jnp.zeros_like(vec4[0])
-    a, b, c, d = vec4
-    if plane == "x":
-        return jnp.stack([a, z, z, b, c, z, z, d])
-    return jnp.stack([z, a, -b, z, z, c, -d, z])
+# Placement of one plane's 4 shape functions into the 8 element DOFs (x0, y0, a0, b0, x1, y1, a1, b1):
+# plane x-z uses (x0, beta0, x1, beta1) with signs (+, +, +, +); plane y-z uses (y0, -alpha0, y1, -alpha1).
+_SX = np.zeros((4, 8))
+_SX[[0, 1, 2, 3], [0, 3, 4, 7]] = 1.0
+_SY = np.zeros((4, 8))
+_SY[[0, 1, 2, 3], [1, 2, 5, 6]] = [1.0, -1.0, 1.0, -1.0]
+_J = np.array([[0.0, -1.0], [1.0, 0.0]])
 
 
 def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0, torque=0.0,
@@ -143,45 +139,37 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
     kappa = shear_coefficient(nu, di / do)
     phi = shear * 12.0 * E * I / (kappa * G * A * L**2)
 
-    def at(xi):
-        Nt, dNt, Nr, dNr = _shape(xi, L, phi)
-        X, Y = _expand(Nt, "x"), _expand(Nt, "y")
-        dX, dY = _expand(dNt, "x"), _expand(dNt, "y")
-        B = _expand(Nr, "x")            # beta(s)
-        A_ = -_expand(Nr, "y")          # alpha(s) = -(slope-like rotation of the y plane)
-        dB = _expand(dNr, "x")
-        dA = -_expand(dNr, "y")
-        return X, Y, dX, dY, B, A_, dB, dA
+    # shape functions at all Gauss points at once: each (4, n_gauss) -> interpolation rows (n_gauss, 8)
+    Nt, dNt, Nr, dNr = _shape(jnp.asarray(_XI), L, phi)
+    X, Y = Nt.T @ _SX, Nt.T @ _SY                  # x(s), y(s)
+    dX, dY = dNt.T @ _SX, dNt.T @ _SY
+    B, dB = Nr.T @ _SX, dNr.T @ _SX               # beta(s) and its derivative
+    A_, dA = -(Nr.T @ _SY), -(dNr.T @ _SY)        # alpha(s) = minus the y-plane rotation
+    w = jnp.asarray(_W) * L                        # quadrature weights on [0, L]
 
-    M = jnp.zeros((8, 8))
-    Gy = jnp.zeros((8, 8))
-    Kb = jnp.zeros((8, 8))
-    Ks = jnp.zeros((8, 8))
-    Kskew = jnp.zeros((8, 8))
-    Kp = jnp.zeros((8, 8))
-    Kt = jnp.zeros((8, 8))
-    J = jnp.array([[0.0, -1.0], [1.0, 0.0]])
-    for xi, w in zip(_XI, _W):
-        X, Y, dX, dY, B, A_, dB, dA = at(xi)
-        wL = w * L
-        # kinetic energy, thesis 000 eq. 3.31-3.33
-        M = M + wL * ((rho * A + added_mass) * (jnp.outer(X, X) + jnp.outer(Y, Y))
-                      + rotary_inertia * rho * I * (jnp.outer(A_, A_) + jnp.outer(B, B)))
-        # gyroscopic: G = R - R^T with R = Ip int Nr_alpha^T Nr_beta (eq. 3.33, 3.48); Ip = 2 rho I
-        Gy = Gy + wL * gyroscopic * 2.0 * rho * I * (jnp.outer(A_, B) - jnp.outer(B, A_))
-        # bending: curvature vector (x'', y'') = (beta', -alpha')  (eq. 3.38-3.42)
-        Dk = jnp.stack([dB, -dA])
-        # shear strain (x' - beta, y' + alpha)
-        Ds = jnp.stack([dX - B, dY + A_])
-        Kb = Kb + wL * E * I * Dk.T @ Dk
-        Ks = Ks + wL * kappa * G * A * Ds.T @ Ds
-        # internal damping in the rotating frame: stress rate ~ (k' - Omega J k) (eq. 3.36-3.48)
-        Kskew = Kskew - wL * (E * I * Dk.T @ J @ Dk + kappa * G * A * Ds.T @ J @ Ds)
-        # axial load P (tension positive): 1/2 P int (x'^2 + y'^2)  (eq. 3.49-3.51)
-        Kp = Kp + wL * axial_force * (jnp.outer(dX, dX) + jnp.outer(dY, dY))
-        # axial torque: 1/2 T int (x' y'' - y' x'') with x'' ~ beta', y'' ~ -alpha'  (eq. 3.52-3.53)
-        c = jnp.outer(dX, -dA) - jnp.outer(dY, dB)
-        Kt = Kt + wL * torque * 0.5 * (c + c.T)
+    def integ(c, P, Q):
+        """sum_g w_g c P_g^T Q_g for rows P, Q (n_gauss, 8)."""
+        return c * jnp.einsum("g,gi,gj->ij", w, P, Q)
+
+    # kinetic energy, thesis 000 eq. 3.31-3.33
+    M = (integ(rho * A + added_mass, X, X) + integ(rho * A + added_mass, Y, Y)
+         + integ(rotary_inertia * rho * I, A_, A_) + integ(rotary_inertia * rho * I, B, B))
+    # gyroscopic: G = R - R^T with R = Ip int Nr_alpha^T Nr_beta (eq. 3.33, 3.48); Ip = 2 rho I per length
+    R = integ(gyroscopic * 2.0 * rho * I, A_, B)
+    Gy = R - R.T
+    # bending: curvature vector (x'', y'') = (beta', -alpha');  shear strain (x' - beta, y' + alpha)  (eq. 3.38-3.42)
+    Kb = integ(E * I, dB, dB) + integ(E * I, dA, dA)
+    Sx, Sy = dX - B, dY + A_
+    Ks = integ(kappa * G * A, Sx, Sx) + integ(kappa * G * A, Sy, Sy)
+    # internal damping in the rotating frame: stress rate ~ (k' - Omega J k), J = [[0, -1], [1, 0]]
+    # (eq. 3.36-3.48): -int D^T J D = int (D1^T D2 - D2^T D1) for D = (D1, D2)
+    Kskew = (integ(E * I, dB, -dA) - integ(E * I, -dA, dB)
+             + integ(kappa * G * A, Sx, Sy) - integ(kappa * G * A, Sy, Sx))
+    # axial load P (tension positive): 1/2 P int (x'^2 + y'^2)  (eq. 3.49-3.51)
+    Kp = integ(axial_force, dX, dX) + integ(axial_force, dY, dY)
+    # axial torque: 1/2 T int (x' y'' - y' x'') with x'' ~ beta', y'' ~ -alpha'  (eq. 3.52-3.53)
+    c = integ(torque, dX, -dA) - integ(torque, dY, dB)
+    Kt = 0.5 * (c + c.T)
     Kbs = Kb + Ks
     M, Gy = inertia * M, inertia * Gy
     return {"M": M, "G": Gy, "K": Kbs + Kp + Kt, "Kbs": Kbs, "Kskew": Kskew}
