@@ -100,7 +100,8 @@ def modal_basis(rotor, n_basis, speed=0.0, attachment=True, shift=None):
                                       None if shift is None else jnp.asarray(shift, dtype=float))
     if not bool(ok):
         raise ValueError("modal_basis: the mass matrix is not positive definite (massless DOFs?); use guyan()")
-    keep = np.asarray(g) > 1e-12 * float(np.max(np.asarray(g))) if P.shape[0] else np.zeros(0, bool)
+    keep = np.asarray(g) > 1e-10 if P.shape[0] else np.zeros(0, bool)
+    keep &= np.cumsum(keep[::-1])[::-1] <= n - int(n_basis)      # never more columns than DOFs
     return _basis_stage2(rotor, jnp.asarray(speed, dtype=float), Phi, S, g, U, jnp.asarray(np.nonzero(keep)[0]))
 
 
@@ -120,9 +121,11 @@ def _basis_stage1(rotor, speed, n_basis, P, shift):
         return Phi, z, jnp.zeros(0), jnp.zeros((0, 0)), ok
     sh = 1e-6 * jnp.max(jnp.diag(K) / jnp.diag(M)) if shift is None else shift
     S = jnp.linalg.solve(K + sh * M, P.T)
+    size = jnp.max(jnp.sum(S * (M @ S), axis=0))   # M-norm^2 of the shapes before projection
     S = S - Phi @ (Phi.T @ (M @ S))           # M-orthogonal to the kept modes
     g, U = jnp.linalg.eigh(S.T @ M @ S)
-    return Phi, S, g, U, ok
+    # what remains after projection is only kept when it is not round-off of the original shapes
+    return Phi, S, g / size, U, ok
 
 
 @jax.jit
@@ -131,7 +134,8 @@ def _basis_stage2(rotor, speed, Phi, S, g, U, keep):
     M = jax.lax.stop_gradient(s.M)
     K = jax.lax.stop_gradient(0.5 * (s.K + s.K.T))
     if keep.shape[0]:
-        Sk = (S @ U[:, keep]) / jnp.sqrt(g[keep])[None, :]
+        Sk = S @ U[:, keep]
+        Sk = Sk / jnp.sqrt(jnp.sum(Sk * (M @ Sk), axis=0))[None, :]
         Phi = jnp.concatenate([Phi, Sk], axis=1)
     # Rayleigh-Ritz: orthonormalise in M and diagonalise K within the subspace
     Mr = Phi.T @ M @ Phi

@@ -206,3 +206,15 @@ def test_cross_coupled_stability_threshold_root_found():
     assert not rj.modal(r, t.speed * 1.01, n_modes=6).stable
     _, t2 = thr(200.0)
     assert t2.speed > 2 * t.speed
+
+
+def test_modal_basis_spanning_the_whole_space_is_exact():
+    """n_basis = n_dof: the attachment shapes are round-off and are dropped (no NaN); the reduced
+    model is then a change of coordinates and reproduces the full frequencies."""
+    r = compressor(6, cxx=20.0)
+    T = rj.modal_basis(r, r.n_dof)
+    assert T.shape == (r.n_dof, r.n_dof) and np.all(np.isfinite(np.asarray(T)))
+    np.testing.assert_allclose(np.asarray(T.T @ rj.assemble(r).M @ T), np.eye(r.n_dof), atol=1e-12)
+    a = rj.modal(r, 500.0, n_modes=8)
+    b = rj.modal(r, 500.0, n_modes=8, basis=T)
+    assert rel(b.wd, a.wd) < 1e-10

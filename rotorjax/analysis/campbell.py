@@ -161,8 +161,8 @@ def _campbell_arrays(rotor, speeds, n_modes, basis, ix, iy, batch):
         r = jax.vmap(f)(speeds)
     else:
         r = jax.lax.map(f, speeds, batch_size=batch)
-    track_shapes = r["shapes"]
-    order, mmin = track_modes(track_shapes, n_modes)
+    # track in generalised coordinates: the reduced shapes are much shorter than the physical ones
+    order, mmin = track_modes(r["shapes"] if basis is None else r["zshapes"], n_modes)
     take = lambda a: jnp.take_along_axis(a, order, axis=1)
     lam = take(r["eigenvalues"])
     rigid = take(r["rigid"])
@@ -192,6 +192,17 @@ class _Key:
         return self.a if dtype is None else self.a.astype(dtype)
 
 
+_MEMORY_BUDGET = 512 * 2**20      # bytes of eigen-workspace held at once by a sweep
+
+
+def _auto_batch(m, n_speeds):
+    """Speeds per batch so that the state matrices and eigenvectors of one batch stay within
+    ``_MEMORY_BUDGET`` (about 48 bytes per entry of a 2m x 2m state matrix); None: all at once."""
+    per_speed = 48 * (2 * m) ** 2
+    b = max(1, _MEMORY_BUDGET // per_speed)
+    return None if b >= n_speeds else int(b)
+
+
 def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
     """Campbell diagram over a speed grid (one compiled, vectorised call).
 
@@ -209,7 +220,9 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
         0.5, 2, ...) whose crossings with every tracked mode are returned as
         ``result.critical`` (refined by Newton iteration on the eigenproblem).
     batch : int, optional
-        Solve the speeds in batches of this size (``lax.map``) to bound memory.
+        Solve the speeds in batches of this size (``lax.map``) to bound memory;
+        default: chosen so that a batch holds about 512 MB of eigen-workspace
+        (all speeds at once for small models).
 
     Returns
     -------
@@ -222,6 +235,8 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
     if not 1 <= int(n_modes) <= m:
         raise ValueError(f"campbell.n_modes: must be between 1 and {m}, got {n_modes}")
     require_mass(rotor, basis)
+    if batch is None:
+        batch = _auto_batch(m, speeds.shape[0])
     ix, iy = node_xy_index(rotor)
     out = _campbell_jit(rotor, speeds, int(n_modes), basis, _Key(ix), _Key(iy), batch)
     res = CampbellResult(topology=rotor.topology, **out)
