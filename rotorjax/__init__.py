@@ -1,6 +1,6 @@
 """rotorjax: a differentiable rotordynamics engine on JAX (float64 throughout)."""
 from . import _config  # noqa: F401  (enables float64)
-from . import io
+from . import design, io
 from .analysis import (BACKWARD, FORWARD, MIXED, CampbellResult, CriticalSpeed, CriticalSpeedMap, ModalResult,
                        ThresholdResult, campbell, critical_speed_map, critical_speeds, linear_model, modal,
                        stability_threshold, synchronous_critical_speeds)
@@ -11,7 +11,7 @@ from .units import hz_to_rads, rads_to_hz, rads_to_rpm, rpm_to_rads
 
 __version__ = "0.1.0"
 
-__all__ = ["io", "BACKWARD", "FORWARD", "MIXED", "CampbellResult", "CriticalSpeed", "CriticalSpeedMap", "ModalResult",
+__all__ = ["design", "io", "BACKWARD", "FORWARD", "MIXED", "CampbellResult", "CriticalSpeed", "CriticalSpeedMap", "ModalResult",
            "ThresholdResult", "campbell", "critical_speed_map", "critical_speeds", "linear_model", "modal",
            "stability_threshold", "synchronous_critical_speeds", "Bearing", "Disk", "Material", "NodalElement",
            "Rotor", "ShaftElement", "Support", "System", "assemble", "magnetic_pull", "magnetic_stiffness",

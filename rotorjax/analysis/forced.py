@@ -1,0 +1,592 @@
+"""Steady harmonic forced response: unbalance, harmonic forces and receptance FRFs.
+
+With a force ``f(t) = Re(F e^{i w t})`` the steady particular solution of
+
+    M q'' + (C(W) + W G) q' + K(W) q = f(t)
+
+is ``q(t) = Re(Q e^{i w t})`` with the dynamic stiffness
+
+    D(W, w) Q = F,    D = K(W) - w^2 M + i w (C(W) + W G)
+
+(thesis 002 eq. 6-10 in second-order form: eq. 10 is the same system written for
+the real state amplitudes ``a, b`` of ``r = a sin(w t) + b cos(w t)``;
+thesis 000 eq. 3.64-3.65 and section 4.6 solve it as a complex static
+problem).  ``W`` is the rotor (reference) speed: it sets the gyroscopic term,
+the speed-dependent bearings and the circulatory internal-damping terms;
+``w`` is the excitation frequency (``w = W`` for unbalance, times the
+shaft's ``|speed ratio|``).
+
+Every point of a sweep is solved in one compiled call: the speeds (or
+frequencies) are ``vmap``-ed, in memory-bounded batches with ``lax.map``; no
+Python loop.  Each point is equilibrated (``D -> S D S`` with
+``S = diag(|K| + w^2 |M| + w |C|)^{-1/2}``), LU-factorised once and its
+1-norm reciprocal condition number estimated (Hager 1984 / Higham 1988, the
+LAPACK ``zlacon`` estimator) from the same factors.  A point is flagged
+``singular`` when that estimate is below ``rcond_tol`` (default ``1e-13``:
+relative error bound ``kappa eps`` of a few 1e-3) or the solution is not
+finite, e.g. an undamped rotor driven exactly at a natural frequency; its
+complex amplitudes are then NaN and its amplitudes ``inf`` - never a
+silently wrong finite number, and never an exception inside ``jit``.
+
+A reduced basis ``T`` (``q = T z``, e.g. :func:`rotorjax.modal_basis` or
+:func:`rotorjax.guyan`) projects ``M, K, C, G`` and the bearing port matrix
+(Rayleigh-Ritz), so the bearing terms stay exact functions of the speed.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from .._config import require_x64
+from .._pytree import pytree_dataclass
+from .._validate import show
+from ..model.assembly import _bearing_blocks
+from ..model.rotor import DOF_NAMES
+from .linear import node_xy_index, reduced_parts
+from .unbalance import check_unbalances, unbalance_load
+
+__all__ = ["ForcedResponse", "FRFResult", "unbalance_response", "harmonic_response", "frequency_response",
+           "RCOND_TOL"]
+
+RCOND_TOL = 1e-13       # points with an estimated reciprocal condition number below this are singular
+_BATCH_BYTES = 2 ** 26  # ~64 MB of complex dynamic-stiffness matrices per vmap batch
+
+
+# ------------------------------------------------------------------ validation
+def _grid(name, values):
+    """Validate a 1-D grid of speeds/frequencies: finite and non-negative."""
+    if isinstance(values, jax.core.Tracer):
+        return values
+    arr = np.atleast_1d(np.asarray(values, dtype=float))
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"{name}: must be a non-empty 1-D array, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: must be finite, got {show(values)}")
+    if np.any(arr < 0):
+        raise ValueError(f"{name}: must be non-negative, got min {float(arr.min())!r}")
+    return values
+
+
+def _scalar_speed(name, value):
+    if isinstance(value, jax.core.Tracer):
+        return value
+    arr = np.asarray(value, dtype=float)
+    if arr.ndim != 0 or not math.isfinite(float(arr)) or float(arr) < 0:
+        raise ValueError(f"{name}: must be a finite non-negative scalar [rad/s], got {show(value)}")
+    return value
+
+
+def _dof_indices(rotor, what, pairs):
+    """Free-DOF indices of ``(node, dof)`` pairs (one pair or a sequence); clear ValueError otherwise."""
+    if isinstance(pairs, tuple) and len(pairs) == 2 and not isinstance(pairs[0], (tuple, list)):
+        pairs = [pairs]
+    pairs = [tuple(p) for p in pairs]
+    if not pairs:
+        raise ValueError(f"{what}: give at least one (node, dof) pair")
+    out = []
+    for p in pairs:
+        if len(p) != 2:
+            raise ValueError(f"{what}: entries must be (node, dof) pairs, got {p!r}")
+        try:
+            out.append(rotor.dof_index(*p))
+        except ValueError as e:
+            raise ValueError(f"{what}: {str(e).replace('dof_index: ', '')}") from None
+    return tuple(pairs), tuple(out)
+
+
+# ------------------------------------------------------------------ the solver
+def _parts(rotor, basis):
+    """Free-DOF (or projected) M, K, C, G, Kc1 and bearing port matrices."""
+    d = reduced_parts(rotor)
+    P = d["P"]
+    ms = [d[k] for k in ("M", "K", "C", "G", "Kc1")]
+    if basis is not None:
+        T = basis
+        ms = [T.T @ X @ T for X in ms]
+        Pr = P @ T
+    else:
+        Pr = P
+    return dict(zip(("M", "K", "C", "G", "Kc1"), ms), P=Pr, P_full=P)
+
+
+def _sabs(z):
+    """``|z|`` with a zero (not NaN) derivative at ``z = 0``."""
+    zero = z == 0
+    return jnp.where(zero, 0.0, jnp.abs(jnp.where(zero, 1.0, z)))
+
+
+def _sangle(z):
+    zero = z == 0
+    return jnp.where(zero, 0.0, jnp.angle(jnp.where(zero, 1.0, z)))
+
+
+def _point(parts, bearings, W, w, B):
+    """Solve ``D(W, w) X = B`` at one point; returns X, rcond estimate, bearing K and C blocks."""
+    Kb, Cb = _bearing_blocks(bearings, W)
+    M, P = parts["M"], parts["P"]
+    K = parts["K"] + W * parts["Kc1"]
+    C = parts["C"] + W * parts["G"]
+    nb = Kb.shape[0]
+    if nb:
+        Kbd = jax.scipy.linalg.block_diag(*[Kb[i] for i in range(nb)])
+        Cbd = jax.scipy.linalg.block_diag(*[Cb[i] for i in range(nb)])
+        K = K + P.T @ (Kbd @ P)
+        C = C + P.T @ (Cbd @ P)
+    # dynamic stiffness, thesis 002 eq. 6-10 in second-order form
+    D = (K - w**2 * M) + 1j * w * C
+    n = D.shape[0]
+    dg = jax.lax.stop_gradient(jnp.abs(jnp.diag(K)) + w**2 * jnp.abs(jnp.diag(M)) + w * jnp.abs(jnp.diag(C)))
+    s = jnp.where(dg > 0, 1.0 / jnp.sqrt(jnp.where(dg > 0, dg, 1.0)), 1.0)
+    Ds = s[:, None] * D * s[None, :]
+    lu = jax.scipy.linalg.lu_factor(Ds)
+    # one triangular solve pass for the load and the two fixed probes of the estimator
+    x0 = jnp.full(n, 1.0 / n, dtype=D.dtype)
+    alt = ((-1.0) ** np.arange(n)) * (1.0 + np.arange(n) / max(n - 1, 1))
+    rhs = jnp.concatenate([s[:, None] * B, x0[:, None], alt[:, None].astype(D.dtype)], axis=1)
+    Y = jax.scipy.linalg.lu_solve(lu, rhs)
+    X = s[:, None] * Y[:, :B.shape[1]]
+    rcond = _rcond(jax.lax.stop_gradient(lu), jax.lax.stop_gradient(Ds), jax.lax.stop_gradient(Y[:, -2:]))
+    return X, rcond, Kb[:, :2, :2], Cb[:, :2, :2]
+
+
+def _rcond(lu, A, Y):
+    """1-norm reciprocal condition estimate from LU factors (Higham 1988, Alg. 4.1; LAPACK zlacn2).
+
+    ``Y[:, 0] = A^-1 (1/n, ..., 1/n)``, ``Y[:, 1] = A^-1 alt`` (LAPACK's
+    alternating-sign probe); one step of Hager's iteration is added.
+    """
+    n = A.shape[0]
+    y = Y[:, 0]
+    est = jnp.sum(jnp.abs(y))
+    ay = jnp.abs(y)
+    xi = jnp.where(ay > 0, y / jnp.where(ay > 0, ay, 1.0), 1.0)
+    z = jax.scipy.linalg.lu_solve(lu, xi, trans=2)
+    j = jnp.argmax(jnp.abs(z))
+    y2 = jax.scipy.linalg.lu_solve(lu, jnp.zeros(n, A.dtype).at[j].set(1.0))
+    est = jnp.maximum(est, jnp.sum(jnp.abs(y2)))
+    est = jnp.maximum(est, 2.0 * jnp.sum(jnp.abs(Y[:, 1])) / (3.0 * n))
+    anorm = jnp.max(jnp.sum(jnp.abs(A), axis=0))
+    r = 1.0 / (anorm * est)
+    return jnp.where(jnp.isfinite(r), r, 0.0)
+
+
+def _sweep(parts, bearings, speeds, freqs, B, batch):
+    """All points in one traced computation (vmap, or lax.map in batches)."""
+    f = lambda a: _point(parts, bearings, a[0], a[1], B)
+    if batch >= speeds.shape[0]:
+        return jax.vmap(f)((speeds, freqs))
+    return jax.lax.map(f, (speeds, freqs), batch_size=batch)
+
+
+def _auto_batch(m, n_pts, batch):
+    if batch is not None:
+        b = int(batch)
+        if b < 1:
+            raise ValueError(f"batch: must be a positive integer, got {batch!r}")
+        return b
+    return int(max(1, min(n_pts, _BATCH_BYTES // (16 * m * m))))
+
+
+def _orbit(x, y):
+    """Forward/backward circles and ellipse of the orbit ``(Re(x e^{iwt}), Re(y e^{iwt}))``.
+
+    ``x + i y`` (as a point of the plane) ``= p e^{iwt} + conj(m) e^{-iwt}`` with
+    ``p = (X + iY)/2``, ``m = (X - iY)/2``: forward radius ``|p|``, backward ``|m|``,
+    semi-axes ``|p| + |m|`` and ``||p| - |m||``, major axis at ``(arg p - arg m)/2``.
+    """
+    p, m = 0.5 * (x + 1j * y), 0.5 * (x - 1j * y)
+    rf, rb = _sabs(p), _sabs(m)
+    incl = 0.5 * (_sangle(p) - _sangle(m))
+    incl = jnp.mod(incl + 0.5 * jnp.pi, jnp.pi) - 0.5 * jnp.pi       # (-pi/2, pi/2]
+    return dict(forward=rf, backward=rb, major=rf + rb, minor=jnp.abs(rf - rb), inclination=incl)
+
+
+def _finish(rotor, parts, speeds, freqs, X, rcond, Kb, Cb, scale, basis, tol):
+    """Physical response, node orbits, bearing forces and the singular mask (traced)."""
+    q = X[..., 0] * scale[:, None]
+    if basis is not None:
+        q = q @ basis.T
+    sing = (rcond < tol) | ~jnp.all(jnp.isfinite(q), axis=1)
+    q = jnp.where(sing[:, None], jnp.nan, q)
+    ix, iy = node_xy_index(rotor)
+    k = rotor.n_nodes
+    pad = jnp.concatenate([q, jnp.zeros((q.shape[0], 1), q.dtype)], axis=1)
+    xs, ys = pad[:, ix[:k]], pad[:, iy[:k]]
+    orb = _orbit(xs, ys)
+    orb = {key: jnp.where(sing[:, None], jnp.inf if key != "inclination" else jnp.nan, v) for key, v in orb.items()}
+    nb = Kb.shape[1]
+    if nb:
+        ports = (q @ parts["P_full"].T).reshape(q.shape[0], nb, 4)
+        d = ports[..., :2] - ports[..., 2:]
+        Z = Kb + 1j * freqs[:, None, None, None] * Cb
+        fb = -jnp.einsum("pbij,pbj->pbi", Z, d)
+    else:
+        fb = jnp.zeros((q.shape[0], 0, 2), complex)
+    return dict(speeds=speeds, frequencies=freqs, response=q, x=xs, y=ys, bearing_forces=fb, singular=sing,
+                rcond=rcond, **orb)
+
+
+def _unbalance_impl(rotor, speeds, unbalances, basis, batch, tol):
+    parts = _parts(rotor, basis)
+    f0, ratio = unbalance_load(rotor, unbalances)
+    freqs = ratio * speeds
+    B = (f0 if basis is None else basis.T @ f0)[:, None]
+    X, rc, Kb, Cb = _sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    return _finish(rotor, parts, speeds, freqs, X, rc, Kb, Cb, freqs**2, basis, tol)
+
+
+def _harmonic_impl(rotor, speed, freqs, F, basis, batch, tol):
+    parts = _parts(rotor, basis)
+    speeds = jnp.full_like(freqs, speed)
+    B = (F if basis is None else basis.T @ F)[:, None]
+    X, rc, Kb, Cb = _sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    return _finish(rotor, parts, speeds, freqs, X, rc, Kb, Cb, jnp.ones_like(freqs), basis, tol)
+
+
+def _frf_impl(rotor, speed, freqs, inp, out, basis, batch, tol):
+    parts = _parts(rotor, basis)
+    speeds = jnp.full_like(freqs, speed)
+    n = rotor.n_dof
+    E = jnp.zeros((n, len(inp))).at[np.asarray(inp), np.arange(len(inp))].set(1.0)
+    B = (E if basis is None else basis.T @ E).astype(complex)
+    X, rc, _, _ = _sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    H = X[:, np.asarray(out), :] if basis is None else jnp.einsum("oi,pij->poj", basis[np.asarray(out)], X)
+    sing = (rc < tol) | ~jnp.all(jnp.isfinite(H), axis=(1, 2))
+    H = jnp.where(sing[:, None, None], jnp.nan, H)
+    return dict(frequencies=freqs, H=H, singular=sing, rcond=rc)
+
+
+_unbalance_jit = jax.jit(_unbalance_impl, static_argnums=(4, 5))
+_harmonic_jit = jax.jit(_harmonic_impl, static_argnums=(5, 6))
+_frf_jit = jax.jit(_frf_impl, static_argnums=(3, 4, 6, 7))
+
+
+# ------------------------------------------------------------------ results
+@pytree_dataclass(static=("topology", "kind"))
+class ForcedResponse:
+    """Steady harmonic response over a sweep (unbalance: speeds; harmonic force: frequencies).
+
+    Motion is ``Re(A e^{i w t})`` for every complex amplitude ``A``.
+
+    Attributes
+    ----------
+    speeds : (n,) rotor reference speed [rad/s] of each point
+    frequencies : (n,) excitation frequency ``w`` [rad/s] (unbalance: ``|r| speed``)
+    response : (n, n_dof) complex amplitudes on the free DOFs [m, rad]
+    x, y : (n, n_nodes) complex translation amplitudes of each node (0 where fixed)
+    forward, backward : (n, n_nodes) forward / backward circle radii ``|X + iY|/2``, ``|X - iY|/2``
+    major, minor : (n, n_nodes) orbit ellipse semi-axes (``forward + backward``, ``|forward - backward|``)
+    inclination : (n, n_nodes) angle of the major axis from ``x`` towards ``y`` [rad], in (-pi/2, pi/2]
+    bearing_forces : (n, n_bearings, 2) complex force of each bearing on its journal (x, y) [N],
+        ``f = -(K_b + i w C_b) d`` with ``d`` the journal displacement relative to the other side
+        (ground, support or second node); the force transmitted to the other side is ``-f``
+    singular : (n,) bool, True where the solve is singular (amplitudes inf, complex values NaN)
+    rcond : (n,) estimated reciprocal condition number of the equilibrated dynamic stiffness
+    kind : ``'unbalance'`` or ``'harmonic'``
+    """
+
+    speeds: object
+    frequencies: object
+    response: object
+    x: object
+    y: object
+    forward: object
+    backward: object
+    major: object
+    minor: object
+    inclination: object
+    bearing_forces: object
+    singular: object
+    rcond: object
+    topology: object = None
+    kind: str = "unbalance"
+
+    @property
+    def x_axis(self):
+        """Sweep variable: ``speeds`` for unbalance responses, ``frequencies`` otherwise."""
+        return self.speeds if self.kind == "unbalance" else self.frequencies
+
+    @property
+    def whirl(self):
+        """(n, n_nodes) int: +1 forward orbit, -1 backward, 0 straight line / no motion."""
+        d = np.asarray(self.forward) - np.asarray(self.backward)
+        tol = 1e-9 * np.maximum(np.asarray(self.major), 1e-300)
+        return np.where(d > tol, 1, np.where(d < -tol, -1, 0))
+
+    def dof(self, node, dof):
+        """Complex amplitude series of ``(node, dof)``; ``dof`` a DOF name or a probe angle [rad].
+
+        A probe at angle ``theta`` from ``x`` towards ``y`` reads ``x cos(theta) + y sin(theta)``.
+        """
+        self._check_node(node)
+        if isinstance(dof, str):
+            if dof == "x":
+                return np.asarray(self.x)[:, node]
+            if dof == "y":
+                return np.asarray(self.y)[:, node]
+            if dof not in DOF_NAMES:
+                raise ValueError(f"dof: unknown DOF {dof!r}; use one of {DOF_NAMES}, 'major', 'minor', "
+                                 "'forward', 'backward' or a probe angle")
+            g = 4 * node + DOF_NAMES.index(dof)
+            free = self.topology.free
+            if g not in free:
+                return np.zeros(np.shape(self.response)[0], complex)
+            return np.asarray(self.response)[:, free.index(g)]
+        th = float(dof)
+        return np.cos(th) * np.asarray(self.x)[:, node] + np.sin(th) * np.asarray(self.y)[:, node]
+
+    def amplitude(self, node, dof="major"):
+        """Amplitude series (``inf`` at singular points) of a DOF, probe angle or orbit measure."""
+        self._check_node(node)
+        if isinstance(dof, str) and dof in ("major", "minor", "forward", "backward"):
+            return np.asarray(getattr(self, dof))[:, node]
+        a = np.abs(self.dof(node, dof))
+        return np.where(np.asarray(self.singular), np.inf, a)
+
+    def phase(self, node, dof="x"):
+        """Phase [rad] of a DOF or probe: ``x(t) = |X| cos(w t + phase)`` (NaN where singular)."""
+        return np.angle(self.dof(node, dof))
+
+    def index(self, value):
+        """Index of the grid point nearest to ``value`` (speed or frequency, rad/s)."""
+        return int(np.argmin(np.abs(np.asarray(self.x_axis) - float(value))))
+
+    def table(self, node, dof="major", unit="rpm", every=None, length_unit="um"):
+        """Text table of amplitude and phase at ``node`` over the sweep."""
+        from ..units import from_rads
+        f = {"m": 1.0, "mm": 1e3, "um": 1e6}[length_unit]
+        x = np.asarray(self.x_axis)
+        a = self.amplitude(node, dof) * f
+        ph = np.degrees(self.phase(node, "x" if isinstance(dof, str) and dof not in DOF_NAMES else dof))
+        step = every or max(1, len(x) // 20)
+        name = "speed" if self.kind == "unbalance" else "frequency"
+        lines = [f"{name + ' [' + unit + ']':>16} {'amp ' + str(dof) + ' [' + length_unit + ']':>18} "
+                 f"{'phase [deg]':>12} singular"]
+        for i in range(0, len(x), step):
+            lines.append(f"{float(from_rads(x[i], unit)):16.6g} {a[i]:18.6g} {ph[i]:12.2f} "
+                         f"{bool(np.asarray(self.singular)[i])}")
+        return "\n".join(lines)
+
+    def _check_node(self, node):
+        n = self.topology.n_nodes
+        if not isinstance(node, (int, np.integer)) or not 0 <= node < n:
+            raise ValueError(f"node {node!r} does not exist (nodes 0..{n - 1})")
+
+    def plot(self, node, dof="major", **kw):
+        """Bode plot; see :func:`rotorjax.plot.plot_bode`."""
+        from ..plot.forced import plot_bode
+        return plot_bode(self, node, dof, **kw)
+
+    def plot_polar(self, node, dof="x", **kw):
+        """Polar (Nyquist) plot; see :func:`rotorjax.plot.plot_polar`."""
+        from ..plot.forced import plot_polar
+        return plot_polar(self, node, dof, **kw)
+
+    def plot_orbit(self, at, nodes=None, **kw):
+        """Orbits at one speed; see :func:`rotorjax.plot.plot_orbit`."""
+        from ..plot.forced import plot_orbit
+        return plot_orbit(self, at, nodes, **kw)
+
+
+@pytree_dataclass(static=("inputs", "outputs"))
+class FRFResult:
+    """Receptance frequency response functions at one rotor speed.
+
+    Attributes
+    ----------
+    speed : rotor speed [rad/s]
+    frequencies : (n,) excitation frequencies [rad/s]
+    H : (n, n_outputs, n_inputs) complex receptance ``Q_out / F_in`` [m/N, rad/(N m), ...]
+    singular : (n,) bool (H is NaN there)
+    rcond : (n,) estimated reciprocal condition number
+    inputs, outputs : tuples of (node, dof)
+    """
+
+    speed: object
+    frequencies: object
+    H: object
+    singular: object
+    rcond: object
+    inputs: tuple = ()
+    outputs: tuple = ()
+
+    def get(self, output, input):
+        """Complex receptance series for one ``output`` and ``input`` (node, dof) pair."""
+        try:
+            i = self.outputs.index(tuple(output))
+            j = self.inputs.index(tuple(input))
+        except ValueError:
+            raise ValueError(f"FRFResult.get: pair not computed; outputs {self.outputs}, inputs {self.inputs}") \
+                from None
+        return np.asarray(self.H)[:, i, j]
+
+    @property
+    def magnitude(self):
+        """``|H|`` (inf where singular)."""
+        return np.where(np.asarray(self.singular)[:, None, None], np.inf, np.abs(np.asarray(self.H)))
+
+    @property
+    def phase(self):
+        """``angle(H)`` [rad]."""
+        return np.angle(np.asarray(self.H))
+
+    def plot(self, pairs=None, **kw):
+        """Magnitude and phase; see :func:`rotorjax.plot.plot_frf`."""
+        from ..plot.forced import plot_frf
+        return plot_frf(self, pairs, **kw)
+
+
+# ------------------------------------------------------------------ public API
+def unbalance_response(rotor, speeds, unbalances, basis=None, batch=None, rcond_tol=RCOND_TOL):
+    """Steady synchronous unbalance response over a speed grid (one compiled, vectorised call).
+
+    Solves ``(K(W) - w^2 M + i w (C(W) + W G)) Q = w^2 f0`` at each speed ``W``
+    with ``w = |r| W`` (``r``: speed ratio of the unbalanced shaft) and ``f0``
+    the unbalance load of thesis 000 eq. 3.57-3.60 (force convention in
+    :mod:`rotorjax.analysis.unbalance`: ``Fx = m e w^2 e^{i phi}``,
+    ``Fy = -i m e w^2 e^{i phi}``). Speed-dependent bearings are evaluated
+    at each speed.
+
+    Parameters
+    ----------
+    rotor : Rotor
+    speeds : (n,) array
+        Reference speeds [rad/s], finite and non-negative.
+    unbalances : Unbalance or sequence of Unbalance
+        Acting together (one load case); all on shafts with the same ``|r|``.
+    basis : (n_dof, m) array, optional
+        Reduced basis ``q = basis @ z`` (:func:`rotorjax.modal_basis`, :func:`rotorjax.guyan`).
+    batch : int, optional
+        Points per ``vmap`` batch (default: about 64 MB of matrices per batch).
+    rcond_tol : float
+        Points whose estimated reciprocal condition number is below this are flagged ``singular``.
+
+    Returns
+    -------
+    ForcedResponse
+
+    Raises
+    ------
+    ValueError
+        Bad speeds (negative, NaN), unbalance on a missing node or element, mismatched basis.
+    """
+    require_x64()
+    _grid("unbalance_response.speeds", speeds)
+    unbalances = check_unbalances(rotor, unbalances)
+    speeds = jnp.atleast_1d(jnp.asarray(speeds, dtype=float))
+    m = _check_basis("unbalance_response", rotor, basis)
+    out = _unbalance_jit(rotor, speeds, unbalances, basis, _auto_batch(m, speeds.shape[0], batch), float(rcond_tol))
+    return ForcedResponse(topology=rotor.topology, kind="unbalance", **out)
+
+
+def harmonic_response(rotor, speed, frequencies, forces, basis=None, batch=None, rcond_tol=RCOND_TOL):
+    """Steady response to harmonic forces at frequencies other than the rotor speed.
+
+    Example: thesis 000 Appendix B case 5, ``F = 10 sin(100 t)`` kN in ``y`` at
+    1000 rpm: ``harmonic_response(rotor, rpm_to_rads(1000), 100.0,
+    [(node, 'y', 1e4, -pi/2)])`` (``sin(w t) = cos(w t - pi/2)``).
+
+    Parameters
+    ----------
+    rotor : Rotor
+    speed : float
+        Rotor speed [rad/s] (gyroscopics, speed-dependent bearings).
+    frequencies : float or (n,) array
+        Excitation frequencies ``w`` [rad/s], finite and non-negative.
+    forces : sequence of (node, dof, amplitude[, phase]) or (n_dof,) complex array
+        Each force is ``amplitude cos(w t + phase)`` on ``(node, dof)`` (a moment
+        for ``'alpha'``/``'beta'``); ``amplitude`` may be complex (then
+        ``Re(amplitude e^{i phase} e^{i w t})``) and traced. An array gives the
+        complex amplitudes on the free DOFs directly.
+    basis, batch, rcond_tol
+        As in :func:`unbalance_response`.
+
+    Returns
+    -------
+    ForcedResponse
+        With ``kind = 'harmonic'`` (``x_axis`` is the frequencies).
+    """
+    require_x64()
+    _scalar_speed("harmonic_response.speed", speed)
+    _grid("harmonic_response.frequencies", frequencies)
+    F = _force_vector(rotor, forces)
+    freqs = jnp.atleast_1d(jnp.asarray(frequencies, dtype=float))
+    m = _check_basis("harmonic_response", rotor, basis)
+    out = _harmonic_jit(rotor, jnp.asarray(speed, dtype=float), freqs, F, basis,
+                        _auto_batch(m, freqs.shape[0], batch), float(rcond_tol))
+    return ForcedResponse(topology=rotor.topology, kind="harmonic", **out)
+
+
+def frequency_response(rotor, speed, frequencies, input_dof, output_dof, basis=None, batch=None,
+                       rcond_tol=RCOND_TOL):
+    """Receptance FRFs ``H_oi(w) = [D(speed, w)^-1]_oi`` between (node, dof) pairs.
+
+    Parameters
+    ----------
+    rotor : Rotor
+    speed : float
+        Rotor speed [rad/s].
+    frequencies : float or (n,) array
+        Excitation frequencies [rad/s], finite and non-negative.
+    input_dof, output_dof : (node, dof) or sequence of them
+        ``dof`` one of ``'x', 'y', 'alpha', 'beta'``; all inputs are solved together
+        (one LU per frequency).
+    basis, batch, rcond_tol
+        As in :func:`unbalance_response`.
+
+    Returns
+    -------
+    FRFResult
+        ``H[k, o, i]``: output ``o`` per unit harmonic input ``i`` at ``frequencies[k]``.
+    """
+    require_x64()
+    _scalar_speed("frequency_response.speed", speed)
+    _grid("frequency_response.frequencies", frequencies)
+    ins, ii = _dof_indices(rotor, "frequency_response.input_dof", input_dof)
+    outs, oi = _dof_indices(rotor, "frequency_response.output_dof", output_dof)
+    freqs = jnp.atleast_1d(jnp.asarray(frequencies, dtype=float))
+    m = _check_basis("frequency_response", rotor, basis)
+    out = _frf_jit(rotor, jnp.asarray(speed, dtype=float), freqs, ii, oi, basis,
+                   _auto_batch(m, freqs.shape[0], batch), float(rcond_tol))
+    return FRFResult(speed=jnp.asarray(speed, dtype=float), inputs=ins, outputs=outs, **out)
+
+
+def _check_basis(what, rotor, basis):
+    if basis is None:
+        return rotor.n_dof
+    if basis.ndim != 2 or basis.shape[0] != rotor.n_dof:
+        raise ValueError(f"{what}.basis: expected shape ({rotor.n_dof}, m), got {tuple(basis.shape)}")
+    return basis.shape[1]
+
+
+def _force_vector(rotor, forces):
+    """Complex free-DOF force amplitudes from ``(node, dof, amplitude[, phase])`` entries or an array."""
+    n = rotor.n_dof
+    if hasattr(forces, "shape") and not isinstance(forces, (list, tuple)):
+        F = jnp.asarray(forces, dtype=complex)
+        if F.shape != (n,):
+            raise ValueError(f"harmonic_response.forces: an array must have shape ({n},), got {F.shape}")
+        return F
+    if isinstance(forces, tuple) and forces and not isinstance(forces[0], (tuple, list)):
+        forces = [forces]
+    forces = list(forces)
+    if not forces:
+        raise ValueError("harmonic_response.forces: give at least one (node, dof, amplitude[, phase]) entry")
+    F = jnp.zeros(n, dtype=complex)
+    for f in forces:
+        f = tuple(f)
+        if len(f) not in (3, 4):
+            raise ValueError(f"harmonic_response.forces: entries are (node, dof, amplitude[, phase]), got {f!r}")
+        try:
+            i = rotor.dof_index(f[0], f[1])
+        except ValueError as e:
+            raise ValueError(f"harmonic_response.forces: {str(e).replace('dof_index: ', '')}") from None
+        amp, ph = f[2], (f[3] if len(f) == 4 else 0.0)
+        for v in (amp, ph):
+            if not isinstance(v, jax.core.Tracer) and not np.all(np.isfinite(np.asarray(v, dtype=complex))):
+                raise ValueError(f"harmonic_response.forces: amplitude and phase must be finite, got {f!r}")
+        F = F.at[i].add(jnp.asarray(amp, dtype=complex) * jnp.exp(1j * jnp.asarray(ph, dtype=float)))
+    return F

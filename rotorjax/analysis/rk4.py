@@ -1,0 +1,51 @@
+"""Explicit fixed-step classical Runge-Kutta (RK4) step for second-order systems.
+
+Thesis 000 section 3.11.c (eq. 3.66-3.71) integrates ``M x'' + C x' + K x = F(t)``
+with ``g_i = dt x''_i`` (the accelerations at four stages) and
+
+    x1 = x0 + dt (x0' + (g1 + g2 + g3) / 6),     x1' = x0' + (g1 + 2 g2 + 2 g3 + g4) / 6,
+
+which is the classical RK4 applied to the first-order system ``(x, x')``
+(the extracted equations are partly garbled; this is the standard scheme,
+e.g. Kreyszig, *Advanced Engineering Mathematics*, section 21.3, Runge-Kutta-
+Nystrom form). Stages sit at ``t``, ``t + dt/2`` (twice) and ``t + dt``.
+
+Stability: on the imaginary axis RK4 is stable for ``|lambda dt| <= 2 sqrt(2)
+~ 2.83``; the engine refuses ``dt * w_max > 2.8`` with ``w_max`` the highest
+undamped natural frequency of the model (see :func:`rotorjax.transient`).
+"""
+from __future__ import annotations
+
+__all__ = ["rk4_step", "RK4_LIMIT"]
+
+#: largest ``dt * w_max`` accepted (RK4 is stable up to 2 sqrt(2) ~ 2.83 for undamped modes)
+RK4_LIMIT = 2.8
+
+
+def rk4_step(state, t, h, accel, angle_at):
+    """One RK4 step of ``q'' = accel(t, q, v, theta)`` from ``state = (q, v, theta)``.
+
+    Parameters
+    ----------
+    accel : callable ``(t, q, v, theta) -> q''``
+    angle_at : callable ``(t, tau, theta_t) -> theta(t + tau)``
+
+    Returns
+    -------
+    (q1, v1, theta1, a0)
+        ``a0`` is the acceleration at the start of the step (first stage).
+    """
+    q, v, th = state
+    hh = 0.5 * h
+    th_h = angle_at(t, hh, th)
+    th_1 = angle_at(t, h, th)
+    k1 = accel(t, q, v, th)
+    v2 = v + hh * k1
+    k2 = accel(t + hh, q + hh * v, v2, th_h)
+    v3 = v + hh * k2
+    k3 = accel(t + hh, q + hh * v2, v3, th_h)
+    v4 = v + h * k3
+    k4 = accel(t + h, q + h * v3, v4, th_1)
+    q1 = q + h * v + (h * h / 6.0) * (k1 + k2 + k3)
+    v1 = v + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    return q1, v1, th_1, k1

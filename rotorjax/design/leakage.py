@@ -1,0 +1,195 @@
+"""Leakage (Alford / seal) excitation and the threshold cross-coupling q* a rotor sustains.
+
+Fluid leakage in turbine stages and seals acts on the rotor as cross-coupled
+stiffness ``kxy = q, kyx = -q`` at the stage (Alford 1965; Wang & Shih, ASME J. Vib.
+Acoust. 112, 1990, cited in thesis 000 chapter 2 and its recommendation 3), with
+Alford's estimate ``q = T beta / (D H)`` (stage torque T, efficiency factor beta,
+pitch diameter D, blade height H).  With the force ``f = -K d`` this destabilises
+forward whirl.
+
+The threshold ``q*`` at a speed is the smallest ``q`` at which a mode's real part
+reaches zero. It is found by bracketing and safeguarded Newton iteration inside
+JAX and differentiated implicitly: with ``g(q, p) = Re(lambda_j(q, p))`` for the
+critical mode ``j``, ``dq*/dp = -(dg/dp)/(dg/dq)``; one reverse pass costs about
+one extra eigen-derivative, whatever the number of parameters.
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from .._validate import finite, positive
+from ..model.nodal import NodalElement
+from ..model.rotor import Rotor
+from .sensitivity import eigenvalues_at
+
+__all__ = ["alford_coefficient", "LeakageModel", "add_leakage", "leakage_rotor", "leakage_threshold",
+           "max_real_part"]
+
+
+def alford_coefficient(torque, efficiency_factor, pitch_diameter, blade_height):
+    """Alford's cross-coupled stiffness ``q = T beta / (D H)`` [N/m].
+
+    Parameters
+    ----------
+    torque : float
+        Stage torque T [N m].
+    efficiency_factor : float
+        beta [-] (change of efficiency per unit change of tip clearance ratio; 1-5 typical).
+    pitch_diameter : float
+        D [m].
+    blade_height : float
+        H [m].
+    """
+    positive("alford_coefficient.pitch_diameter", pitch_diameter)
+    positive("alford_coefficient.blade_height", blade_height)
+    finite("alford_coefficient.torque", torque)
+    return torque * efficiency_factor / (pitch_diameter * blade_height)
+
+
+_UNIT = np.array([[0.0, 1.0, 0, 0], [-1.0, 0.0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]])
+
+
+@dataclasses.dataclass(frozen=True)
+class LeakageModel:
+    """A rotor with leakage cross-coupling slots (static) at chosen nodes.
+
+    Attributes
+    ----------
+    rotor : Rotor
+        The rotor with one zero nodal element appended per leakage node.
+    slots : tuple of int
+        Indices of those nodal elements.
+    weights : tuple of float
+        Relative cross-coupling at each node (``q_node = weight * q``).
+    """
+
+    rotor: Rotor
+    slots: tuple
+    weights: tuple
+
+    def at(self, q, rotor=None):
+        """The rotor (optionally a traced variant of :attr:`rotor`) with leakage ``q`` [N/m]."""
+        return leakage_rotor(self if rotor is None else dataclasses.replace(self, rotor=rotor), q)
+
+
+def add_leakage(rotor, nodes, weights=None):
+    """Add leakage slots (kxy = q w, kyx = -q w) at ``nodes`` (build time, outside jit).
+
+    Parameters
+    ----------
+    rotor : Rotor
+        Built with the public constructor; its parts are re-used.
+    nodes : sequence of int
+    weights : sequence of float, optional
+        Relative share at each node (default 1 each).
+
+    Returns
+    -------
+    LeakageModel
+    """
+    nodes = tuple(int(n) for n in nodes)
+    if not nodes:
+        raise ValueError("add_leakage.nodes: give at least one node")
+    for n in nodes:
+        if not 0 <= n < rotor.n_nodes:
+            raise ValueError(f"add_leakage.nodes: node {n} does not exist (nodes 0..{rotor.n_nodes - 1})")
+    w = (1.0,) * len(nodes) if weights is None else tuple(float(x) for x in weights)
+    if len(w) != len(nodes):
+        raise ValueError(f"add_leakage.weights: expected {len(nodes)} values, got {len(w)}")
+    topo = rotor.topology
+    n0 = len(topo.nodal_nodes)
+    z = jnp.zeros((len(nodes), 4, 4))
+    new_topo = topo.replace(nodal_nodes=topo.nodal_nodes + nodes)
+    r2 = rotor.replace(topology=new_topo, nodal_K=jnp.concatenate([rotor.nodal_K, z]),
+                       nodal_C=jnp.concatenate([rotor.nodal_C, z]), nodal_M=jnp.concatenate([rotor.nodal_M, z]))
+    return LeakageModel(rotor=r2, slots=tuple(range(n0, n0 + len(nodes))), weights=w)
+
+
+def leakage_rotor(model, q):
+    """``model.rotor`` with leakage ``q`` in its slots (traceable in ``q`` and the rotor)."""
+    K = model.rotor.nodal_K
+    idx = np.asarray(model.slots)
+    K = K.at[idx].set(q * jnp.asarray(model.weights)[:, None, None] * _UNIT[None])
+    return model.rotor.replace(nodal_K=K)
+
+
+def max_real_part(model, q, speed, basis=None, rotor=None):
+    """Largest real part of the state-space eigenvalues [1/s] with leakage ``q`` at ``speed``."""
+    return jnp.max(jnp.real(eigenvalues_at(model.at(q, rotor), speed, basis)))
+
+
+def _solve(model, rotor, speed, basis, q0, n_iter):
+    g = lambda q: max_real_part(model, q, speed, basis, rotor)
+    g0 = g(0.0)
+
+    def grow(c):
+        q, gq, k = c
+        return 2.0 * q, g(2.0 * q), k + 1
+
+    q_hi, g_hi, _ = jax.lax.while_loop(lambda c: (c[1] < 0) & (c[2] < 60), grow, (q0, g(q0), 0))
+
+    def body(_, c):
+        lo, hi, q = c
+        gq, dg = jax.jvp(g, (q,), (jnp.ones_like(q),))
+        lo, hi = jnp.where(gq < 0, q, lo), jnp.where(gq < 0, hi, q)
+        step = q - gq / jnp.where(dg == 0, 1e-300, dg)
+        q = jnp.where((step > lo) & (step < hi), step, 0.5 * (lo + hi))
+        return lo, hi, q
+
+    lo, hi, q = jax.lax.fori_loop(0, n_iter, body, (jnp.zeros_like(q_hi), q_hi, 0.5 * q_hi))
+    return jnp.where(g0 >= 0, 0.0, q)
+
+
+@functools.partial(jax.custom_jvp, nondiff_argnums=(0, 4))
+def _qstar(model, rotor, speed, basis, n_iter, q0):
+    sg = jax.lax.stop_gradient
+    return _solve(model, sg(rotor), sg(speed), sg(basis), sg(q0), n_iter)
+
+
+@_qstar.defjvp
+def _qstar_jvp(model, n_iter, primals, tangents):
+    rotor, speed, basis, q0 = primals
+    dr, ds, db, _ = tangents
+    q = _qstar(model, rotor, speed, basis, n_iter, q0)
+    w = eigenvalues_at(model.at(q, rotor), speed, basis)
+    j = jnp.argmax(jnp.real(w))
+
+    def h(r, s, b, qq):
+        return jnp.real(eigenvalues_at(model.at(qq, r), s, b)[j])
+
+    _, dh_p = jax.jvp(lambda r, s, b: h(r, s, b, q), (rotor, speed, basis), (dr, ds, db))
+    _, dh_q = jax.jvp(lambda qq: h(rotor, speed, basis, qq), (q,), (jnp.ones_like(q),))
+    return q, -dh_p / dh_q
+
+
+def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=40):
+    """Threshold leakage cross-coupling ``q*`` [N/m] at ``speed``, differentiable.
+
+    Parameters
+    ----------
+    model : LeakageModel
+    speed : float
+        Operating speed [rad/s] (traceable).
+    rotor : Rotor, optional
+        A traced variant of ``model.rotor`` (same topology), e.g.
+        ``model.rotor.with_shaft(outer_diameter=d)`` inside ``jax.grad``.
+    basis : array, optional
+        Reduced basis (held fixed under differentiation when passed as a constant).
+    q_guess : float
+        Initial bracket end [N/m]; doubled until the rotor is unstable.
+    n_iter : int
+        Newton/bisection iterations.
+
+    Returns
+    -------
+    q_star : scalar; 0 when the rotor is already unstable without leakage (check
+        with :func:`max_real_part` at ``q = 0``; :func:`rotorjax.design.optimise_diameters`
+        refuses such a start).
+    """
+    r = model.rotor if rotor is None else rotor
+    return _qstar(model, r, jnp.asarray(speed, dtype=float), basis, int(n_iter), jnp.asarray(q_guess, dtype=float))
