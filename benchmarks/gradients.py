@@ -29,7 +29,9 @@ from rotorjax.design import add_leakage, leakage_threshold  # noqa: E402
 def build(n):
     steel = rj.Material(E=211e9, rho=7810, nu=0.3)
     L = 1.5 / n
-    els = [rj.ShaftElement(L=L, outer_diameter=0.05, material=steel) for _ in range(n)]
+    # a little material (internal viscous) damping, eta_v = 2e-5 s: without it the higher shaft modes are
+    # undamped and any cross-coupling destabilises them (q* -> 0), which is not the question asked here
+    els = [rj.ShaftElement(L=L, outer_diameter=0.05, material=steel, eta_v=2e-5) for _ in range(n)]
     n1, n2 = int(round(0.5 / L)), int(round(1.0 / L))
     disks = [rj.Disk.from_geometry(n1, steel, 0.07, 0.28, 0.05), rj.Disk.from_geometry(n2, steel, 0.07, 0.35, 0.05)]
     brg = [rj.Bearing(0, kxx=1e6, kyy=8e5, cxx=300.0), rj.Bearing(n, kxx=1e6, kyy=8e5, cxx=300.0)]

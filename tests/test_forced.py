@@ -123,14 +123,14 @@ def test_api684_peak_amplification_factor_and_margin():
     amp = lambda W: me * W**2 / math.sqrt((K_J - M_J * W**2) ** 2 + (C_J * W) ** 2)
     # exact peak of m e W^2 / |k - m W^2 + i c W|: d/dW = 0 at W^2 = k / (m - c^2 / (2 k))
     Wp = math.sqrt(K_J / (M_J - C_J**2 / (2 * K_J)))
-    assert p.speed == pytest.approx(Wp, rel=1e-5)                     # grid step is 1 % of WN
-    assert p.amplitude == pytest.approx(amp(Wp), rel=1e-4)
+    assert p.speed == pytest.approx(Wp, rel=1e-6)                     # grid step is 1 % of WN
+    assert p.amplitude == pytest.approx(amp(Wp), rel=1e-6)
     half = amp(Wp) / math.sqrt(2)
     n1 = brentq(lambda W: amp(W) - half, 0.5 * Wp, Wp)
     n2 = brentq(lambda W: amp(W) - half, Wp, 2.0 * Wp)
-    assert p.n1 == pytest.approx(n1, rel=1e-4) and p.n2 == pytest.approx(n2, rel=1e-4)
+    assert p.n1 == pytest.approx(n1, rel=1e-5) and p.n2 == pytest.approx(n2, rel=1e-5)
     af = Wp / (n2 - n1)
-    assert p.af == pytest.approx(af, rel=2e-3)
+    assert p.af == pytest.approx(af, rel=1e-4)
     assert p.af == pytest.approx(1.0 / (2 * C_J / (2 * math.sqrt(K_J * M_J))), rel=0.01)    # ~ 1 / (2 zeta)
     assert p.margin == pytest.approx(100.0 * (Wp - op[1]) / op[1], rel=1e-5)
     assert p.required == pytest.approx(17.0 * (1.0 - 1.0 / (p.af - 1.5)), rel=1e-12)
@@ -241,47 +241,47 @@ def test_vmap_sweep_equals_loop_and_numpy_solve_with_tabulated_bearings():
 
 def test_response_peaks_at_forward_critical_speeds():
     """Lightly damped isotropic rotor: the peaks of the unbalance response (major axis at a disk) are at
-    the forward 1X critical speeds of rj.campbell(..., harmonics=(1,)) (refined: < 2e-4 of the grid step
-    of 5 rad/s apart, the damped-peak shift being O(zeta^2))."""
+    the forward 1X critical speeds of rj.campbell(..., harmonics=(1,)): within 2 % of the 5 rad/s grid step
+    after the one-pole refinement, although the first resonance is 300 times narrower than the step
+    (its half-power band, 0.015 rad/s, checked against zeta of rj.modal)."""
     r = general(kxx=(1e6,) * 3, kyy=(1e6,) * 3, kxy=(0.0,) * 3, kyx=(0.0,) * 3, cxx=(5.0,) * 3, cyy=(5.0,) * 3,
                 cxy=(0.0,) * 3, cyx=(0.0,) * 3)
     speeds = np.linspace(0.0, 1200.0, 241)
-    camp = rj.campbell(r, np.linspace(0.0, 1200.0, 25), n_modes=6, harmonics=(1,))
+    camp = rj.campbell(r, np.linspace(0.0, 1200.0, 25), n_modes=10, harmonics=(1,))
     crit = sorted(c.speed for c in camp.critical if c.whirl == rj.FORWARD)
     res = unbalance_response(r, speeds, UNB)
-    pk = [p.speed for p in peaks(res, DISKS[1], "major", min_relative=1e-4)]
-    assert len(crit) >= 2 and len(pk) == len(crit)
-    np.testing.assert_allclose(pk, crit, rtol=0, atol=1.0)      # 1 rad/s = 0.2 grid steps
-    np.testing.assert_allclose(pk, crit, rtol=2e-4)
+    found = peaks(res, DISKS[1], "major", min_relative=1e-4)
+    pk = [p.speed for p in found]
+    assert len(crit) == 4 and len(pk) == len(crit)
+    np.testing.assert_allclose(pk, crit, rtol=1e-4, atol=0.0)
+    np.testing.assert_allclose(pk, crit, rtol=0.0, atol=0.1)     # 2 % of the grid step
+    # the sharpest peak's half-power band from the pole model vs 2 zeta W of the forward mode
+    zeta = float(rj.modal(r, crit[0], n_modes=2).damping_ratio[1])
+    assert found[0].n2 - found[0].n1 == pytest.approx(2 * zeta * crit[0], rel=0.25)
 
 
 def test_gradients_match_central_differences():
-    """jax.grad of a response amplitude w.r.t. bearing damping, a shaft diameter and the unbalance amount."""
+    """jax.grad of a response amplitude w.r.t. bearing damping, a shaft diameter and the unbalance amount
+    (one reverse pass for all three) agrees with central differences (relative step 1e-4) to 1e-5."""
     W, probe = 610.0, DISKS[1]
 
-    def amp(rotor, unb):
-        return unbalance_response(rotor, jnp.asarray([W]), unb).major[0, probe]
+    def amp(c, d, a):
+        rotor = ROTOR.with_bearing(0, cxx=c).with_shaft(outer_diameter=d)
+        return unbalance_response(rotor, jnp.asarray([W]), (UNB[0].replace(amount=a), UNB[1])).major[0, probe]
 
-    c0 = ROTOR.bearings[0][0]["cxx"]
-    f_c = lambda c: amp(ROTOR.with_bearing(0, cxx=c), UNB)
-    d0 = ROTOR.shaft.outer_diameter
-    f_d = lambda d: amp(ROTOR.with_shaft(outer_diameter=d), UNB)
-    f_m = lambda a: amp(ROTOR, (UNB[0].replace(amount=a), UNB[1]))
-    gc = jax.grad(f_c)(c0)
-    gd = jax.grad(f_d)(d0)
-    gm = jax.grad(f_m)(UNB[0].amount)
+    c0, d0, a0 = ROTOR.bearings[0][0]["cxx"], ROTOR.shaft.outer_diameter, UNB[0].amount
+    gc, gd, ga = jax.grad(amp, argnums=(0, 1, 2))(c0, d0, a0)
     for i in range(3):
         h = 1e-4 * float(c0[i])
-        fd = (f_c(c0.at[i].add(h)) - f_c(c0.at[i].add(-h))) / (2 * h)
+        fd = (amp(c0.at[i].add(h), d0, a0) - amp(c0.at[i].add(-h), d0, a0)) / (2 * h)
         assert float(gc[i]) == pytest.approx(float(fd), rel=1e-5)
     for i in (1, 4):
         h = 1e-4 * float(d0[i])
-        fd = (f_d(d0.at[i].add(h)) - f_d(d0.at[i].add(-h))) / (2 * h)
+        fd = (amp(c0, d0.at[i].add(h), a0) - amp(c0, d0.at[i].add(-h), a0)) / (2 * h)
         assert float(gd[i]) == pytest.approx(float(fd), rel=1e-5)
-    a0 = UNB[0].amount
     h = 1e-4 * float(a0)
-    fd = (f_m(a0 + h) - f_m(a0 - h)) / (2 * h)
-    assert float(gm) == pytest.approx(float(fd), rel=1e-5)
+    fd = (amp(c0, d0, a0 + h) - amp(c0, d0, a0 - h)) / (2 * h)
+    assert float(ga) == pytest.approx(float(fd), rel=1e-5)
 
 
 def test_distributed_unbalance_consistent_load():
@@ -338,18 +338,17 @@ def test_harmonic_force_case5_style_frf_and_reciprocity():
     + i c w) (the hand-built 1-DOF dynamic stiffness, gyroscopics only on the decoupled tilt); the
     drive-point receptance is its inverse; FRFs of a non-rotating symmetric undamped model are reciprocal."""
     speed = rj.rpm_to_rads(1000.0)
-    res = harmonic_response(JEFF, speed, 100.0, [(MID, "y", 1e4, -math.pi / 2)])
+    w = np.linspace(10.0, 300.0, 30)                            # includes 100 rad/s (index 9)
+    res = harmonic_response(JEFF, speed, w, [(MID, "y", 1e4, -math.pi / 2)])
     Fc = -1j * 1e4                                              # 1e4 sin(w t) = Re(-i 1e4 e^{iwt})
-    dyn = K_J - M_J * 100.0**2 + 1j * C_J * 100.0
-    assert complex(res.y[0, MID]) == pytest.approx(Fc / dyn, rel=1e-10)
-    assert abs(complex(res.x[0, MID])) < 1e-12 * abs(Fc / dyn)
-    w = np.linspace(10.0, 300.0, 30)
+    dyn = K_J - M_J * w**2 + 1j * C_J * w
+    assert w[9] == 100.0 and complex(res.y[9, MID]) == pytest.approx(Fc / dyn[9], rel=1e-10)
+    np.testing.assert_allclose(np.asarray(res.y[:, MID]), Fc / dyn, rtol=1e-10)
+    assert np.abs(np.asarray(res.x[:, MID])).max() < 1e-12 * np.abs(Fc / dyn).max()
     frf = frequency_response(JEFF, speed, w, (MID, "y"), [(MID, "y"), (MID, "x")])
-    np.testing.assert_allclose(np.asarray(frf.H[:, 0, 0]), 1.0 / (K_J - M_J * w**2 + 1j * C_J * w), rtol=1e-10)
+    np.testing.assert_allclose(np.asarray(frf.H[:, 0, 0]), 1.0 / dyn, rtol=1e-10)
     np.testing.assert_allclose(frf.get((MID, "y"), (MID, "y")), np.asarray(frf.H[:, 0, 0]))
-    # harmonic response over the same frequencies = FRF x force
-    hr = harmonic_response(JEFF, speed, w, [(MID, "y", 1e4, -math.pi / 2)])
-    np.testing.assert_allclose(np.asarray(hr.y[:, MID]), np.asarray(frf.H[:, 0, 0]) * Fc, rtol=1e-10)
+    np.testing.assert_allclose(np.asarray(res.y[:, MID]), np.asarray(frf.H[:, 0, 0]) * Fc, rtol=1e-10)
     # reciprocity H_ij = H_ji: non-rotating, undamped, symmetric bearings (kxy = kyx)
     r = general(kxy=(1e5,) * 3, kyx=(1e5,) * 3, cxx=(0.0,) * 3, cyy=(0.0,) * 3, cxy=(0.0,) * 3, cyx=(0.0,) * 3)
     pairs = [(2, "x"), (4, "y"), (3, "beta"), (1, "alpha")]
@@ -362,15 +361,15 @@ def test_harmonic_force_case5_style_frf_and_reciprocity():
 
 
 def test_reduced_order_matches_full_solve():
-    """Modal basis (30 modes + bearing attachment shapes) on a 24-element rotor: unbalance response within
-    1e-5 of the full solve (relative to the peak; 1e-4 pointwise at W > 0); bearing forces likewise."""
+    """Modal basis (16 modes + bearing attachment shapes) on a 12-element rotor (52 DOFs): unbalance response
+    within 1e-5 of the full solve (relative to the peak; 1e-4 pointwise at W > 0); bearing forces likewise."""
     from helpers import compressor
-    r = compressor(24, cxx=200.0, kxy=1e5, kyx=-1e5)
-    nodes = (8, 16)
+    r = compressor(12, cxx=200.0, kxy=1e5, kyx=-1e5)
+    nodes = (4, 8)
     ub = [Unbalance(node=nodes[0], amount=1e-4), Unbalance(node=nodes[1], amount=2e-4, phase=1.0)]
     sp = np.linspace(0.0, 1500.0, 151)
     full = unbalance_response(r, sp, ub)
-    T = rj.modal_basis(r, 30)
+    T = rj.modal_basis(r, 16)
     red = unbalance_response(r, sp, ub, basis=T)
     a, b = np.asarray(full.major)[:, nodes], np.asarray(red.major)[:, nodes]
     assert np.abs(a - b).max() < 1e-5 * a.max()

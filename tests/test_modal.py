@@ -218,3 +218,32 @@ def test_modal_basis_spanning_the_whole_space_is_exact():
     a = rj.modal(r, 500.0, n_modes=8)
     b = rj.modal(r, 500.0, n_modes=8, basis=T)
     assert rel(b.wd, a.wd) < 1e-10
+
+
+@pytest.mark.parametrize("what", ["L", "E", "rho", "disk_Id", "disk_m", "bearing_cyy", "speed_ratio"])
+def test_gradient_through_every_kind_of_parameter(what):
+    """jax.grad of a damped frequency w.r.t. lengths, material, disk and bearing numbers vs central differences."""
+    r = compressor(6, cxx=80.0)
+    speed = 600.0
+
+    def set_(x):
+        if what in ("L", "E", "rho"):
+            return r.with_shaft(**{what: getattr(r.shaft, what).at[2].set(x)})
+        if what == "disk_Id":
+            return r.with_disks(Id=r.disks.Id.at[1].set(x))
+        if what == "disk_m":
+            return r.with_disks(m=r.disks.m.at[0].set(x))
+        if what == "bearing_cyy":
+            return r.with_bearing(1, cyy=x)
+        return r.with_speed_ratios(jnp.stack([x]))
+
+    x0 = {"L": r.shaft.L[2], "E": r.shaft.E[2], "rho": r.shaft.rho[2], "disk_Id": r.disks.Id[1],
+          "disk_m": r.disks.m[0], "bearing_cyy": jnp.asarray(80.0), "speed_ratio": jnp.asarray(1.0)}[what]
+    # damping mainly moves the damping ratio (wd only to second order): differentiate that for the bearing
+    qty = "damping_ratio" if what == "bearing_cyy" else "wd"
+    f = lambda x: getattr(rj.modal(set_(x), speed, n_modes=6), qty)[3]
+    h = 1e-4 * float(x0)
+    fd = (f(x0 + h) - f(x0 - h)) / (2 * h)
+    g = jax.grad(f)(x0)
+    assert float(g) == pytest.approx(float(fd), rel=1e-5, abs=1e-12 * abs(float(f(x0)) / float(x0)))
+    assert abs(float(fd)) > 0

@@ -16,7 +16,12 @@ undamped natural frequency of the model (see :func:`rotorjax.transient`).
 """
 from __future__ import annotations
 
-__all__ = ["rk4_step", "RK4_LIMIT"]
+import numpy as np
+
+from ..model.assembly import assemble
+from .static import port_matrix
+
+__all__ = ["rk4_step", "RK4_LIMIT", "highest_frequency"]
 
 #: largest ``dt * w_max`` accepted (RK4 is stable up to 2 sqrt(2) ~ 2.83 for undamped modes)
 RK4_LIMIT = 2.8
@@ -49,3 +54,27 @@ def rk4_step(state, t, h, accel, angle_at):
     q1 = q + h * v + (h * h / 6.0) * (k1 + k2 + k3)
     v1 = v + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
     return q1, v1, th_1, k1
+
+
+def highest_frequency(rotor, elements=(), speed=0.0, basis=None, q0=None, t=0.0):
+    """Highest undamped natural frequency [rad/s] of the (reduced) model, elements linearised at ``q0``.
+
+    The symmetric part of ``K(speed) + U K_e U^T`` against ``M`` (generalised
+    eigenproblem, negative eigenvalues ignored); ``K_e = -dF/dd`` of each
+    element at its displacement in ``q0`` (zero velocity). Used for the
+    explicit-step stability check.
+    """
+    import scipy.linalg
+    s = assemble(rotor, speed)
+    M, K = np.asarray(s.M), np.asarray(s.K)
+    elements = tuple(e.bind(rotor) for e in elements)
+    if elements:
+        U = port_matrix(rotor, elements)
+        d = U.T @ (np.zeros(rotor.n_dof) if q0 is None else np.asarray(q0))
+        Ke = [np.asarray(e.linearize(d[2 * i:2 * i + 2], (0.0, 0.0), speed, t)[0]) for i, e in enumerate(elements)]
+        K = K + U @ scipy.linalg.block_diag(*Ke) @ U.T
+    if basis is not None:
+        T = np.asarray(basis)
+        M, K = T.T @ M @ T, T.T @ K @ T
+    lam = scipy.linalg.eigh(0.5 * (K + K.T), 0.5 * (M + M.T), eigvals_only=True)
+    return float(np.sqrt(max(float(np.max(lam)), 0.0)))

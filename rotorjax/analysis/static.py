@@ -169,33 +169,28 @@ class Equilibrium:
 
 
 def _newton_static(R_of, J_of, ratio_of, q0, tol, scale, maxiter):
+    """Newton with step halving; converged when the full Newton step is below ``tol (scale + |q|)``."""
     def cond(c):
-        it, q, dqn, conv, _ = c
+        it, q, conv = c
         return (it < maxiter) & ~conv
 
     def body(c):
-        it, q, _, _, _ = c
+        it, q, _ = c
         r = R_of(q)
         dq = jnp.linalg.solve(J_of(q), -r)
-        n0 = jnp.max(jnp.abs(r))
+        small = jnp.max(jnp.abs(dq)) <= tol * (scale + jnp.max(jnp.abs(q)))
+        n0 = jnp.sqrt(jnp.sum(r * r))
 
         def bad(alpha):
             qn = q + alpha * dq
             rn = R_of(qn)
             out = jnp.any(ratio_of(qn) >= 0.995) | ~jnp.all(jnp.isfinite(rn))
-            return out | (jnp.max(jnp.abs(rn)) > (1.0 - 1e-4 * alpha) * n0)
+            return out | (jnp.sqrt(jnp.sum(rn * rn)) > (1.0 - 1e-4 * alpha) * n0)
 
-        def halve(a):
-            return a * 0.5
+        alpha = jax.lax.while_loop(lambda a: ~small & bad(a) & (a > 1e-6), lambda a: 0.5 * a, jnp.asarray(1.0))
+        return it + 1, q + alpha * dq, small
 
-        alpha = jax.lax.while_loop(lambda a: bad(a) & (a > 1e-6), halve, jnp.asarray(1.0))
-        step = alpha * dq
-        dqn = jnp.max(jnp.abs(step))
-        conv = (alpha == 1.0) & (dqn <= tol * (scale + jnp.max(jnp.abs(q))))
-        return it + 1, q + step, dqn, conv, jnp.max(jnp.abs(r))
-
-    it, q, dqn, conv, rn = jax.lax.while_loop(cond, body, (jnp.zeros((), int), q0, jnp.asarray(jnp.inf),
-                                                             jnp.asarray(False), jnp.asarray(jnp.inf)))
+    it, q, conv = jax.lax.while_loop(cond, body, (jnp.zeros((), int), q0, jnp.asarray(False)))
     return q, (conv & jnp.all(jnp.isfinite(q)), it)
 
 

@@ -35,30 +35,173 @@ are recorded.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import jax
 import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
-from .._validate import finite, positive
-from ..forces.linear import ForceElement
-from ..model.assembly import _bearing_blocks
+from .._validate import finite, nonnegative, positive
+from ..model.assembly import _bearing_blocks, assemble
 from .linear import reduced_parts
 from .newmark import newmark_matrices, newmark_step
-from .rk4 import RK4_LIMIT, rk4_step
-from ._speed import (ConstantSpeed, LinearRamp, SpeedFunction, Unbalance, angle_increment, as_profile,  # noqa: F401
-                     coast_down, run_up)
+from .rk4 import RK4_LIMIT, highest_frequency, rk4_step
+from .static import (_Key, check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector,
+                     length_scale, load_vector, port_matrix)
 
-__all__ = ["transient", "TransientResult", "transient_basis", "highest_frequency", "STATUS",
-           "ConstantSpeed", "LinearRamp", "SpeedFunction", "Unbalance", "run_up", "coast_down"]
+__all__ = ["transient", "TransientResult", "transient_basis", "highest_frequency", "STATUS", "ConstantSpeed",
+           "LinearRamp", "SpeedFunction", "Unbalance", "run_up", "coast_down", "as_profile"]
 
 STATUS = {0: "ok", 1: "diverged", 2: "clearance_exceeded"}
-_DOF = {"x": 0, "y": 1, "alpha": 2, "beta": 3}
+_GL3 = (np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)]), np.array([5.0, 8.0, 5.0]) / 9.0)
 
 
+# ------------------------------------------------------------------------------------------------ speed
+@pytree_dataclass(static=())
+class ConstantSpeed:
+    """Constant reference speed ``value`` [rad/s]."""
+
+    value: object
+    closed_form = True
+    constant = True
+
+    def speed(self, t):
+        """``W(t)`` [rad/s]."""
+        return self.value + 0.0 * t
+
+    def accel(self, t):
+        """``W'(t)`` [rad/s^2]."""
+        return 0.0 * t
+
+    def angle(self, t):
+        """``int_0^t W`` [rad]."""
+        return self.value * t
+
+
+@pytree_dataclass(static=())
+class LinearRamp:
+    """Speed changing linearly from ``w0`` at ``t0`` to ``w1`` at ``t1``, constant outside (run-up, coast-down)."""
+
+    w0: object
+    w1: object
+    t0: object
+    t1: object
+    closed_form = True
+    constant = False
+
+    def _rate(self):
+        return (self.w1 - self.w0) / (self.t1 - self.t0)
+
+    def speed(self, t):
+        """``W(t)`` [rad/s]."""
+        return self.w0 + self._rate() * (jnp.clip(t, self.t0, self.t1) - self.t0)
+
+    def accel(self, t):
+        """``W'(t)`` [rad/s^2] (zero outside the ramp)."""
+        return jnp.where((t >= self.t0) & (t < self.t1), self._rate(), 0.0)
+
+    def angle(self, t):
+        """``int_0^t W`` [rad], exact (piecewise quadratic)."""
+        tc = jnp.clip(t, self.t0, self.t1) - self.t0
+        return (self.w0 * jnp.minimum(t, self.t0) + self.w0 * tc + 0.5 * self._rate() * tc**2
+                + self.w1 * jnp.maximum(t - self.t1, 0.0))
+
+
+@pytree_dataclass(static=("fun", "angle_fun"))
+class SpeedFunction:
+    """User profile ``fun(t) -> W`` (JAX-traceable); ``W'`` by ``jax.jacfwd``; optional antiderivative ``angle_fun``.
+
+    Without ``angle_fun`` the angle is integrated step by step with 3-point
+    Gauss-Legendre quadrature (exact for polynomial profiles up to degree 5
+    within a step).
+    """
+
+    fun: object
+    angle_fun: object = None
+    constant = False
+
+    @property
+    def closed_form(self):
+        """True when an antiderivative was given."""
+        return self.angle_fun is not None
+
+    def speed(self, t):
+        """``W(t)`` [rad/s]."""
+        return jnp.asarray(self.fun(t), dtype=float)
+
+    def accel(self, t):
+        """``W'(t)`` [rad/s^2] by forward-mode autodiff."""
+        return jax.jacfwd(self.speed)(jnp.asarray(t, dtype=float))
+
+    def angle(self, t):
+        """The user antiderivative ``angle_fun(t)``."""
+        return jnp.asarray(self.angle_fun(t), dtype=float)
+
+    def increment(self, t, tau):
+        """``int_t^{t+tau} W`` (3-point Gauss-Legendre)."""
+        s, w = _GL3
+        pts = t + 0.5 * tau * (1.0 + jnp.asarray(s))
+        return 0.5 * tau * jnp.sum(jnp.asarray(w) * jax.vmap(self.speed)(pts))
+
+
+def angle_increment(profile, t, tau):
+    """``int_t^{t+tau} W`` for any profile."""
+    if profile.closed_form:
+        return profile.angle(t + tau) - profile.angle(t)
+    return profile.increment(t, tau)
+
+
+def run_up(w0, w1, t1, t0=0.0):
+    """Linear run-up from ``w0`` [rad/s] at ``t0`` to ``w1`` at ``t1`` [s], constant afterwards.
+
+    Returns
+    -------
+    LinearRamp
+    """
+    for n, v in (("w0", w0), ("w1", w1), ("t0", t0), ("t1", t1)):
+        finite(f"run_up.{n}", v)
+    if not any(isinstance(x, jax.core.Tracer) for x in (t0, t1)) and float(t1) <= float(t0):
+        raise ValueError(f"run_up.t1: must be after t0 = {t0!r}, got {t1!r}")
+    return LinearRamp(*(jnp.asarray(x, dtype=float) for x in (w0, w1, t0, t1)))
+
+
+def coast_down(w0, w1, t1, t0=0.0):
+    """Linear coast-down from ``w0`` at ``t0`` to ``w1 < w0`` at ``t1`` (a :func:`run_up` going down)."""
+    return run_up(w0, w1, t1, t0)
+
+
+def as_profile(speed):
+    """A number (constant speed), a callable (:class:`SpeedFunction`) or a profile, as a profile."""
+    if isinstance(speed, (ConstantSpeed, LinearRamp, SpeedFunction)):
+        return speed
+    if callable(speed):
+        return SpeedFunction(speed)
+    finite("transient.speed", speed)
+    return ConstantSpeed(jnp.asarray(speed, dtype=float))
+
+
+@pytree_dataclass(static=("node",))
+class Unbalance:
+    """Mass unbalance ``me`` [kg m] at ``node``, at angle ``phase`` [rad] from the x axis when the angle is 0.
+
+    The force (Friswell et al. 2010 eq. 3.118; thesis 000 eq. 3.64 at constant
+    speed), with ``w = r W``, ``w' = r W'``, ``a = r theta + phase`` and ``r``
+    the speed ratio of the node's shaft, is
+    ``me (w^2 cos a + w' sin a, w^2 sin a - w' cos a)``.
+    """
+
+    node: int
+    me: object
+    phase: object = 0.0
+
+    def __post_init__(self):
+        if isinstance(self.node, bool) or int(self.node) != self.node or self.node < 0:
+            raise ValueError(f"Unbalance.node: must be a non-negative integer, got {self.node!r}")
+        nonnegative("Unbalance.me", self.me)
+        finite("Unbalance.phase", self.phase)
+
+
+# ------------------------------------------------------------------------------------------------ result
 @pytree_dataclass(static=("probes", "method", "dof_labels"))
 class TransientResult:
     """Result of :func:`transient` (arrays at the stored times).
@@ -188,25 +331,28 @@ def _unbalance_force(pl, prof, t, th):
     return jnp.stack([me * (W**2 * c + Wd * s), me * (W**2 * s - Wd * c)], axis=1).reshape(-1)
 
 
-# ------------------------------------------------------------------------------------------------ engine
-def _impl(rotor, elements, prof, unbalance, gvec, loads, basis, q0, v0, th0, t0, dt_out, beta, gamma, newton_tol,
-          max_disp, *, method, k, n_out, probe_idx, store_velocity, checkpoint, newton_maxiter, force_fn, U_np):
-    elements = tuple(e.bind(rotor) for e in elements)
-    pl = _plant(rotor, elements, unbalance, gvec, loads, basis, U_np)
-    bearings = rotor.bearings[0]
+# ------------------------------------------------------------------------------------------------ scan
+_plant_jit = jax.jit(lambda rotor, unbalance, gvec, loads, basis, U_key: _plant(rotor, unbalance, gvec, loads,
+                                                                                   basis, U_key.a),
+                     static_argnames=("U_key",))
+
+
+def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_out, beta, gamma, newton_tol,
+          max_disp, *, method, k, n_out, probe_idx, store_velocity, checkpoint, newton_maxiter, force_fn):
     h = dt_out / k
-    U = pl["U"]
+    U, M, Tt = pl["U"], pl["M"], pl["Tt"]
     ne = len(elements)
-    M = pl["M"]
-    Tt = pl["Tt"]
     if basis is None:
         z0, w0 = q0, v0
     else:
-        MT = pl["Tt"] @ reduced_parts(rotor)["M"]
+        MT = Tt @ pl["Mphys"]
         z0, w0 = jnp.linalg.solve(M, MT @ q0), jnp.linalg.solve(M, MT @ v0)
-    scale = min([e.length_scale() for e in elements], key=lambda x: 0) if ne else 1e-6
-    scale = jnp.min(jnp.stack([jnp.asarray(e.length_scale(), float) for e in elements])) if ne else scale
-    nopts = (newton_tol * scale, newton_tol, newton_maxiter)
+    nopts = (newton_tol * length_scale(elements), newton_tol, newton_maxiter)
+    Minv = jnp.linalg.solve(M, jnp.eye(M.shape[0]))
+    KDc = _speed_matrices(pl, bearings, prof.speed(t0)) if prof.constant else None
+
+    def KD(t):
+        return KDc if prof.constant else _speed_matrices(pl, bearings, prof.speed(t))
 
     def f_lin(t, th):
         f = pl["f0"] + (pl["Bu"] @ _unbalance_force(pl, prof, t, th) if unbalance else 0.0)
@@ -216,16 +362,10 @@ def _impl(rotor, elements, prof, unbalance, gvec, loads, basis, q0, v0, th0, t0,
         return f
 
     def F_el(dp, vp, t, th):
-        return _element_forces(elements, dp, vp, prof.speed(t), t, th) if ne else jnp.zeros(0)
+        return element_forces(elements, dp, vp, prof.speed(t), t, th)
 
     def angle_at(t, tau, th):
         return th + angle_increment(prof, t, tau)
-
-    Minv = jnp.linalg.solve(M, jnp.eye(M.shape[0]))
-    KDc = _speed_matrices(pl, bearings, prof.speed(t0)) if prof.constant else None
-
-    def KD(t):
-        return KDc if prof.constant else _speed_matrices(pl, bearings, prof.speed(t))
 
     def accel(t, z, v, th):
         K, D = KD(t)
@@ -236,53 +376,44 @@ def _impl(rotor, elements, prof, unbalance, gvec, loads, basis, q0, v0, th0, t0,
 
     if method == "newmark":
         c0, c1 = 1.0 / (beta * h * h), gamma / (beta * h)
-        if prof.constant:
-            Kc, Dc = KDc
-            NM = newmark_matrices(M, Kc, Dc, U, h, beta, gamma)
+        NM = newmark_matrices(M, KDc[0], KDc[1], U, h, beta, gamma) if prof.constant else None
 
-            def lin_solve(qt, vt, t1):
-                th1 = lin_solve.th1
+        def lin_solve(qt, vt, t1, th1):
+            if prof.constant:
                 return NM["AE"] @ qt - NM["AD"] @ vt + NM["Ai"] @ f_lin(t1, th1), NM["AiU"], NM["S"]
-        else:
-            def lin_solve(qt, vt, t1):
-                K1, D1 = KD(t1)
-                E = c0 * M + c1 * D1
-                b = f_lin(t1, lin_solve.th1) + E @ qt - D1 @ vt
-                sol = jnp.linalg.solve(E + K1, jnp.concatenate([b[:, None], U], axis=1))
-                AiU = sol[:, 1:]
-                return sol[:, 0], AiU, U.T @ AiU
+            K1, D1 = KD(t1)
+            E = c0 * M + c1 * D1
+            sol = jnp.linalg.solve(E + K1, jnp.concatenate([(f_lin(t1, th1) + E @ qt - D1 @ vt)[:, None], U], 1))
+            return sol[:, 0], sol[:, 1:], U.T @ sol[:, 1:]
 
     def step(c):
         t = t0 + c["i"] * h
         t1 = t + h
         if method == "newmark":
             th1 = angle_at(t, h, c["th"])
-            lin_solve.th1 = th1
-            nlf = (lambda dp, vp, tt: F_el(dp, vp, tt, th1)) if ne else None
-            z1, v1, a1, F1, ok = newmark_step((c["z"], c["v"], c["a"], c["F"]), t1, h, beta, gamma, lin_solve, nlf,
-                                              U, nopts)
+            ls = lambda qt, vt, tt: lin_solve(qt, vt, tt, th1)                         # noqa: E731
+            nlf = (lambda dp, vp, tt: F_el(dp, vp, tt, th1)) if ne else None           # noqa: E731
+            z1, v1, a1, F1, ok = newmark_step((c["z"], c["v"], c["a"], c["F"]), t1, h, beta, gamma, ls, nlf, U,
+                                              nopts)
         else:
             z1, v1, th1, _ = rk4_step((c["z"], c["v"], c["th"]), t, h, accel, angle_at)
             a1, F1, ok = c["a"], c["F"], jnp.asarray(True)
-        d1 = U.T @ z1
         good = jnp.all(jnp.isfinite(z1)) & jnp.all(jnp.isfinite(v1)) & jnp.all(jnp.isfinite(a1)) & ok
+        clear, worst = jnp.asarray(True), jnp.asarray(-1)
         if ne:
-            dmag = jnp.sqrt(jnp.sum(d1.reshape(-1, 2) ** 2, axis=1))
-            good = good & (jnp.max(dmag) <= max_disp)
-            rat = _ratios(elements, d1)
-            clear = jnp.all(rat < 1.0)
-            worst = jnp.argmax(rat)
-        else:
-            clear, worst = jnp.asarray(True), jnp.asarray(-1)
-        new_status = jnp.where(~good, 1, jnp.where(~clear, 2, 0))
-        first = (c["status"] == 0) & (new_status != 0)
-        upd = (c["status"] == 0) & (new_status == 0)
+            d1 = U.T @ z1
+            good = good & (jnp.max(jnp.sqrt(jnp.sum(d1.reshape(-1, 2) ** 2, axis=1))) <= max_disp)
+            rat = clearance_ratios(elements, d1)
+            clear, worst = jnp.all(rat < 1.0), jnp.argmax(rat)
+        new = jnp.where(~good, 1, jnp.where(~clear, 2, 0)).astype(jnp.int32)
+        first = (c["status"] == 0) & (new != 0)
+        upd = (c["status"] == 0) & (new == 0)
         out = dict(c)
         for key, val in (("z", z1), ("v", v1), ("a", a1), ("F", F1), ("th", th1)):
-            out[key] = jnp.where(upd, val, c[key])
-        out["status"] = jnp.where(first, new_status, c["status"])
+            out[key] = jnp.where(upd, val, c[key])           # freeze on failure: no NaN reaches the outputs
+        out["status"] = jnp.where(first, new, c["status"])
         out["fail_t"] = jnp.where(first, t1, c["fail_t"])
-        out["fail_el"] = jnp.where(first & (new_status == 2), worst, c["fail_el"])
+        out["fail_el"] = jnp.where(first & (new == 2), worst, c["fail_el"])
         out["i"] = c["i"] + 1
         return out
 
@@ -292,25 +423,21 @@ def _impl(rotor, elements, prof, unbalance, gvec, loads, basis, q0, v0, th0, t0,
         dp, vp = U.T @ z, U.T @ v
         F = c["F"] if method == "newmark" else F_el(dp, vp, t, th)
         q = z if basis is None else basis @ z
-        vv = v if basis is None else basis @ v
         o = dict(t=t, speed=prof.speed(t), angle=th, F=F.reshape(ne, 2), d=dp.reshape(ne, 2))
-        o["q"] = q if probe_idx is None else q[np.asarray(probe_idx, dtype=int)]
+        sel = (lambda a: a) if probe_idx is None else (lambda a: a[np.asarray(probe_idx, dtype=int)])  # noqa: E731
+        o["q"] = sel(q)
         if store_velocity:
-            o["v"] = vv if probe_idx is None else vv[np.asarray(probe_idx, dtype=int)]
+            o["v"] = sel(v if basis is None else basis @ v)
         return o
 
-    # initial state
     F0 = F_el(U.T @ z0, U.T @ w0, t0, th0)
     K0_, D0_ = KD(t0)
-    f_init = f_lin(t0, th0) - K0_ @ z0 - D0_ @ w0 + (U @ F0 if ne else 0.0)
-    a0 = Minv @ f_init
+    a0 = Minv @ (f_lin(t0, th0) - K0_ @ z0 - D0_ @ w0 + (U @ F0 if ne else 0.0))
+    r0 = clearance_ratios(elements, U.T @ z0) if ne else jnp.zeros(1)
+    bad0 = jnp.any(r0 >= 1.0)
     carry = dict(z=z0, v=w0, a=a0, F=F0, th=jnp.asarray(th0, float), i=jnp.zeros((), jnp.int64),
-                 status=jnp.zeros((), jnp.int32), fail_t=jnp.asarray(jnp.nan), fail_el=jnp.asarray(-1, jnp.int64))
-    if ne:
-        bad0 = jnp.any(_ratios(elements, U.T @ z0) >= 1.0)
-        carry["status"] = jnp.where(bad0, 2, 0).astype(jnp.int32)
-        carry["fail_t"] = jnp.where(bad0, t0, jnp.nan)
-        carry["fail_el"] = jnp.where(bad0, jnp.argmax(_ratios(elements, U.T @ z0)), -1)
+                 status=jnp.where(bad0, 2, 0).astype(jnp.int32), fail_t=jnp.where(bad0, t0, jnp.nan),
+                 fail_el=jnp.where(bad0 & (ne > 0), jnp.argmax(r0), -1).astype(jnp.int64))
 
     def inner(c, _):
         return step(c), None
@@ -326,28 +453,218 @@ def _impl(rotor, elements, prof, unbalance, gvec, loads, basis, q0, v0, th0, t0,
     obs = jax.tree_util.tree_map(lambda a, b: jnp.concatenate([a[None], b], axis=0), obs0, obs)
     qf = carry["z"] if basis is None else basis @ carry["z"]
     vf = carry["v"] if basis is None else basis @ carry["v"]
-    return obs, dict(status=carry["status"], fail_t=carry["fail_t"], fail_el=carry["fail_el"], q=qf, v=vf), h
+    return obs, dict(status=carry["status"], fail_t=carry["fail_t"], fail_el=carry["fail_el"], q=qf, v=vf, h=h)
 
 
-_STATIC = ("method", "k", "n_out", "probe_idx", "store_velocity", "checkpoint", "newton_maxiter", "force_fn", "U_np")
+_impl_jit = jax.jit(_impl, static_argnames=("method", "k", "n_out", "probe_idx", "store_velocity", "checkpoint",
+                                            "newton_maxiter", "force_fn"))
 
 
-class _Key:
-    """Hashable wrapper of a numpy array for static arguments."""
-
-    def __init__(self, a):
-        self.a = np.asarray(a)
-        self._h = hash((self.a.shape, self.a.tobytes()))
-
-    def __hash__(self):
-        return self._h
-
-    def __eq__(self, other):
-        return isinstance(other, _Key) and self.a.shape == other.a.shape and np.array_equal(self.a, other.a)
+# ------------------------------------------------------------------------------------------------ API
+def _tracing(*xs):
+    return any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves(xs))
 
 
-def _impl_key(*args, U_np, **kw):
-    return _impl(*args, U_np=U_np.a, **kw)
+def _time_grid(t, dt, substeps):
+    """Validate the output grid; returns ``(t0, spacing, n_out, k)``."""
+    if _tracing(t):
+        ta = jnp.asarray(t, float)
+        if ta.ndim != 1 or ta.shape[0] < 2:
+            raise ValueError(f"transient.t: expected a 1-D array of at least 2 output times, got shape {ta.shape}")
+        if dt is not None and not _tracing(dt):
+            raise ValueError("transient.dt: with traced output times give substeps= instead of dt=")
+        return ta[0], ta[1] - ta[0], ta.shape[0], int(substeps or 1)
+    ta = np.asarray(t, dtype=float)
+    if ta.ndim != 1 or ta.size < 2:
+        raise ValueError(f"transient.t: expected a 1-D array of at least 2 output times, got shape {ta.shape}")
+    finite("transient.t", ta)
+    dif = np.diff(ta)
+    if np.any(dif <= 0):
+        i = int(np.nonzero(dif <= 0)[0][0])
+        raise ValueError(f"transient.t: times must be strictly increasing; t[{i + 1}] = {ta[i + 1]!r} <= "
+                         f"t[{i}] = {ta[i]!r}")
+    sp = (ta[-1] - ta[0]) / (ta.size - 1)
+    if np.max(np.abs(dif - sp)) > 1e-6 * sp:
+        raise ValueError(f"transient.t: output times must be equally spaced (spacing from {dif.min():.6g} to "
+                         f"{dif.max():.6g} s); integrate with dt= and store at equal intervals")
+    if dt is not None and substeps is not None:
+        raise ValueError("transient: give dt= or substeps=, not both")
+    if dt is not None:
+        positive("transient.dt", dt)
+        k = max(1, int(np.ceil(sp / float(dt) * (1 - 1e-9))))
+    else:
+        k = 1 if substeps is None else int(substeps)
+        if k < 1:
+            raise ValueError(f"transient.substeps: must be a positive integer, got {substeps!r}")
+    return float(ta[0]), float(sp), int(ta.size), k
 
 
-_impl_jit = jax.jit(_impl_key, static_argnames=_STATIC)
+def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, loads=None, force=None,
+              method="newmark", beta=0.25, gamma=0.5, dt=None, substeps=None, q0=None, v0=None, angle0=0.0,
+              basis=None, probes=None, store_velocity=False, checkpoint=True, newton_tol=1e-10, newton_maxiter=30,
+              max_displacement=None, check_dt=True):
+    """Transient response of a rotor with nonlinear force elements (module docstring).
+
+    Parameters
+    ----------
+    rotor : Rotor
+        Linear model (shaft, disks, linear bearings, supports).
+    t : (n_out,) array
+        Equally spaced output times [s] (may be traced, e.g. under ``vmap``;
+        then give ``substeps``). The state at ``t[0]`` is the initial state.
+    speed : float, callable or profile
+        Reference speed [rad/s]: a number, ``f(t)``, :func:`run_up`, :func:`coast_down`, ...
+    elements : sequence of force elements (:mod:`rotorjax.forces`)
+    unbalance : sequence of :class:`Unbalance` or ``(node, me, phase)`` tuples
+    gravity : float or (2,), optional
+        ``g`` [m/s^2] along -y, or ``(gx, gy)``.
+    loads : list of (node, dof, value) or (n_dof,) array, optional
+        Constant loads [N, N m].
+    force : callable ``force(t) -> (n_dof,)``, optional
+        External force on the free DOFs (JAX-traceable; a new function object recompiles).
+    method : {'newmark', 'rk4'}
+    beta, gamma : float
+        Newmark parameters (average acceleration 1/4, 1/2 by default; ``beta > 0``, ``gamma >= 1/2``).
+    dt : float, optional
+        Largest integration step [s]; the step is the output spacing divided by
+        ``k = ceil(spacing / dt)``. Default: one step per output (or ``substeps``).
+    substeps : int, optional
+        Integration steps per output interval (instead of ``dt``).
+    q0, v0 : (n_dof,) arrays or 'equilibrium', optional
+        Initial displacement / velocity on the free DOFs (zero by default);
+        ``q0='equilibrium'`` starts from :func:`rotorjax.static_equilibrium`.
+    angle0 : float
+        Rotation angle at ``t[0]`` [rad].
+    basis : (n_dof, m) array, optional
+        Reduction basis ``q = T z`` (e.g. :func:`transient_basis`).
+    probes : sequence of (node, dof), optional
+        DOFs to store (default: all free DOFs).
+    store_velocity : bool
+    checkpoint : bool
+        ``jax.checkpoint`` the outer scan body (bounded memory in reverse mode).
+    newton_tol, newton_maxiter :
+        Newmark's Newton iterations: stop when the update is below
+        ``newton_tol * (clearance + |d|)``.
+    max_displacement : float, optional
+        Element displacement [m] above which the run counts as diverged.
+    check_dt : bool
+        Refuse explicit steps beyond the stability limit (below).
+
+    Returns
+    -------
+    TransientResult
+
+    Raises
+    ------
+    ValueError
+        Non-increasing or unequally spaced ``t``; unknown method; invalid
+        Newmark parameters; elements on fixed or missing DOFs; and, for
+        ``method='rk4'``, ``dt * w_max > 2.8`` with ``w_max`` the highest
+        undamped natural frequency of the (reduced) model with the elements
+        linearised at the initial state (:func:`highest_frequency`); for
+        Newmark with ``2 beta < gamma`` (conditionally stable),
+        ``dt * w_max > 1 / sqrt(gamma / 2 - beta)``.
+    """
+    require_x64()
+    if method not in ("newmark", "rk4"):
+        raise ValueError(f"transient.method: use 'newmark' or 'rk4', got {method!r}")
+    t0, sp, n_out, k = _time_grid(t, dt, substeps)
+    elements = check_elements(rotor, elements)
+    unbalance = tuple(u if isinstance(u, Unbalance) else Unbalance(*u) for u in unbalance)
+    for i, u in enumerate(unbalance):
+        rotor.dof_index(u.node, "x")
+    prof = as_profile(speed)
+    if not _tracing(beta, gamma):
+        if not float(beta) > 0:
+            raise ValueError(f"transient.beta: must be positive (this Newmark form divides by beta), got {beta!r}")
+        if float(gamma) < 0.5:
+            raise ValueError(f"transient.gamma: must be >= 0.5 (smaller values are unstable), got {gamma!r}")
+    if probes is None:
+        probe_idx, labels = None, _dof_labels(rotor)
+    else:
+        probes = tuple((int(n), str(d)) for n, d in probes)
+        probe_idx = tuple(rotor.dof_index(n, d) for n, d in probes)
+        labels = probes
+    if isinstance(q0, str):
+        if q0 != "equilibrium":
+            raise ValueError(f"transient.q0: an array or 'equilibrium', got {q0!r}")
+        from .static import static_equilibrium
+        q0 = static_equilibrium(rotor, elements, prof.speed(t0), gravity, loads, t0).q
+    q0 = jnp.zeros(rotor.n_dof) if q0 is None else jnp.asarray(q0, float)
+    v0 = jnp.zeros(rotor.n_dof) if v0 is None else jnp.asarray(v0, float)
+    for nm, x in (("q0", q0), ("v0", v0)):
+        if x.shape != (rotor.n_dof,):
+            raise ValueError(f"transient.{nm}: expected shape ({rotor.n_dof},) (the free DOFs), got {x.shape}")
+    h = sp / k
+    explicit = method == "rk4" or (not _tracing(beta, gamma) and 2 * float(beta) < float(gamma))
+    if check_dt and explicit and not _tracing(rotor, elements, basis, q0, h, prof.speed(t0)):
+        wmax = highest_frequency(rotor, elements, float(prof.speed(t0)), basis, q0, t0)
+        limit = RK4_LIMIT if method == "rk4" else 1.0 / np.sqrt(0.5 * float(gamma) - float(beta))
+        if h * wmax > limit:
+            raise ValueError(
+                f"transient.dt: dt = {h:.4g} s exceeds the {method} stability limit dt * w_max <= {limit:.3g} "
+                f"(highest natural frequency w_max = {wmax:.5g} rad/s, so dt <= {limit / wmax:.4g} s); use a "
+                "smaller dt, method='newmark' (average acceleration is unconditionally stable) or a reduced basis")
+    U = port_matrix(rotor, elements)
+    gvec = gravity_vector(gravity)
+    md = jnp.inf if max_displacement is None else jnp.asarray(max_displacement, float)
+    bound = tuple(e.bind(rotor) for e in elements)
+    pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, _Key(U))
+    obs, fin = _impl_jit(pl, rotor.bearings[0], bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float), jnp.asarray(t0, float), jnp.asarray(sp, float),
+                         jnp.asarray(beta, float), jnp.asarray(gamma, float), jnp.asarray(newton_tol, float), md,
+                         method=method, k=int(k), n_out=int(n_out), probe_idx=probe_idx,
+                         store_velocity=bool(store_velocity), checkpoint=bool(checkpoint),
+                         newton_maxiter=int(newton_maxiter), force_fn=force)
+    return TransientResult(t=obs["t"], q=obs["q"], v=obs.get("v"), forces=obs["F"], displacements=obs["d"],
+                           speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
+                           fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
+                           probes=probes, method=method, dof_labels=labels)
+
+
+def transient_basis(rotor, n_basis, elements=(), speed=0.0, shift=None):
+    """Reduction basis for transients: :func:`rotorjax.modal_basis` plus attachment shapes at the element ports.
+
+    ``modal_basis`` adds static shapes only at the rotor's own bearings; nonlinear
+    elements act elsewhere, so their ports get static (residual-flexibility)
+    shapes ``(K_ref + s M)^-1 U`` as well, with ``K_ref`` the symmetric
+    stiffness plus each element linearised at zero displacement (positive part).
+    The result is re-orthonormalised (``T^T M T = I``) by a Rayleigh-Ritz step.
+
+    Parameters
+    ----------
+    rotor : Rotor
+    n_basis : int
+        Undamped modes kept (as for ``modal_basis``).
+    elements : sequence of force elements
+    speed : float
+        Speed for the stiffness.
+    shift : float, optional
+        Mass shift ``s`` (free-free rotors); default ``1e-6 * max(diag K / diag M)``.
+
+    Returns
+    -------
+    T : (n_dof, m) numpy array
+    """
+    import scipy.linalg
+    from ..reduction import modal_basis
+    elements = check_elements(rotor, elements)
+    T0 = np.asarray(modal_basis(rotor, n_basis, speed))
+    if not elements:
+        return T0
+    s = assemble(rotor, speed)
+    M, K = np.asarray(s.M), np.asarray(s.K)
+    K = 0.5 * (K + K.T)
+    U = port_matrix(rotor, elements)
+    for i, e in enumerate(tuple(e.bind(rotor) for e in elements)):
+        Ke = np.asarray(e.linearize((0.0, 0.0), (0.0, 0.0), speed, 0.0)[0])
+        w, V = np.linalg.eigh(0.5 * (Ke + Ke.T))
+        K = K + U[:, 2 * i:2 * i + 2] @ (V * np.maximum(w, 0.0)) @ V.T @ U[:, 2 * i:2 * i + 2].T
+    sh = 1e-6 * np.max(np.diag(K) / np.diag(M)) if shift is None else float(shift)
+    S = np.linalg.solve(K + sh * M, U)
+    S = S - T0 @ (T0.T @ (M @ S))
+    g, V = np.linalg.eigh(S.T @ M @ S)
+    keep = g > 1e-12 * g.max()
+    Phi = np.concatenate([T0, (S @ V[:, keep]) / np.sqrt(g[keep])], axis=1)
+    Mr, Kr = Phi.T @ M @ Phi, Phi.T @ K @ Phi
+    _, Q = scipy.linalg.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
+    return Phi @ Q

@@ -277,8 +277,7 @@ class Peak:
     Attributes
     ----------
     speed : float
-        Peak speed ``N_c``: minimum of a local quartic through ``1/A^2`` at the 5 grid points
-        around the grid maximum.
+        Peak speed ``N_c`` (refined between grid points, see :func:`peaks`).
     amplitude : float
         Peak amplitude (same units as the response).
     n1, n2 : float or None
@@ -352,23 +351,77 @@ def _crossing(x, y, level, i, step):
     return None
 
 
-def _refine_peak(x, a, i):
-    """Peak speed and amplitude: minimum of a local polynomial (up to 5 points) through ``1/a^2``."""
-    n = len(a)
-    lo, hi = max(0, i - 2), min(n, i + 3)
-    g = 1.0 / a ** 2
-    if not np.all(np.isfinite(g[lo:hi])):
-        lo, hi = i - 1, i + 2
-    c, h = _local_poly(x, g, lo, hi, i)
-    dc = np.polyder(c)
-    cand = [float(r.real) for r in np.roots(dc) if abs(r.imag) < 1e-9 and
-            (x[i - 1] - x[i]) / h <= r.real <= (x[i + 1] - x[i]) / h]
-    best, gbest = 0.0, float(np.polyval(c, 0.0))
-    for t in cand:
-        gv = float(np.polyval(c, t))
-        if 0 < gv < gbest:
-            best, gbest = t, gv
-    return float(x[i] + best * h), max(1.0 / math.sqrt(gbest), float(a[i])) if gbest > 0 else float(a[i])
+def _components(result, node, dof):
+    """Complex series whose moduli make up the amplitude measure ``dof``, and how they combine."""
+    if isinstance(dof, str) and dof in ("major", "minor", "forward", "backward"):
+        X, Y = result.dof(node, "x"), result.dof(node, "y")
+        zs = [0.5 * (X + 1j * Y), 0.5 * (X - 1j * Y)]         # forward and backward circles
+        comb = {"major": lambda f, b: f + b, "minor": lambda f, b: np.abs(f - b),
+                "forward": lambda f, b: f, "backward": lambda f, b: b}[dof]
+        return zs, lambda mods: comb(mods[0], mods[1])
+    return [result.dof(node, dof)], lambda mods: mods[0]
+
+
+def _pole_model(x, z, i):
+    """One-pole model ``z ~ a + b / (x - p)`` through the complex samples at ``i - 1, i, i + 1``.
+
+    Near an isolated mode the response is a pole term plus a slowly varying rest, so
+    the model locates a peak that the grid does not resolve (bandwidth below the step).
+    Solves ``z_k x_k = p z_k + a x_k - c`` (``c = a p - b``) exactly; None if degenerate
+    (a component that is zero at the three points, e.g. the backward circle of an
+    isotropic rotor, is modelled as zero).
+    """
+    xs, zs = x[i - 1:i + 2], z[i - 1:i + 2]
+    if np.max(np.abs(zs)) <= 1e-13 * max(np.max(np.abs(z[np.isfinite(z)]), initial=0.0), 1e-300):
+        return lambda t: np.zeros_like(t, dtype=complex)       # a component that does not move
+    A = np.stack([zs, xs.astype(complex), -np.ones(3, complex)], axis=1)
+    try:
+        p, a, c = np.linalg.solve(A, zs * xs)
+    except np.linalg.LinAlgError:
+        return None
+    b = a * p - c
+    if not (np.isfinite(p) and np.isfinite(a) and np.isfinite(b)):
+        return None
+    return lambda t: a + b / (t - p)
+
+
+def _model_peak(x, result, node, dof, i, level_of=None):
+    """Peak and half-power speeds from one-pole models of each component, on a dense local grid.
+
+    Returns ``(nc, amp, n1, n2)`` with None for a half-power speed outside the model's range
+    (``x[i-2] .. x[i+2]``), or None when a model cannot be built or its maximum is not interior.
+    """
+    zs, comb = _components(result, node, dof)
+    models = [_pole_model(x, np.asarray(z, dtype=complex), i) for z in zs]
+    if any(m is None for m in models):
+        return None
+    lo, hi = x[max(0, i - 2)], x[min(len(x) - 1, i + 2)]
+    t = np.linspace(lo, hi, 8001)
+    with np.errstate(all="ignore"):
+        amp = comb([np.abs(m(t)) for m in models])
+    k = int(np.nanargmax(amp))
+    if not (x[i - 1] < t[k] < x[i + 1]) or not np.all(np.isfinite(amp)):
+        return None
+    if 0 < k < len(t) - 1:                          # parabola through the dense maximum
+        y0, y1, y2 = amp[k - 1:k + 2]
+        den = y0 - 2 * y1 + y2
+        dk = 0.5 * (y0 - y2) / den if den < 0 else 0.0
+        nc = float(t[k] + dk * (t[1] - t[0]))
+        top = float(comb([np.abs(m(np.array([nc]))) for m in models])[0])
+    else:
+        nc, top = float(t[k]), float(amp[k])
+    level = top / math.sqrt(2.0)
+
+    def cross(step):
+        j = k
+        while 0 <= j + step < len(t):
+            if amp[j + step] <= level:
+                a0, a1 = amp[j], amp[j + step]
+                return float(t[j] + (a0 - level) / (a0 - a1) * (t[j + step] - t[j]))
+            j += step
+        return None
+
+    return nc, top, cross(-1), cross(+1)
 
 
 def peaks(result, node, dof="major", operating=None, min_relative=1e-3):
@@ -392,10 +445,21 @@ def peaks(result, node, dof="major", operating=None, min_relative=1e-3):
     -------
     list of Peak
         In increasing speed. Amplification factor by the half-power method
-        ``AF = N_c / (N_2 - N_1)`` (API 684, half-power bandwidth method);
-        ``1/A^2``, smooth and nearly quadratic through a resonance, is
-        interpolated by local polynomials (quartic for the peak, cubic for the
-        half-power crossings).
+        ``AF = N_c / (N_2 - N_1)`` (API 684, half-power bandwidth method).
+
+    Notes
+    -----
+    Refinement between grid points: each complex component of the amplitude
+    (the DOF or probe; for orbit measures the forward and backward circles
+    ``(X +- iY)/2``) is fitted at the grid maximum and its two neighbours by
+    a one-pole model ``a + b / (W - p)``, exact for a single mode apart from
+    the slowly varying rest; the peak and, when they fall within two grid
+    steps, the half-power speeds are read from the model on a dense local
+    grid. Half-power speeds further out (a well resolved peak) come from a
+    cubic interpolation of ``1/A^2`` between grid points. The peak is thus
+    located far below the grid step even for very sharp resonances; the
+    amplification factor is reliable when the one-pole picture holds (no
+    second mode within the half-power band).
     """
     x = np.asarray(result.x_axis, dtype=float)
     a = np.asarray(result.amplitude(node, dof), dtype=float)
@@ -413,10 +477,16 @@ def peaks(result, node, dof="major", operating=None, min_relative=1e-3):
             continue
         if not (a[i] > a[i - 1] and a[i] >= a[i + 1]) or a[i] < min_relative * top:
             continue
-        nc, amp = _refine_peak(x, a, i)
+        fit = _model_peak(x, result, node, dof, i)
+        if fit is None:
+            nc, amp, n1, n2 = float(x[i]), float(a[i]), None, None
+        else:
+            nc, amp, n1, n2 = fit
+            amp = max(amp, float(a[i]))
         level = amp / math.sqrt(2.0)
-        n1 = _crossing(x, a, level, i, -1)
-        n2 = _crossing(x, a, level, i, +1)
+        with np.errstate(divide="ignore"):
+            n1 = n1 if n1 is not None else _crossing(x, a, level, i, -1)
+            n2 = n2 if n2 is not None else _crossing(x, a, level, i, +1)
         af = float(nc / (n2 - n1)) if n1 is not None and n2 is not None and n2 > n1 else None
         margin = req = None
         if operating is not None:

@@ -133,15 +133,20 @@ def _solve(model, rotor, speed, basis, q0, n_iter):
 
     q_hi, g_hi, _ = jax.lax.while_loop(lambda c: (c[1] < 0) & (c[2] < 60), grow, (q0, g(q0), 0))
 
-    def body(_, c):
-        lo, hi, q = c
+    def body(c):
+        lo, hi, q, dq, k = c
         gq, dg = jax.jvp(g, (q,), (jnp.ones_like(q),))
         lo, hi = jnp.where(gq < 0, q, lo), jnp.where(gq < 0, hi, q)
         step = q - gq / jnp.where(dg == 0, 1e-300, dg)
-        q = jnp.where((step > lo) & (step < hi), step, 0.5 * (lo + hi))
-        return lo, hi, q
+        q_new = jnp.where((step > lo) & (step < hi), step, 0.5 * (lo + hi))
+        return lo, hi, q_new, jnp.abs(q_new - q), k + 1
 
-    lo, hi, q = jax.lax.fori_loop(0, n_iter, body, (jnp.zeros_like(q_hi), q_hi, 0.5 * q_hi))
+    def more(c):
+        lo, hi, q, dq, k = c
+        return (k < n_iter) & (dq > 1e-13 * jnp.abs(q)) & (hi - lo > 1e-14 * hi)
+
+    init = (jnp.zeros_like(q_hi), q_hi, 0.5 * q_hi, jnp.inf, 0)
+    lo, hi, q, _, _ = jax.lax.while_loop(more, body, init)
     return jnp.where(g0 >= 0, 0.0, q)
 
 
@@ -183,7 +188,8 @@ def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=
     q_guess : float
         Initial bracket end [N/m]; doubled until the rotor is unstable.
     n_iter : int
-        Newton/bisection iterations.
+        Largest number of Newton/bisection iterations (it stops when q* has
+        converged to 1e-13 relative).
 
     Returns
     -------
