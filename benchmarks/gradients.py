@@ -69,7 +69,7 @@ def main(argv=None):
     # spot-check the gradient against central differences on three elements
     checks = []
     for i in (0, mid, a.elements - 1):
-        h = 1e-4 * float(d0[i])
+        h = 1e-3 * float(d0[i])       # q* carries root-finding and eigenvalue round-off: smaller steps are noisy
         fd = (float(q_of(d0.at[i].add(h))) - float(q_of(d0.at[i].add(-h)))) / (2 * h)
         checks.append(abs(g[i] - fd) / abs(fd))
     n = a.elements

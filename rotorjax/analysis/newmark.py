@@ -60,7 +60,7 @@ def newton_ports(resid, guess, atol, rtol, maxiter):
             dx = jnp.linalg.solve(J, -r)
             return it + 1, x + dx, jnp.max(jnp.abs(dx)), r
 
-        it, x, dxn, _ = jax.lax.while_loop(cond, body, (jnp.zeros((), int), x0, jnp.asarray(jnp.inf),
+        it, x, dxn, _ = jax.lax.while_loop(cond, body, (jnp.zeros((), int), x0, jnp.asarray(1e300),
                                                          jnp.zeros_like(x0)))
         ok = (dxn <= atol + rtol * jnp.max(jnp.abs(x))) & jnp.all(jnp.isfinite(x))
         return x, ok
