@@ -1,0 +1,343 @@
+"""Identification of bearing coefficients from measured unbalance responses.
+
+Given a rotor model whose bearings are unknown and measured synchronous responses
+(complex amplitudes at probes, at several speeds, for one or more unbalance load
+cases), find the 8 coefficients of chosen bearings that make the model reproduce
+the measurements, by weighted least squares
+
+    min_theta  1/2 sum |(H_model(theta) - H_measured) / sigma|^2
+
+with theta the scaled parameters: direct coefficients (kxx, kyy, cxx, cyy) as
+``log(c / c_ref)`` so that they stay positive (the bounds of the problem), cross
+coefficients as ``c / c_ref``.  The model response is
+:func:`rotorjax.unbalance_response` (thesis 000 eq. 3.64-3.65), differentiated by
+``jax.jacfwd``.  Solvers: Levenberg-Marquardt (default; Gauss-Newton with a
+Marquardt-scaled damping, Nocedal & Wright 2006 section 10.3) or any optax
+optimiser on the same loss.  The covariance of the estimate is
+``s^2 (J^T J)^-1`` at the optimum (``s^2`` the residual variance, or 1 when
+``sigma`` is the known noise level), mapped to physical units by the chain rule.
+
+Measurement files (:func:`read_unbalance_csv`): a header row, then one row per
+speed::
+
+    speed[rpm], x@3.re, x@3.im, y@3.re, y@3.im, ...
+
+The first column names its unit (``speed[rad/s]``, ``speed[rpm]`` or
+``speed[Hz]``); the others are ``<dof>@<node>.re`` / ``.im`` pairs, in metres.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import re
+import time
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from ..analysis.forced import unbalance_response
+from ..units import to_rads
+
+__all__ = ["UnbalanceMeasurement", "IdentificationResult", "identify_bearings", "read_unbalance_csv",
+           "write_unbalance_csv"]
+
+COEFFS = ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")
+_DIRECT = ("kxx", "kyy", "cxx", "cyy")
+
+
+@dataclasses.dataclass(frozen=True)
+class UnbalanceMeasurement:
+    """Measured synchronous responses of one unbalance load case.
+
+    Attributes
+    ----------
+    speeds : (n_speeds,) [rad/s]
+    unbalances : sequence of Unbalance
+        The known unbalance of this run.
+    probes : tuple of (node, dof)
+        Probe locations, ``dof`` in ``'x', 'y'``.
+    values : (n_speeds, n_probes) complex amplitudes [m] (motion ``Re(A e^{i W t})``).
+    sigma : float or array, optional
+        Standard deviation of the noise on each real and imaginary part [m];
+        None: estimated from the residual.
+    """
+
+    speeds: np.ndarray
+    unbalances: tuple
+    probes: tuple
+    values: np.ndarray
+    sigma: object = None
+
+
+@dataclasses.dataclass(frozen=True)
+class IdentificationResult:
+    """Identified bearing coefficients.
+
+    Attributes
+    ----------
+    coefficients : dict {(bearing, name): value}
+    std : dict {(bearing, name): standard deviation} from the covariance
+    covariance : (p, p) array, physical units, in the order of ``names``
+    names : tuple of (bearing, name)
+    rotor : Rotor with the identified coefficients
+    cost : final 1/2 sum of squared weighted residuals
+    iterations, wall_time : solver iterations and seconds
+    residual_rms : RMS of the unweighted residuals [m]
+    """
+
+    coefficients: dict
+    std: dict
+    covariance: np.ndarray
+    names: tuple
+    rotor: object
+    cost: float
+    iterations: int
+    wall_time: float
+    residual_rms: float
+
+    def table(self):
+        """A text table of the estimates and their standard deviations."""
+        lines = [f"{'bearing':>7} {'coef':>5} {'estimate':>14} {'std':>12}"]
+        for k in self.names:
+            lines.append(f"{k[0]:7d} {k[1]:>5} {self.coefficients[k]:14.6g} {self.std[k]:12.3g}")
+        return "\n".join(lines)
+
+
+def _probe_index(rotor, probes):
+    out = []
+    for p in probes:
+        try:
+            node, dof = p
+        except (TypeError, ValueError):
+            raise ValueError(f"probes: entries must be (node, dof) pairs, got {p!r}") from None
+        if dof not in ("x", "y"):
+            raise ValueError(f"probes: dof must be 'x' or 'y', got {dof!r}")
+        if not (isinstance(node, (int, np.integer)) and 0 <= node < rotor.n_nodes):
+            raise ValueError(f"probes: probe at node {node!r} does not exist (nodes 0..{rotor.n_nodes - 1})")
+        out.append(rotor.dof_index(int(node), dof))
+    return np.asarray(out)
+
+
+def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, start=None, method="lm",
+                      max_iter=50, optimizer=None, tol=1e-12):
+    """Fit bearing coefficients to measured unbalance responses.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The model; its current coefficients of the fitted bearings are the start unless ``start``.
+    measurements : sequence of UnbalanceMeasurement
+        One per load case (two or more independent load cases make all 8 coefficients per bearing
+        identifiable).
+    bearings : sequence of int
+        Bearings to identify (constant coefficients).
+    coefficients : sequence of str
+        Which of the 8 coefficients to fit (others stay as in ``rotor``).
+    start : dict {(bearing, name): value}, optional
+        Starting values.
+    method : {'lm', 'optax'}
+        Levenberg-Marquardt, or an optax optimiser (``optimizer``, default Adam) on the loss.
+    max_iter : int
+    optimizer : optax.GradientTransformation, optional
+    tol : float
+        Relative reduction of the cost below which LM stops.
+
+    Returns
+    -------
+    IdentificationResult
+    """
+    t0 = time.perf_counter()
+    nb = len(rotor.bearings[0])
+    for b in bearings:
+        if not 0 <= b < nb:
+            raise ValueError(f"identify_bearings.bearings: bearing {b} does not exist (rotor has {nb})")
+    for c in coefficients:
+        if c not in COEFFS:
+            raise ValueError(f"identify_bearings.coefficients: unknown coefficient {c!r}; use {COEFFS}")
+    names = tuple((int(b), c) for b in bearings for c in coefficients)
+    if not measurements:
+        raise ValueError("identify_bearings.measurements: give at least one measurement")
+    start = dict(start or {})
+    x0, ref = [], []
+    for b, c in names:
+        v = float(start.get((b, c), np.asarray(rotor.bearings[0][b][c])))
+        if rotor.bearings[0][b]["speeds"] is not None or np.ndim(rotor.bearings[0][b][c]):
+            raise ValueError(f"identify_bearings: bearing {b} is tabulated; identify constant coefficients")
+        if c in _DIRECT and v <= 0:
+            raise ValueError(f"identify_bearings.start: direct coefficient {c} of bearing {b} must start "
+                             f"positive, got {v}")
+        # scale of the coefficient: its own size, or that of the bearing's direct terms for a zero cross term
+        kind = c[0]
+        scale = abs(v) if v != 0 else max(abs(float(start.get((b, kind + 'xx'), rotor.bearings[0][b][kind + 'xx']))), 1.0)
+        ref.append(scale)
+        x0.append(np.log(v / scale) if c in _DIRECT else v / scale)
+    ref = np.asarray(ref)
+    direct = np.asarray([c in _DIRECT for _, c in names])
+    cases = []
+    for m in measurements:
+        idx = _probe_index(rotor, m.probes)
+        vals = np.asarray(m.values)
+        sp = np.asarray(m.speeds, dtype=float)
+        if vals.shape != (sp.size, len(m.probes)):
+            raise ValueError(f"identify_bearings.measurements: values of shape {vals.shape} do not match "
+                             f"{sp.size} speeds x {len(m.probes)} probes")
+        # without a noise level, weight by the RMS amplitude of the case: dimensionless residuals (the
+        # covariance then uses the residual variance, so this choice does not change it)
+        sig = (np.sqrt(np.mean(np.abs(vals) ** 2)) * np.ones(vals.shape) if m.sigma is None
+               else np.broadcast_to(np.asarray(m.sigma, float), vals.shape))
+        cases.append((jnp.asarray(sp), tuple(m.unbalances), idx, jnp.asarray(vals), jnp.asarray(sig)))
+    known_sigma = all(m.sigma is not None for m in measurements)
+
+    def physical(x):
+        return jnp.where(direct, jnp.exp(x), x) * ref
+
+    def model_rotor(x):
+        p = physical(x)
+        r = rotor
+        for (b, c), v in zip(names, p):
+            r = r.with_bearing(b, **{c: v})
+        return r
+
+    def residual(x):
+        r = model_rotor(x)
+        out = []
+        for sp, ub, idx, vals, sig in cases:
+            H = unbalance_response(r, sp, list(ub)).response[:, idx]
+            d = (H - vals) / sig
+            out += [jnp.real(d).ravel(), jnp.imag(d).ravel()]
+        return jnp.concatenate(out)
+
+    res_f = jax.jit(residual)
+    jac_f = jax.jit(jax.jacfwd(residual))
+    x = jnp.asarray(x0, dtype=float)
+    it = 0
+    if method == "lm":
+        lam = 1e-3
+        r0 = res_f(x)
+        cost = 0.5 * float(r0 @ r0)
+        for it in range(1, max_iter + 1):
+            J = jac_f(x)
+            JtJ, g = J.T @ J, J.T @ r0
+            D = jnp.diag(jnp.diag(JtJ))
+            improved = False
+            for _ in range(20):
+                step = -jnp.linalg.solve(JtJ + lam * D, g)
+                x_new = x + step
+                r_new = res_f(x_new)
+                c_new = 0.5 * float(r_new @ r_new)
+                if np.isfinite(c_new) and c_new < cost:
+                    improved = True
+                    break
+                lam *= 10.0
+            if not improved:
+                break
+            rel = (cost - c_new) / max(cost, 1e-300)
+            x, r0, cost = x_new, r_new, c_new
+            lam = max(lam / 10.0, 1e-12)
+            if rel < tol or float(jnp.max(jnp.abs(step))) < 1e-12:
+                break
+    elif method == "optax":
+        import optax
+        opt = optimizer or optax.adam(1e-2)
+        loss = jax.jit(lambda x: 0.5 * jnp.sum(residual(x) ** 2))
+        vg = jax.jit(jax.value_and_grad(lambda x: 0.5 * jnp.sum(residual(x) ** 2)))
+        state = opt.init(x)
+        for it in range(1, max_iter + 1):
+            v, g = vg(x)
+            upd, state = opt.update(g, state, x)
+            x = optax.apply_updates(x, upd)
+        r0 = res_f(x)
+        cost = float(loss(x))
+    else:
+        raise ValueError(f"identify_bearings.method: use 'lm' or 'optax', got {method!r}")
+    J = np.asarray(jac_f(x))
+    r0 = np.asarray(r0)
+    n, p = J.shape
+    s2 = 1.0 if known_sigma else float(r0 @ r0) / max(n - p, 1)
+    cov_x = s2 * np.linalg.pinv(J.T @ J)
+    dpdx = np.where(direct, np.exp(np.asarray(x)), 1.0) * ref          # d physical / d x (diagonal)
+    cov = cov_x * dpdx[:, None] * dpdx[None, :]
+    pv = np.asarray(physical(x))
+    # unweighted residual rms
+    sig_all = np.concatenate([np.concatenate([np.broadcast_to(np.asarray(c[4]), c[3].shape).ravel()] * 2)
+                              for c in cases])
+    rms = float(np.sqrt(np.mean((r0 * sig_all) ** 2)))
+    return IdentificationResult(
+        coefficients={k: float(v) for k, v in zip(names, pv)}, std={k: float(np.sqrt(cov[i, i])) for i, k in
+                                                                    enumerate(names)},
+        covariance=cov, names=names, rotor=model_rotor(x), cost=float(cost), iterations=it,
+        wall_time=time.perf_counter() - t0, residual_rms=rms)
+
+
+_COL = re.compile(r"^(x|y)@(\d+)\.(re|im)$")
+_SPEED = re.compile(r"^speed\[(rad/s|rpm|hz)\]$", re.IGNORECASE)
+
+
+def read_unbalance_csv(path, unbalances, sigma=None):
+    """Read a measured unbalance response (layout in the module docstring).
+
+    Parameters
+    ----------
+    path : str or path
+    unbalances : sequence of Unbalance
+        The unbalance of the run.
+    sigma : float, optional
+        Noise level [m].
+
+    Returns
+    -------
+    UnbalanceMeasurement
+
+    Raises
+    ------
+    ValueError
+        Missing or malformed columns (naming them), a probe with only one of .re / .im, a speed column
+        without a unit, non-numeric values.
+    """
+    with open(path, newline="") as fh:
+        rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
+    if not rows:
+        raise ValueError(f"{path}: empty file")
+    head = [h.strip() for h in rows[0]]
+    m = _SPEED.match(head[0])
+    if not m:
+        raise ValueError(f"{path}: first column must be 'speed[rad/s]', 'speed[rpm]' or 'speed[Hz]' "
+                         f"(the unit must be stated), got {head[0]!r}")
+    unit = m.group(1)
+    probes, cols = [], {}
+    for j, h in enumerate(head[1:], start=1):
+        mm = _COL.match(h)
+        if not mm:
+            raise ValueError(f"{path}: column {j + 1} {h!r} is not of the form '<x|y>@<node>.<re|im>'")
+        key = (int(mm.group(2)), mm.group(1))
+        cols.setdefault(key, {})[mm.group(3)] = j
+        if key not in probes:
+            probes.append(key)
+    for key in probes:
+        for part in ("re", "im"):
+            if part not in cols[key]:
+                raise ValueError(f"{path}: missing column '{key[1]}@{key[0]}.{part}'")
+    if not probes:
+        raise ValueError(f"{path}: no probe columns")
+    try:
+        data = np.asarray([[float(c) for c in r] for r in rows[1:]], dtype=float)
+    except ValueError as e:
+        raise ValueError(f"{path}: non-numeric value ({e})") from None
+    if data.ndim != 2 or data.shape[1] != len(head):
+        raise ValueError(f"{path}: every row needs {len(head)} values")
+    speeds = to_rads(data[:, 0], unit)
+    vals = np.stack([data[:, cols[k]["re"]] + 1j * data[:, cols[k]["im"]] for k in probes], axis=1)
+    return UnbalanceMeasurement(speeds=speeds, unbalances=tuple(unbalances), probes=tuple(probes), values=vals,
+                                sigma=sigma)
+
+
+def write_unbalance_csv(path, measurement, unit="rpm"):
+    """Write an :class:`UnbalanceMeasurement` in the layout read by :func:`read_unbalance_csv`."""
+    from ..units import from_rads
+    head = [f"speed[{unit}]"] + [f"{d}@{n}.{p}" for n, d in measurement.probes for p in ("re", "im")]
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(head)
+        for s, row in zip(np.asarray(measurement.speeds), np.asarray(measurement.values)):
+            w.writerow([repr(float(from_rads(s, unit)))] + [repr(float(v)) for z in row for v in (z.real, z.imag)])
