@@ -3,6 +3,7 @@ import json
 import pathlib
 
 import matplotlib
+import numpy as np
 import pytest
 
 matplotlib.use("Agg")
@@ -28,3 +29,10 @@ def test_diameter_optimisation_notebook():
     # the gradient-based optimum is at least as good as COBYLA's, with fewer q* evaluations
     assert res.q_final >= 0.99 * ns["q_cob"]
     assert res.n_evaluations < ns["n_calls"]
+
+
+def test_identification_notebook():
+    ns = run_notebook("identification.ipynb")
+    z = ns["z"]
+    assert len(z) == 16
+    assert np.sum(np.abs(z) > 2.0) <= 2 and np.all(np.abs(z) < 3.5)
