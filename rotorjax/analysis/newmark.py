@@ -39,37 +39,41 @@ __all__ = ["newton_ports", "newmark_matrices", "newmark_step"]
 def newton_ports(resid, guess, atol, rtol, maxiter):
     """Solve ``resid(d) = 0`` by Newton's method, differentiable by implicit differentiation.
 
-    Returns ``(d, converged)``; ``converged`` is False when the update did not
-    fall below ``atol + rtol |d|`` within ``maxiter`` iterations or became non-finite.
+    Returns ``(d, converged)``; ``converged`` is False when the residual (a
+    length here) did not fall below ``atol + rtol |d|`` within ``maxiter``
+    iterations or became non-finite.
     """
     p = guess.shape[0]
     eye = jnp.eye(p)
 
     def newton(f, x0):
-        def jac(x):
-            r, lin = jax.linearize(f, x)
-            return r, jax.vmap(lin, out_axes=1)(eye)
+        # converged when |resid| <= atol + rtol |x| (the residual is a length, like the update); the
+        # Jacobian (forward mode, p tangents) is formed only when another update is needed, so a step from a
+        # good predictor costs one linearisation and one plain evaluation
+        def tol(x):
+            return atol + rtol * jnp.max(jnp.abs(x))
 
         def cond(c):
-            it, x, dxn, _ = c
-            return (it < maxiter) & (dxn > atol + rtol * jnp.max(jnp.abs(x))) & jnp.isfinite(dxn)
+            it, x, r = c
+            return (it < maxiter) & (jnp.max(jnp.abs(r)) > tol(x)) & jnp.all(jnp.isfinite(r))
 
         def body(c):
-            it, x, _, _ = c
-            r, J = jac(x)
-            dx = jnp.linalg.solve(J, -r)
-            return it + 1, x + dx, jnp.max(jnp.abs(dx)), r
+            it, x, _ = c
+            r, lin = jax.linearize(f, x)
+            J = jax.vmap(lin, out_axes=1)(eye)
+            x = x - jnp.linalg.solve(J, r)
+            return it + 1, x, f(x)
 
-        it, x, dxn, _ = jax.lax.while_loop(cond, body, (jnp.zeros((), int), x0, jnp.asarray(1e300),
-                                                         jnp.zeros_like(x0)))
-        ok = (dxn <= atol + rtol * jnp.max(jnp.abs(x))) & jnp.all(jnp.isfinite(x))
-        return x, ok
+        it, x, r = jax.lax.while_loop(cond, body, (jnp.zeros((), int), x0, f(x0)))
+        ok = (jnp.max(jnp.abs(r)) <= tol(x)) & jnp.all(jnp.isfinite(x))
+        return x, ok.astype(float)          # float aux: custom_root's JVP rule rejects bool aux tangents
 
     def tangent_solve(g, y):
         J = jax.jacfwd(g)(y)
         return jnp.linalg.solve(J, y)
 
-    return jax.lax.custom_root(resid, guess, newton, tangent_solve, has_aux=True)
+    x, ok = jax.lax.custom_root(resid, guess, newton, tangent_solve, has_aux=True)
+    return x, jax.lax.stop_gradient(ok) > 0.5
 
 
 def newmark_matrices(M, K, D, U, h, beta, gamma):

@@ -7,8 +7,8 @@ Equilibrium (free DOFs, speed ``W``):
 ``f_g = M r_g`` the consistent gravity load, ``f_c`` constant loads, ``F_e`` the
 force elements (:mod:`rotorjax.forces`) on their ports ``U_e``. Solved by
 Newton's method with the exact Jacobian ``K - U (dF/dd) U^T`` (element
-Jacobians by ``jax.jacfwd``) and step halving that keeps every element inside
-its clearance and decreases ``|R|``. The solve is wrapped in
+Jacobians by ``jax.jacfwd``) in a trust region on the element displacements
+that keeps every element inside its clearance and does not increase ``|R|``. The solve is wrapped in
 ``jax.lax.custom_root``: the equilibrium is differentiable with respect to any
 model or element parameter (implicit function theorem), in forward and
 reverse mode.
@@ -23,7 +23,9 @@ returns the rotor with the elements replaced by tabulated
 :func:`rotorjax.modal` and :func:`rotorjax.stability_threshold`.
 
 The helpers :func:`port_matrix`, :func:`gravity_load`, :func:`load_vector`
-are shared with the transient engine.
+are shared with the transient engine, and :func:`transient_basis` builds its
+reduction basis: undamped modes plus the static (residual-flexibility) shapes
+of unit loads at the element ports.
 """
 from __future__ import annotations
 
@@ -39,7 +41,8 @@ from ..model.assembly import assemble
 from ..model.bearing import Bearing
 
 __all__ = ["Equilibrium", "static_equilibrium", "linearize_element", "bearing_tables", "linearized_bearings",
-           "linearized_rotor", "port_matrix", "gravity_load", "load_vector", "element_forces", "check_elements"]
+           "linearized_rotor", "port_matrix", "gravity_load", "load_vector", "element_forces", "check_elements",
+           "transient_basis", "with_bearings"]
 
 
 # ------------------------------------------------------------------------------------- shared helpers
@@ -120,20 +123,64 @@ def load_vector(rotor, loads):
     return f
 
 
+def _groups(elements):
+    """Indices of elements grouped by pytree structure and leaf shapes (each group is evaluated by one vmap)."""
+    groups = {}
+    for i, e in enumerate(elements):
+        leaves, tdef = jax.tree_util.tree_flatten(_anonymous(e))
+        key = (tdef, tuple(jnp.shape(x) for x in leaves))
+        groups.setdefault(key, []).append(i)
+    return list(groups.values())
+
+
+def _anonymous(e):
+    """``e`` with its node indices (static, unused by ``force``) normalised, so equal elements share a structure."""
+    if not hasattr(e, "replace"):
+        return e
+    ch = {"node": 0}
+    if getattr(e, "node2", None) is not None:
+        ch["node2"] = 1
+    if hasattr(e, "name"):
+        ch["name"] = ""
+    try:
+        return e.replace(**ch)
+    except TypeError:
+        return e
+
+
+def _map_elements(elements, fn, *per_element):
+    """``fn(element, *args_i)`` for every element, vmapped within groups of identical structure; stacked in order."""
+    out = [None] * len(elements)
+    for idx in _groups(elements):
+        if len(idx) == 1:
+            i = idx[0]
+            out[i] = fn(elements[i], *(a[i] for a in per_element))
+            continue
+        stacked = jax.tree_util.tree_map(lambda *xs: jnp.stack([jnp.asarray(x, float) for x in xs]),
+                                         *[_anonymous(elements[i]) for i in idx])
+        sel = np.asarray(idx)
+        res = jax.vmap(fn)(stacked, *(a[sel] for a in per_element))
+        for j, i in enumerate(idx):
+            out[i] = res[j]
+    return jnp.stack(out)
+
+
 def element_forces(elements, dp, vp, speed, t, angle=None):
-    """Stacked forces (2 n_e,) of ``elements`` from stacked port displacements/velocities."""
+    """Stacked forces (2 n_e,) of ``elements`` from stacked port displacements/velocities.
+
+    Elements of identical structure are evaluated by one ``vmap`` (one compiled kernel).
+    """
     if not elements:
         return jnp.zeros(0)
     d, v = dp.reshape(-1, 2), vp.reshape(-1, 2)
-    return jnp.stack([e.force(d[i], v[i], speed, t, angle) for i, e in enumerate(elements)]).reshape(-1)
+    return _map_elements(elements, lambda e, di, vi: e.force(di, vi, speed, t, angle), d, v).reshape(-1)
 
 
 def clearance_ratios(elements, dp):
     """(n_e,) clearance ratios of ``elements`` at stacked port displacements."""
     if not elements:
         return jnp.zeros(0)
-    d = dp.reshape(-1, 2)
-    return jnp.stack([jnp.asarray(e.clearance_ratio(d[i]), float) for i, e in enumerate(elements)])
+    return _map_elements(elements, lambda e, di: jnp.asarray(e.clearance_ratio(di), float), dp.reshape(-1, 2))
 
 
 def length_scale(elements):
@@ -168,35 +215,43 @@ class Equilibrium:
     residual: object
 
 
-def _newton_static(R_of, J_of, ratio_of, q0, tol, scale, maxiter):
-    """Newton with step halving; converged when the full Newton step is below ``tol (scale + |q|)``."""
+def _newton_static(R_of, J_of, ratio_of, M, U, q0, tol, scale, maxiter, lam):
+    """Newton steps ``(J + lam M) dq = -R`` in a trust region on the element ports.
+
+    ``lam`` is tiny (1e-9 of the stiffest ``K/M`` ratio): it only keeps the step
+    finite where ``J`` is singular (rigid-body directions, elements without
+    stiffness inside a clearance). The port part of the step ``U^T dq`` is
+    limited to a radius that starts at half the smallest clearance, doubles
+    after every accepted step and shrinks fourfold after a rejected one
+    (residual increased, non-finite, or an element beyond 99.5 % of its
+    clearance). Converged when a full, accepted step is below
+    ``tol (scale + |q|)``.
+    """
     def cond(c):
-        it, q, conv = c
+        it, q, rad, conv = c
         return (it < maxiter) & ~conv
 
     def body(c):
-        it, q, _ = c
+        it, q, rad, _ = c
         r = R_of(q)
-        dq = jnp.linalg.solve(J_of(q), -r)
-        small = jnp.max(jnp.abs(dq)) <= tol * (scale + jnp.max(jnp.abs(q)))
-        n0 = jnp.sqrt(jnp.sum(r * r))
+        dq = jnp.linalg.solve(J_of(q) + lam * M, -r)
+        port = jnp.max(jnp.abs(U.T @ dq)) if U.shape[1] else jnp.asarray(0.0)
+        alpha = jnp.minimum(1.0, rad / jnp.maximum(port, 1e-300))
+        qn = q + alpha * dq
+        rn = R_of(qn)
+        small = (alpha == 1.0) & (jnp.max(jnp.abs(dq)) <= tol * (scale + jnp.max(jnp.abs(q))))
+        ok = jnp.all(jnp.isfinite(rn)) & jnp.all(jnp.isfinite(qn)) & jnp.all(ratio_of(qn) < 0.995)
+        # not increased (to round-off): rigid drift inside a clearance, where R does not change, is progress
+        ok = ok & ((jnp.sum(rn * rn) <= (1.0 + 1e-8) * jnp.sum(r * r)) | small)
+        return it + 1, jnp.where(ok, qn, q), jnp.where(ok, 2.0 * rad, 0.25 * rad), ok & small
 
-        def bad(alpha):
-            qn = q + alpha * dq
-            rn = R_of(qn)
-            out = jnp.any(ratio_of(qn) >= 0.995) | ~jnp.all(jnp.isfinite(rn))
-            return out | (jnp.sqrt(jnp.sum(rn * rn)) > (1.0 - 1e-4 * alpha) * n0)
-
-        alpha = jax.lax.while_loop(lambda a: ~small & bad(a) & (a > 1e-6), lambda a: 0.5 * a, jnp.asarray(1.0))
-        return it + 1, q + alpha * dq, small
-
-    it, q, conv = jax.lax.while_loop(cond, body, (jnp.zeros((), int), q0, jnp.asarray(False)))
-    return q, (conv & jnp.all(jnp.isfinite(q)), it)
+    it, q, _, conv = jax.lax.while_loop(cond, body, (jnp.zeros((), int), q0, 0.5 * scale, jnp.asarray(False)))
+    # float aux: custom_root's JVP rule rejects bool/int aux tangents
+    return q, ((conv & jnp.all(jnp.isfinite(q))).astype(float), it.astype(float))
 
 
-def _equilibrium(rotor, elements, speed, f0, t, q0, tol, maxiter, U_np):
+def _equilibrium(rotor, elements, speed, K, f0, t, q0, use_q0, tol, maxiter, U_np, Mass=None):
     elements = tuple(e.bind(rotor) for e in elements)
-    K = assemble(rotor, speed).K
     U = jnp.asarray(U_np)
     ne = len(elements)
     p = 2 * ne
@@ -218,18 +273,26 @@ def _equilibrium(rotor, elements, speed, f0, t, q0, tol, maxiter, U_np):
     def ratio_of(q):
         return clearance_ratios(elements, U.T @ q) if ne else jnp.zeros(1)
 
+    M = assemble(rotor, 0.0).M if Mass is None else Mass
+    # regularisation: a small fraction of the stiffest DOF's K/M ratio (steps are nearly pure Newton)
+    lam = 1e-9 * jnp.max(jnp.abs(jnp.diag(K)) / jnp.diag(M))
+
     def solve(f, x0):
-        return _newton_static(f, J_of, ratio_of, x0, tol, scale, maxiter)
+        return _newton_static(f, J_of, ratio_of, M, U, x0, tol, scale, maxiter, lam)
 
     def tangent_solve(g, y):
         return jnp.linalg.solve(jax.jacfwd(g)(y), y)
 
-    if q0 is None:
-        # start from the linearisation at the element centres (d = 0, v = 0)
-        q0 = jnp.linalg.solve(J_of(jnp.zeros(K.shape[0])), f0 + (U @ F_of(zero) if ne else 0.0))
-        r0 = ratio_of(q0)
-        q0 = q0 * jnp.minimum(1.0, 0.5 / jnp.maximum(jnp.max(r0), 1e-300))
+    # initial guess: q0 where use_q0, else the linearisation at the element centres (d = 0, v = 0) scaled inside
+    # the clearances, or zero when that is worse (elements without stiffness at the centre)
+    qz = jnp.zeros(K.shape[0])
+    ql = jnp.linalg.solve(J_of(qz) + lam * M, f0 + (U @ F_of(zero) if ne else 0.0))
+    ql = ql * jnp.minimum(1.0, 0.5 / jnp.maximum(jnp.max(ratio_of(ql)), 1e-300))
+    res = lambda q: jnp.sum(R_of(q) ** 2)     # noqa: E731
+    ql = jnp.where(jnp.all(jnp.isfinite(ql)) & (res(ql) < res(qz)), ql, qz)
+    q0 = jnp.where(use_q0, q0, ql)
     q, (conv, it) = jax.lax.custom_root(R_of, q0, solve, tangent_solve, has_aux=True)
+    conv, it = jax.lax.stop_gradient(conv) > 0.5, jax.lax.stop_gradient(it).astype(int)
     dp = U.T @ q
     F = F_of(dp)
     return Equilibrium(q=q, displacements=dp.reshape(ne, 2), forces=F.reshape(ne, 2),
@@ -255,15 +318,15 @@ def _key(U):
     return _Key(U)
 
 
-def _eq_impl(rotor, elements, speed, f0, t, q0, tol, maxiter, U_key):
-    return _equilibrium(rotor, elements, speed, f0, t, q0, tol, maxiter, U_key.a)
+def _eq_impl(rotor, elements, speed, K, M, f0, t, q0, use_q0, tol, maxiter, U_key):
+    return _equilibrium(rotor, elements, speed, K, f0, t, q0, use_q0, tol, maxiter, U_key.a, M)
 
 
 _eq_jit = jax.jit(_eq_impl, static_argnames=("maxiter", "U_key"))
 
 
 def static_equilibrium(rotor, elements=(), speed=0.0, gravity=None, loads=None, t=0.0, q0=None, tol=1e-10,
-                       maxiter=60, raise_on_failure=True):
+                       maxiter=100, raise_on_failure=True):
     """Static equilibrium of a rotor with nonlinear force elements (module docstring).
 
     Parameters
@@ -301,8 +364,9 @@ def static_equilibrium(rotor, elements=(), speed=0.0, gravity=None, loads=None, 
     M = assemble(rotor, 0.0).M
     f0 = gravity_load(rotor, M, gravity) + load_vector(rotor, loads)
     U = port_matrix(rotor, elements)
-    eq = _eq_jit(rotor, elements, jnp.asarray(speed, float), f0, jnp.asarray(t, float),
-                 None if q0 is None else jnp.asarray(q0, float), jnp.asarray(tol, float), int(maxiter), _key(U))
+    eq = _eq_jit(rotor, elements, jnp.asarray(speed, float), assemble(rotor, speed).K, M, f0, jnp.asarray(t, float),
+                 jnp.zeros(rotor.n_dof) if q0 is None else jnp.asarray(q0, float), jnp.asarray(q0 is not None),
+                 jnp.asarray(tol, float), int(maxiter), _key(U))
     if raise_on_failure and not isinstance(eq.converged, jax.core.Tracer) and not bool(eq.converged):
         raise ValueError(f"static_equilibrium: Newton did not converge in {int(eq.iterations)} iterations at "
                          f"speed {float(speed):.6g} rad/s (residual {float(eq.residual):.3g} N, eccentricity ratios "
@@ -322,35 +386,20 @@ def linearize_element(element, d=(0.0, 0.0), v=(0.0, 0.0), speed=0.0, t=0.0, ang
 
 
 # ------------------------------------------------------------------------------------- speed grids
-def _tables_impl(rotor, elements, speeds, f0, t, tol, maxiter, U_key):
-    order = jnp.argsort(-speeds)
-    U = jnp.asarray(U_key.a)
-
-    def body(q_prev, w):
-        eq = _equilibrium(rotor, elements, w, f0, t, q_prev, tol, maxiter, U_key.a)
-        bound = tuple(e.bind(rotor) for e in elements)
-        KC = [bound[i].linearize(eq.displacements[i], jnp.zeros(2), w, t) for i in range(len(elements))]
-        K = jnp.stack([k for k, _ in KC])
-        C = jnp.stack([c for _, c in KC])
-        q_next = jnp.where(eq.converged, eq.q, q_prev)
-        return q_next, (eq, K, C)
-
-    eq0 = _equilibrium(rotor, elements, speeds[order[0]], f0, t, None, tol, maxiter, U_key.a)
-    _, (eqs, K, C) = jax.lax.scan(body, eq0.q, speeds[order])
-    inv = jnp.argsort(order)
-    take = lambda a: a[inv]     # noqa: E731
-    del U
-    return jax.tree_util.tree_map(take, eqs), take(K), take(C)
+@jax.jit
+def _linearize_all(elements, dps, speed, t):
+    """(n_e, 2, 2) stiffness and damping of every element at its displacement, zero velocity."""
+    KC = [e.linearize(dps[i], jnp.zeros(2), speed, t) for i, e in enumerate(elements)]
+    return jnp.stack([k for k, _ in KC]), jnp.stack([c for _, c in KC])
 
 
-_tables_jit = jax.jit(_tables_impl, static_argnames=("maxiter", "U_key"))
-
-
-def bearing_tables(rotor, elements, speeds, gravity=None, loads=None, t=0.0, tol=1e-10, maxiter=60):
+def bearing_tables(rotor, elements, speeds, gravity=None, loads=None, t=0.0, tol=1e-10, maxiter=100):
     """Equilibrium and linearised coefficients of every element at every speed of a grid.
 
     Continuation: the equilibrium is solved from the highest speed down, each
-    from the previous solution.
+    from the previous converged solution (one compiled equilibrium solver,
+    called once per speed; not itself traceable; differentiate
+    :func:`static_equilibrium` instead).
 
     Returns
     -------
@@ -361,13 +410,23 @@ def bearing_tables(rotor, elements, speeds, gravity=None, loads=None, t=0.0, tol
     require_x64()
     elements = check_elements(rotor, elements)
     speeds_array("bearing_tables.speeds", speeds)
-    sp = jnp.atleast_1d(jnp.asarray(speeds, float))
+    sp = np.atleast_1d(np.asarray(speeds, float))
     M = assemble(rotor, 0.0).M
     f0 = gravity_load(rotor, M, gravity) + load_vector(rotor, loads)
-    U = port_matrix(rotor, elements)
-    eqs, K, C = _tables_jit(rotor, elements, sp, f0, jnp.asarray(t, float), jnp.asarray(tol, float), int(maxiter),
-                            _key(U))
-    return dict(speeds=sp, K=K, C=C, equilibrium=eqs, converged=eqs.converged)
+    key = _key(port_matrix(rotor, elements))
+    bound = tuple(e.bind(rotor) for e in elements)
+    q, use = jnp.zeros(rotor.n_dof), jnp.asarray(False)
+    eqs, Ks, Cs = [None] * sp.size, [None] * sp.size, [None] * sp.size
+    for i in np.argsort(-sp, kind="stable"):                 # continuation from the highest speed down
+        w = jnp.asarray(sp[i])
+        eq = _eq_jit(rotor, elements, w, assemble(rotor, w).K, M, f0, jnp.asarray(t, float), q, use,
+                     jnp.asarray(tol, float), int(maxiter), key)
+        if bool(eq.converged):
+            q, use = eq.q, jnp.asarray(True)
+        Ks[i], Cs[i] = _linearize_all(bound, eq.displacements, w, jnp.asarray(t, float))
+        eqs[i] = eq
+    eqs = jax.tree_util.tree_map(lambda *xs: jnp.stack(xs), *eqs)
+    return dict(speeds=jnp.asarray(sp), K=jnp.stack(Ks), C=jnp.stack(Cs), equilibrium=eqs, converged=eqs.converged)
 
 
 def linearized_bearings(rotor, elements, speeds, gravity=None, loads=None, t=0.0, names=None):
@@ -448,3 +507,53 @@ def linearized_rotor(rotor, elements, speeds, gravity=None, loads=None, t=0.0):
     Rotor
     """
     return with_bearings(rotor, linearized_bearings(rotor, elements, speeds, gravity, loads, t))
+
+
+# ------------------------------------------------------------------------------------- reduction
+def transient_basis(rotor, n_basis, elements=(), speed=0.0, shift=None):
+    """Reduction basis for transients: :func:`rotorjax.modal_basis` plus attachment shapes at the element ports.
+
+    ``modal_basis`` adds static shapes only at the rotor's own bearings; nonlinear
+    elements act elsewhere, so their ports get static (residual-flexibility)
+    shapes ``(K_ref + s M)^-1 U`` as well, with ``K_ref`` the symmetric
+    stiffness plus each element linearised at zero displacement (positive part).
+    The result is re-orthonormalised (``T^T M T = I``) by a Rayleigh-Ritz step.
+
+    Parameters
+    ----------
+    rotor : Rotor
+    n_basis : int
+        Undamped modes kept (as for ``modal_basis``).
+    elements : sequence of force elements
+    speed : float
+        Speed for the stiffness.
+    shift : float, optional
+        Mass shift ``s`` (free-free rotors); default ``1e-6 * max(diag K / diag M)``.
+
+    Returns
+    -------
+    T : (n_dof, m) numpy array
+    """
+    import scipy.linalg
+    from ..reduction import modal_basis
+    elements = check_elements(rotor, elements)
+    T0 = np.asarray(modal_basis(rotor, n_basis, speed))
+    if not elements:
+        return T0
+    s = assemble(rotor, speed)
+    M, K = np.asarray(s.M), np.asarray(s.K)
+    K = 0.5 * (K + K.T)
+    U = port_matrix(rotor, elements)
+    for i, e in enumerate(tuple(e.bind(rotor) for e in elements)):
+        Ke = np.asarray(e.linearize((0.0, 0.0), (0.0, 0.0), speed, 0.0)[0])
+        w, V = np.linalg.eigh(0.5 * (Ke + Ke.T))
+        K = K + U[:, 2 * i:2 * i + 2] @ (V * np.maximum(w, 0.0)) @ V.T @ U[:, 2 * i:2 * i + 2].T
+    sh = 1e-6 * np.max(np.diag(K) / np.diag(M)) if shift is None else float(shift)
+    S = np.linalg.solve(K + sh * M, U)
+    S = S - T0 @ (T0.T @ (M @ S))
+    g, V = np.linalg.eigh(S.T @ M @ S)
+    keep = g > 1e-12 * g.max()
+    Phi = np.concatenate([T0, (S @ V[:, keep]) / np.sqrt(g[keep])], axis=1)
+    Mr, Kr = Phi.T @ M @ Phi, Phi.T @ K @ Phi
+    _, Q = scipy.linalg.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
+    return Phi @ Q

@@ -15,9 +15,10 @@ integrated from ``W``; Friswell et al. 2010 eq. 3.118), a user force
 ports ``U_e`` (the x, y DOFs of a node, or differences of two nodes).
 
 Integrators: implicit Newmark-beta (:mod:`rotorjax.analysis.newmark`) and
-explicit RK4 (:mod:`rotorjax.analysis.rk4`), both as ``init``/``step`` pieces
-driven by a *nested* ``lax.scan``: the outer scan runs once per stored output,
-the inner one over the ``k`` integration steps between outputs. Only the
+explicit RK4 (:mod:`rotorjax.analysis.rk4`): an initial state (``a0`` from the
+equations at ``t0``) and a step function per method, driven by a *nested*
+``lax.scan``: the outer scan runs once per stored output, the inner one over
+the ``k`` integration steps between outputs. Only the
 outputs are stored, and the outer body is wrapped in ``jax.checkpoint`` so
 reverse-mode gradients keep one state per output plus one output interval
 of recomputed steps: memory ``O(n_out + k)`` states for ``n_out * k`` steps.
@@ -41,16 +42,18 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
-from .._validate import finite, nonnegative, positive
-from ..model.assembly import _bearing_blocks, assemble
+from .._validate import finite, positive
+from ..model.assembly import _bearing_blocks
 from .linear import reduced_parts
 from .newmark import newmark_matrices, newmark_step
 from .rk4 import RK4_LIMIT, highest_frequency, rk4_step
 from .static import (_Key, check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector,
-                     length_scale, load_vector, port_matrix)
+                     length_scale, load_vector, port_matrix, transient_basis)
+from .unbalance import Unbalance, unbalance_load      # the forced-response module's unbalance (point or distributed)
 
 __all__ = ["transient", "TransientResult", "transient_basis", "highest_frequency", "STATUS", "ConstantSpeed",
            "LinearRamp", "SpeedFunction", "Unbalance", "run_up", "coast_down", "as_profile"]
+# ``Unbalance`` is :class:`rotorjax.analysis.unbalance.Unbalance`, re-exported here
 
 STATUS = {0: "ok", 1: "diverged", 2: "clearance_exceeded"}
 _GL3 = (np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)]), np.array([5.0, 8.0, 5.0]) / 9.0)
@@ -180,27 +183,6 @@ def as_profile(speed):
     return ConstantSpeed(jnp.asarray(speed, dtype=float))
 
 
-@pytree_dataclass(static=("node",))
-class Unbalance:
-    """Mass unbalance ``me`` [kg m] at ``node``, at angle ``phase`` [rad] from the x axis when the angle is 0.
-
-    The force (Friswell et al. 2010 eq. 3.118; thesis 000 eq. 3.64 at constant
-    speed), with ``w = r W``, ``w' = r W'``, ``a = r theta + phase`` and ``r``
-    the speed ratio of the node's shaft, is
-    ``me (w^2 cos a + w' sin a, w^2 sin a - w' cos a)``.
-    """
-
-    node: int
-    me: object
-    phase: object = 0.0
-
-    def __post_init__(self):
-        if isinstance(self.node, bool) or int(self.node) != self.node or self.node < 0:
-            raise ValueError(f"Unbalance.node: must be a non-negative integer, got {self.node!r}")
-        nonnegative("Unbalance.me", self.me)
-        finite("Unbalance.phase", self.phase)
-
-
 # ------------------------------------------------------------------------------------------------ result
 @pytree_dataclass(static=("probes", "method", "dof_labels"))
 class TransientResult:
@@ -288,25 +270,28 @@ def _dof_labels(rotor):
 
 
 def _plant(rotor, unbalance, gravity, loads, basis, U_np):
-    """Matrices and forcing in generalised coordinates (traced)."""
+    """Matrices and forcing in generalised coordinates (traced).
+
+    Unbalance patterns ``f0_u`` per unit ``w^2`` come from
+    :func:`rotorjax.analysis.unbalance.unbalance_load` (point and distributed
+    unbalances, speed ratios and counter-rotation included).
+    """
     d = reduced_parts(rotor)
     f0 = gravity_load(rotor, d["M"], gravity) + loads
-    nu = len(unbalance)
-    Bu = np.zeros((rotor.n_dof, 2 * nu))
-    for i, u in enumerate(unbalance):
-        Bu[rotor.dof_index(u.node, "x"), 2 * i] = 1.0
-        Bu[rotor.dof_index(u.node, "y"), 2 * i + 1] = 1.0
-    stack = lambda vals: jnp.stack([jnp.asarray(v, float) for v in vals]) if nu else jnp.zeros(0)  # noqa: E731
-    U, Bu = jnp.asarray(U_np), jnp.asarray(Bu)
+    U = jnp.asarray(U_np)
+    if unbalance:
+        pats = [unbalance_load(rotor, [u]) for u in unbalance]
+        Fu = jnp.stack([f for f, _ in pats], axis=1)                  # (n_dof, n_u) complex
+        ratio = jnp.stack([jnp.asarray(r, float) for _, r in pats])   # |speed ratio| of each unbalance
+    else:
+        Fu, ratio = jnp.zeros((rotor.n_dof, 0), complex), jnp.zeros(0)
     M, K0, C0, G, Kc1, P = d["M"], d["K"], d["C"], d["G"], d["Kc1"], d["P"]
     Tt = None
     if basis is not None:
         T = basis
         M, K0, C0, G, Kc1 = (T.T @ X @ T for X in (M, K0, C0, G, Kc1))
-        P, U, Bu, f0, Tt = P @ T, T.T @ U, T.T @ Bu, T.T @ f0, T.T
-    return dict(M=M, K0=K0, C0=C0, G=G, Kc1=Kc1, P=P, U=U, Bu=Bu, f0=f0, Tt=Tt, Mphys=d["M"],
-                unb_ratio=stack([rotor.speed_ratios[rotor.topology.node_shaft[u.node]] for u in unbalance]),
-                unb_me=stack([u.me for u in unbalance]), unb_phase=stack([u.phase for u in unbalance]))
+        P, U, Fu, f0, Tt = P @ T, T.T @ U, T.T @ Fu, T.T @ f0, T.T
+    return dict(M=M, K0=K0, C0=C0, G=G, Kc1=Kc1, P=P, U=U, Fu=Fu, f0=f0, Tt=Tt, Mphys=d["M"], unb_ratio=ratio)
 
 
 def _speed_matrices(pl, bearings, W):
@@ -322,13 +307,15 @@ def _speed_matrices(pl, bearings, W):
 
 
 def _unbalance_force(pl, prof, t, th):
-    """(2 n_u,) unbalance forces ``[x0, y0, x1, ...]`` at time ``t``, angle ``th``."""
+    """Unbalance force on the generalised coordinates at time ``t``, reference angle ``th``.
+
+    With ``r = |speed ratio|``, ``w = r W``: ``F = Re(f0 (w^2 - i r W') e^{i r th})``, i.e. for a point
+    unbalance ``me (w^2 cos a + w' sin a, w^2 sin a - w' cos a)``, ``a = r th + phase`` (Friswell et al.
+    2010 eq. 3.118 with the angular-acceleration term; thesis 000 eq. 3.64 at constant speed).
+    """
     r = pl["unb_ratio"]
-    W, Wd = r * prof.speed(t), r * prof.accel(t)
-    a = r * th + pl["unb_phase"]
-    c, s = jnp.cos(a), jnp.sin(a)
-    me = pl["unb_me"]
-    return jnp.stack([me * (W**2 * c + Wd * s), me * (W**2 * s - Wd * c)], axis=1).reshape(-1)
+    c = ((r * prof.speed(t)) ** 2 - 1j * r * prof.accel(t)) * jnp.exp(1j * r * th)
+    return jnp.real(pl["Fu"] @ c)
 
 
 # ------------------------------------------------------------------------------------------------ scan
@@ -355,7 +342,7 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
         return KDc if prof.constant else _speed_matrices(pl, bearings, prof.speed(t))
 
     def f_lin(t, th):
-        f = pl["f0"] + (pl["Bu"] @ _unbalance_force(pl, prof, t, th) if unbalance else 0.0)
+        f = pl["f0"] + (_unbalance_force(pl, prof, t, th) if unbalance else 0.0)
         if force_fn is not None:
             fe = jnp.asarray(force_fn(t), float)
             f = f + (fe if Tt is None else Tt @ fe)
@@ -515,7 +502,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     speed : float, callable or profile
         Reference speed [rad/s]: a number, ``f(t)``, :func:`run_up`, :func:`coast_down`, ...
     elements : sequence of force elements (:mod:`rotorjax.forces`)
-    unbalance : sequence of :class:`Unbalance` or ``(node, me, phase)`` tuples
+    unbalance : sequence of :class:`rotorjax.Unbalance` (point or distributed) or ``(node, me, phase)`` tuples
     gravity : float or (2,), optional
         ``g`` [m/s^2] along -y, or ``(gx, gy)``.
     loads : list of (node, dof, value) or (n_dof,) array, optional
@@ -572,7 +559,10 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     elements = check_elements(rotor, elements)
     unbalance = tuple(u if isinstance(u, Unbalance) else Unbalance(*u) for u in unbalance)
     for i, u in enumerate(unbalance):
-        rotor.dof_index(u.node, "x")
+        if u.node is not None:
+            rotor.dof_index(u.node, "x")
+        elif not 0 <= u.element < rotor.n_elements:
+            raise ValueError(f"unbalance[{i}]: element {u.element} does not exist (0..{rotor.n_elements - 1})")
     prof = as_profile(speed)
     if not _tracing(beta, gamma):
         if not float(beta) > 0:
@@ -610,7 +600,8 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     md = jnp.inf if max_displacement is None else jnp.asarray(max_displacement, float)
     bound = tuple(e.bind(rotor) for e in elements)
     pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, _Key(U))
-    obs, fin = _impl_jit(pl, rotor.bearings[0], bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float), jnp.asarray(t0, float), jnp.asarray(sp, float),
+    obs, fin = _impl_jit(pl, rotor.bearings[0], bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),
+                         jnp.asarray(t0, float), jnp.asarray(sp, float),
                          jnp.asarray(beta, float), jnp.asarray(gamma, float), jnp.asarray(newton_tol, float), md,
                          method=method, k=int(k), n_out=int(n_out), probe_idx=probe_idx,
                          store_velocity=bool(store_velocity), checkpoint=bool(checkpoint),
@@ -619,52 +610,3 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
                            speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
                            fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
                            probes=probes, method=method, dof_labels=labels)
-
-
-def transient_basis(rotor, n_basis, elements=(), speed=0.0, shift=None):
-    """Reduction basis for transients: :func:`rotorjax.modal_basis` plus attachment shapes at the element ports.
-
-    ``modal_basis`` adds static shapes only at the rotor's own bearings; nonlinear
-    elements act elsewhere, so their ports get static (residual-flexibility)
-    shapes ``(K_ref + s M)^-1 U`` as well, with ``K_ref`` the symmetric
-    stiffness plus each element linearised at zero displacement (positive part).
-    The result is re-orthonormalised (``T^T M T = I``) by a Rayleigh-Ritz step.
-
-    Parameters
-    ----------
-    rotor : Rotor
-    n_basis : int
-        Undamped modes kept (as for ``modal_basis``).
-    elements : sequence of force elements
-    speed : float
-        Speed for the stiffness.
-    shift : float, optional
-        Mass shift ``s`` (free-free rotors); default ``1e-6 * max(diag K / diag M)``.
-
-    Returns
-    -------
-    T : (n_dof, m) numpy array
-    """
-    import scipy.linalg
-    from ..reduction import modal_basis
-    elements = check_elements(rotor, elements)
-    T0 = np.asarray(modal_basis(rotor, n_basis, speed))
-    if not elements:
-        return T0
-    s = assemble(rotor, speed)
-    M, K = np.asarray(s.M), np.asarray(s.K)
-    K = 0.5 * (K + K.T)
-    U = port_matrix(rotor, elements)
-    for i, e in enumerate(tuple(e.bind(rotor) for e in elements)):
-        Ke = np.asarray(e.linearize((0.0, 0.0), (0.0, 0.0), speed, 0.0)[0])
-        w, V = np.linalg.eigh(0.5 * (Ke + Ke.T))
-        K = K + U[:, 2 * i:2 * i + 2] @ (V * np.maximum(w, 0.0)) @ V.T @ U[:, 2 * i:2 * i + 2].T
-    sh = 1e-6 * np.max(np.diag(K) / np.diag(M)) if shift is None else float(shift)
-    S = np.linalg.solve(K + sh * M, U)
-    S = S - T0 @ (T0.T @ (M @ S))
-    g, V = np.linalg.eigh(S.T @ M @ S)
-    keep = g > 1e-12 * g.max()
-    Phi = np.concatenate([T0, (S @ V[:, keep]) / np.sqrt(g[keep])], axis=1)
-    Mr, Kr = Phi.T @ M @ Phi, Phi.T @ K @ Phi
-    _, Q = scipy.linalg.eigh(0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T))
-    return Phi @ Q
