@@ -16,3 +16,21 @@ __all__ = ["design", "io", "BACKWARD", "FORWARD", "MIXED", "CampbellResult", "Cr
            "stability_threshold", "synchronous_critical_speeds", "Bearing", "Disk", "Material", "NodalElement",
            "Rotor", "ShaftElement", "Support", "System", "assemble", "magnetic_pull", "magnetic_stiffness",
            "point_mass", "guyan", "modal_basis", "hz_to_rads", "rads_to_hz", "rads_to_rpm", "rpm_to_rads"]
+
+# forced response (unbalance, harmonic forces, FRFs) and API 684 peaks
+from .analysis import (FRFResult, ForcedResponse, Peak, Unbalance, frequency_response, harmonic_response,  # noqa: E402
+                       peaks, unbalance_response)
+
+__all__ += ["FRFResult", "ForcedResponse", "Peak", "Unbalance", "frequency_response", "harmonic_response", "peaks",
+            "unbalance_response"]
+
+# transient response, nonlinear bearing forces, static equilibrium and linearisation, signal processing
+from . import forces, signal  # noqa: E402
+from .analysis.static import (Equilibrium, bearing_tables, linearize_element, linearized_bearings,  # noqa: E402
+                              linearized_rotor, static_equilibrium)
+from .analysis.transient import (TransientResult, coast_down, highest_frequency, run_up, transient,  # noqa: E402
+                                 transient_basis)
+
+__all__ += ["forces", "signal", "Equilibrium", "bearing_tables", "linearize_element", "linearized_bearings",
+            "linearized_rotor", "static_equilibrium", "TransientResult", "coast_down", "highest_frequency", "run_up",
+            "transient", "transient_basis"]

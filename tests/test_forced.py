@@ -233,6 +233,10 @@ def test_vmap_sweep_equals_loop_and_numpy_solve_with_tabulated_bearings():
             F[ROTOR.dof_index(u.node, "y")] += -1j * c
         Q = np.linalg.solve(K - W**2 * M + 1j * W * (C + W * G), F)
         np.testing.assert_allclose(np.asarray(res.response[i]), Q, rtol=0, atol=1e-10 * max(np.abs(Q).max(), 1e-300))
+    # batched (lax.map, 5 points in batches of 2: padded to 6) equals the single vmap
+    bat = unbalance_response(ROTOR, speeds, UNB, batch=2)
+    np.testing.assert_allclose(np.asarray(bat.response), np.asarray(res.response), rtol=0,
+                               atol=1e-13 * np.abs(np.asarray(res.response)).max())
     from rotorjax.analysis.forced import _unbalance_jit
     n0 = _unbalance_jit._cache_size()
     unbalance_response(ROTOR.with_bearing(0, cxx=jnp.asarray([1.0, 2.0, 3.0])), speeds + 1.0, UNB)
@@ -243,7 +247,7 @@ def test_response_peaks_at_forward_critical_speeds():
     """Lightly damped isotropic rotor: the peaks of the unbalance response (major axis at a disk) are at
     the forward 1X critical speeds of rj.campbell(..., harmonics=(1,)): within 2 % of the 5 rad/s grid step
     after the one-pole refinement, although the first resonance is 300 times narrower than the step
-    (its half-power band, 0.015 rad/s, checked against zeta of rj.modal)."""
+    (its half-power band, 0.015 rad/s, checked against 2 zeta W of the critical speed)."""
     r = general(kxx=(1e6,) * 3, kyy=(1e6,) * 3, kxy=(0.0,) * 3, kyx=(0.0,) * 3, cxx=(5.0,) * 3, cyy=(5.0,) * 3,
                 cxy=(0.0,) * 3, cyx=(0.0,) * 3)
     speeds = np.linspace(0.0, 1200.0, 241)
@@ -256,7 +260,7 @@ def test_response_peaks_at_forward_critical_speeds():
     np.testing.assert_allclose(pk, crit, rtol=1e-4, atol=0.0)
     np.testing.assert_allclose(pk, crit, rtol=0.0, atol=0.1)     # 2 % of the grid step
     # the sharpest peak's half-power band from the pole model vs 2 zeta W of the forward mode
-    zeta = float(rj.modal(r, crit[0], n_modes=2).damping_ratio[1])
+    zeta = min((c for c in camp.critical if c.whirl == rj.FORWARD), key=lambda c: c.speed).damping_ratio
     assert found[0].n2 - found[0].n1 == pytest.approx(2 * zeta * crit[0], rel=0.25)
 
 
@@ -361,21 +365,23 @@ def test_harmonic_force_case5_style_frf_and_reciprocity():
 
 
 def test_reduced_order_matches_full_solve():
-    """Modal basis (16 modes + bearing attachment shapes) on a 12-element rotor (52 DOFs): unbalance response
-    within 1e-5 of the full solve (relative to the peak; 1e-4 pointwise at W > 0); bearing forces likewise."""
+    """Modal basis (30 undamped modes + 4 bearing attachment shapes = 34 coordinates) of a 24-element
+    rotor (100 DOFs), damped and cross-coupled: orbit major axes within 2e-6 of the full solve relative
+    to the peak (1e-4 pointwise at W > 0), bearing forces within 2e-5."""
     from helpers import compressor
-    r = compressor(12, cxx=200.0, kxy=1e5, kyx=-1e5)
-    nodes = (4, 8)
+    r = compressor(24, cxx=200.0, kxy=1e5, kyx=-1e5)
+    nodes = (8, 16)
     ub = [Unbalance(node=nodes[0], amount=1e-4), Unbalance(node=nodes[1], amount=2e-4, phase=1.0)]
     sp = np.linspace(0.0, 1500.0, 151)
     full = unbalance_response(r, sp, ub)
-    T = rj.modal_basis(r, 16)
+    T = rj.modal_basis(r, 30)
+    assert T.shape == (100, 34)
     red = unbalance_response(r, sp, ub, basis=T)
     a, b = np.asarray(full.major)[:, nodes], np.asarray(red.major)[:, nodes]
-    assert np.abs(a - b).max() < 1e-5 * a.max()
+    assert np.abs(a - b).max() < 2e-6 * a.max()
     assert np.max(np.abs(a - b)[1:] / a[1:]) < 1e-4
     fa, fb = np.asarray(full.bearing_forces), np.asarray(red.bearing_forces)
-    assert np.abs(fa - fb).max() < 1e-5 * np.abs(fa).max()
+    assert np.abs(fa - fb).max() < 2e-5 * np.abs(fa).max()
 
 
 def test_singular_points_are_flagged_not_wrong():
@@ -430,6 +436,15 @@ def test_bad_input_raises_clear_value_errors():
         Unbalance(amount=1e-4)
     with pytest.raises(ValueError, match="non-negative"):
         Unbalance(node=1, amount=-1e-4)
+    two = rj.Rotor([rj.ShaftElement(L=0.3, outer_diameter=0.05, material=STEEL, shaft=k) for k in (0, 0, 1, 1)],
+                   speed_ratios=[1.0, 1.5])
+    with pytest.raises(ValueError, match="same \\|speed ratio\\|"):
+        unbalance_response(two, [100.0], [Unbalance(node=1, amount=1e-4), Unbalance(node=4, amount=1e-4)])
     with pytest.raises(ValueError, match="disk 3 does not exist"):
         Unbalance.at_disk(ROTOR, 3, 1e-4)
     assert Unbalance.at_disk(ROTOR, 1, 1e-4).node == DISKS[1]
+    u = Unbalance(2, 1e-4, 0.3)                                  # positional (node, m e, phase)
+    assert (u.node, float(u.me), float(u.phase), u.kind) == (2, 1e-4, 0.3, "point")
+    # the public names
+    assert rj.unbalance_response is unbalance_response and rj.Unbalance is Unbalance and rj.peaks is peaks
+    assert rj.harmonic_response is harmonic_response and rj.frequency_response is frequency_response

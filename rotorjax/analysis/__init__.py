@@ -9,3 +9,10 @@ __all__ = ["CampbellResult", "campbell", "mac", "track_modes", "CriticalSpeed", 
            "ThresholdResult", "critical_speed_map", "critical_speeds", "stability_threshold",
            "synchronous_critical_speeds", "LinearModel", "linear_model", "state_matrix", "BACKWARD", "FORWARD",
            "MIXED", "ModalResult", "modal"]
+
+# forced response (unbalance, harmonic forces, FRFs) and API 684 peaks
+from .forced import FRFResult, ForcedResponse, frequency_response, harmonic_response, unbalance_response  # noqa: E402
+from .unbalance import Peak, Unbalance, peaks  # noqa: E402
+
+__all__ += ["FRFResult", "ForcedResponse", "frequency_response", "harmonic_response", "unbalance_response", "Peak",
+            "Unbalance", "peaks"]

@@ -17,16 +17,22 @@ the speed-dependent bearings and the circulatory internal-damping terms;
 shaft's ``|speed ratio|``).
 
 Every point of a sweep is solved in one compiled call: the speeds (or
-frequencies) are ``vmap``-ed, in memory-bounded batches with ``lax.map``; no
+frequencies) are ``vmap``-ed, in cache-sized batches with ``lax.map``; no
 Python loop.  Each point is equilibrated (``D -> S D S`` with
 ``S = diag(|K| + w^2 |M| + w |C|)^{-1/2}``), LU-factorised once and its
-1-norm reciprocal condition number estimated (Hager 1984 / Higham 1988, the
-LAPACK ``zlacon`` estimator) from the same factors.  A point is flagged
+1-norm reciprocal condition number estimated from the same factors with one
+extra right-hand side (Dixon 1983: ``||A^-1||_1 >= ||A^-1 r||_1 / ||r||_1``
+for a fixed random unimodular ``r``, tight to a modest factor with high
+probability, ``~1/eps`` for an exactly singular system).  A point is flagged
 ``singular`` when that estimate is below ``rcond_tol`` (default ``1e-13``:
 relative error bound ``kappa eps`` of a few 1e-3) or the solution is not
 finite, e.g. an undamped rotor driven exactly at a natural frequency; its
 complex amplitudes are then NaN and its amplitudes ``inf`` - never a
-silently wrong finite number, and never an exception inside ``jit``.
+silently wrong finite number, and never an exception inside ``jit``.  The
+flag is about ``D``, not the load: an undamped isotropic rotor at a backward
+critical speed is flagged even though unbalance does not excite that mode
+(the solution is then not unique).  Everything is differentiable (``jax.grad``
+through the LU); gradients at singular points are NaN.
 
 A reduced basis ``T`` (``q = T z``, e.g. :func:`rotorjax.modal_basis` or
 :func:`rotorjax.guyan`) projects ``M, K, C, G`` and the bearing port matrix
@@ -45,14 +51,14 @@ from .._pytree import pytree_dataclass
 from .._validate import show
 from ..model.assembly import _bearing_blocks
 from ..model.rotor import DOF_NAMES
-from .linear import node_xy_index, reduced_parts
+from .linear import _port_matrix, node_xy_index, reduced_parts
 from .unbalance import check_unbalances, unbalance_load
 
 __all__ = ["ForcedResponse", "FRFResult", "unbalance_response", "harmonic_response", "frequency_response",
            "RCOND_TOL"]
 
 RCOND_TOL = 1e-13       # points with an estimated reciprocal condition number below this are singular
-_BATCH_BYTES = 2 ** 26  # ~64 MB of complex dynamic-stiffness matrices per vmap batch
+_BATCH_BYTES = 10 * 2 ** 20   # ~10 MB of complex dynamic-stiffness matrices per vmap batch (cache-sized)
 
 
 # ------------------------------------------------------------------ validation
@@ -99,17 +105,24 @@ def _dof_indices(rotor, what, pairs):
 
 # ------------------------------------------------------------------ the solver
 def _parts(rotor, basis):
-    """Free-DOF (or projected) M, K, C, G, Kc1 and bearing port matrices."""
+    """Free-DOF (or projected) M, K, C, G, Kc1 and the bearing ports.
+
+    Full model: the bearing blocks are scattered at static port indices
+    (``ports``, -1 for ground or a fixed DOF). Reduced model: ``P`` is the
+    projected port matrix ``P T`` and the blocks enter as ``P^T Z P``.
+    """
     d = reduced_parts(rotor)
-    P = d["P"]
     ms = [d[k] for k in ("M", "K", "C", "G", "Kc1")]
+    P_np = _port_matrix(rotor)
+    out = dict(zip(("M", "K", "C", "G", "Kc1"), ms), P_full=jnp.asarray(P_np))
     if basis is not None:
         T = basis
-        ms = [T.T @ X @ T for X in ms]
-        Pr = P @ T
+        out.update(zip(("M", "K", "C", "G", "Kc1"), [T.T @ X @ T for X in ms]))
+        out["P"] = jnp.asarray(P_np) @ T
     else:
-        Pr = P
-    return dict(zip(("M", "K", "C", "G", "Kc1"), ms), P=Pr, P_full=P)
+        has = np.abs(P_np).sum(axis=1) > 0
+        out["ports"] = np.where(has, np.argmax(P_np, axis=1), -1)
+    return out
 
 
 def _sabs(z):
@@ -123,62 +136,83 @@ def _sangle(z):
     return jnp.where(zero, 0.0, jnp.angle(jnp.where(zero, 1.0, z)))
 
 
+def _probe(n):
+    """Fixed pseudo-random unimodular complex vector for the condition estimate."""
+    return np.exp(2j * np.pi * np.random.default_rng(20240611).random(n))
+
+
 def _point(parts, bearings, W, w, B):
-    """Solve ``D(W, w) X = B`` at one point; returns X, rcond estimate, bearing K and C blocks."""
-    Kb, Cb = _bearing_blocks(bearings, W)
-    M, P = parts["M"], parts["P"]
-    K = parts["K"] + W * parts["Kc1"]
-    C = parts["C"] + W * parts["G"]
+    """Solve ``D(W, w) X = B`` at one point; returns X, rcond estimate, bearing K and C blocks.
+
+    ``D`` is built and equilibrated in one fused pass, ``S D S`` with
+    ``S = diag(|K| + w^2 |M| + w |C|)^{-1/2}``; bearings are added as their 4x4 port
+    blocks (thesis 002 eq. 6-10 in second-order form).
+    """
+    Kb, Cb = _bearing_blocks(bearings, W)             # (nb, 4, 4) on [journal x, y, other x, y]
+    Zb = Kb + 1j * w * Cb
+    M, K0, C0 = parts["M"], parts["K"] + W * parts["Kc1"], parts["C"] + W * parts["G"]
+    n = M.shape[0]
     nb = Kb.shape[0]
-    if nb:
+    reduced = "P" in parts
+    dK, dM, dC = jnp.diag(K0), jnp.diag(M), jnp.diag(C0)
+    if nb and reduced:
+        P = parts["P"]
+        Zbd = jax.scipy.linalg.block_diag(*[Zb[i] for i in range(nb)])
         Kbd = jax.scipy.linalg.block_diag(*[Kb[i] for i in range(nb)])
         Cbd = jax.scipy.linalg.block_diag(*[Cb[i] for i in range(nb)])
-        K = K + P.T @ (Kbd @ P)
-        C = C + P.T @ (Cbd @ P)
-    # dynamic stiffness, thesis 002 eq. 6-10 in second-order form
-    D = (K - w**2 * M) + 1j * w * C
-    n = D.shape[0]
-    dg = jax.lax.stop_gradient(jnp.abs(jnp.diag(K)) + w**2 * jnp.abs(jnp.diag(M)) + w * jnp.abs(jnp.diag(C)))
+        dK = dK + jnp.einsum("ri,rs,si->i", P, Kbd, P)
+        dC = dC + jnp.einsum("ri,rs,si->i", P, Cbd, P)
+    elif nb:
+        ports = parts["ports"].reshape(nb, 4)
+        for b in range(nb):
+            for k in range(4):
+                if ports[b, k] >= 0:
+                    dK = dK.at[ports[b, k]].add(Kb[b, k, k])
+                    dC = dC.at[ports[b, k]].add(Cb[b, k, k])
+    dg = jax.lax.stop_gradient(jnp.abs(dK) + w**2 * jnp.abs(dM) + w * jnp.abs(dC))
     s = jnp.where(dg > 0, 1.0 / jnp.sqrt(jnp.where(dg > 0, dg, 1.0)), 1.0)
-    Ds = s[:, None] * D * s[None, :]
+    Ds = (s[:, None] * s[None, :]) * ((K0 - w**2 * M) + 1j * w * C0)
+    if nb and reduced:
+        Ps = P * s[None, :]
+        Ds = Ds + Ps.T @ (Zbd @ Ps)
+    elif nb:
+        r = np.broadcast_to(ports[:, :, None], (nb, 4, 4))
+        c = np.broadcast_to(ports[:, None, :], (nb, 4, 4))
+        mask = (r >= 0) & (c >= 0)
+        ss = jnp.concatenate([s, jnp.ones(1)])
+        Zs = ss[np.where(r >= 0, r, n)] * ss[np.where(c >= 0, c, n)] * Zb
+        Ds = Ds.at[r[mask], c[mask]].add(Zs[mask])
     lu = jax.scipy.linalg.lu_factor(Ds)
-    # one triangular solve pass for the load and the two fixed probes of the estimator
-    x0 = jnp.full(n, 1.0 / n, dtype=D.dtype)
-    alt = ((-1.0) ** np.arange(n)) * (1.0 + np.arange(n) / max(n - 1, 1))
-    rhs = jnp.concatenate([s[:, None] * B, x0[:, None], alt[:, None].astype(D.dtype)], axis=1)
-    Y = jax.scipy.linalg.lu_solve(lu, rhs)
-    X = s[:, None] * Y[:, :B.shape[1]]
-    rcond = _rcond(jax.lax.stop_gradient(lu), jax.lax.stop_gradient(Ds), jax.lax.stop_gradient(Y[:, -2:]))
-    return X, rcond, Kb[:, :2, :2], Cb[:, :2, :2]
-
-
-def _rcond(lu, A, Y):
-    """1-norm reciprocal condition estimate from LU factors (Higham 1988, Alg. 4.1; LAPACK zlacn2).
-
-    ``Y[:, 0] = A^-1 (1/n, ..., 1/n)``, ``Y[:, 1] = A^-1 alt`` (LAPACK's
-    alternating-sign probe); one step of Hager's iteration is added.
-    """
-    n = A.shape[0]
-    y = Y[:, 0]
-    est = jnp.sum(jnp.abs(y))
-    ay = jnp.abs(y)
-    xi = jnp.where(ay > 0, y / jnp.where(ay > 0, ay, 1.0), 1.0)
-    z = jax.scipy.linalg.lu_solve(lu, xi, trans=2)
-    j = jnp.argmax(jnp.abs(z))
-    y2 = jax.scipy.linalg.lu_solve(lu, jnp.zeros(n, A.dtype).at[j].set(1.0))
-    est = jnp.maximum(est, jnp.sum(jnp.abs(y2)))
-    est = jnp.maximum(est, 2.0 * jnp.sum(jnp.abs(Y[:, 1])) / (3.0 * n))
-    anorm = jnp.max(jnp.sum(jnp.abs(A), axis=0))
-    r = 1.0 / (anorm * est)
-    return jnp.where(jnp.isfinite(r), r, 0.0)
+    probe = jnp.asarray(_probe(n))
+    Y = jax.scipy.linalg.lu_solve(lu, jnp.concatenate([s[:, None] * B, probe[:, None]], axis=1))
+    X = s[:, None] * Y[:, :-1]
+    # reciprocal condition number of S D S in the 1-norm with Dixon's (1983) randomised estimate
+    # ||A^-1||_1 >= ||A^-1 r||_1 / ||r||_1 (r a fixed random unimodular vector): an exactly singular
+    # system gives ~1/eps, since a generic r has a non-negligible component on every singular direction
+    ya = jax.lax.stop_gradient(Y[:, -1])
+    inv_est = jnp.sum(jnp.abs(ya)) / n
+    anorm = jnp.max(jnp.sum(jnp.abs(jax.lax.stop_gradient(Ds)), axis=0))
+    rc = 1.0 / (anorm * inv_est)
+    rc = jnp.where(jnp.isfinite(rc), rc, 0.0)
+    return X, rc, Kb[:, :2, :2], Cb[:, :2, :2]
 
 
 def _sweep(parts, bearings, speeds, freqs, B, batch):
-    """All points in one traced computation (vmap, or lax.map in batches)."""
+    """All points in one traced computation (vmap, or lax.map in batches).
+
+    The grid is padded with copies of its last point to a whole number of batches
+    (``lax.map``'s separate remainder pass hung in some of our runs with jax 0.10 on CPU).
+    """
     f = lambda a: _point(parts, bearings, a[0], a[1], B)
-    if batch >= speeds.shape[0]:
+    n = speeds.shape[0]
+    if batch >= n:
         return jax.vmap(f)((speeds, freqs))
-    return jax.lax.map(f, (speeds, freqs), batch_size=batch)
+    pad = (-n) % batch
+    if pad:
+        speeds = jnp.concatenate([speeds, jnp.repeat(speeds[-1:], pad)])
+        freqs = jnp.concatenate([freqs, jnp.repeat(freqs[-1:], pad)])
+    out = jax.lax.map(f, (speeds, freqs), batch_size=batch)
+    return jax.tree_util.tree_map(lambda a: a[:n], out)
 
 
 def _auto_batch(m, n_pts, batch):
@@ -460,7 +494,8 @@ def unbalance_response(rotor, speeds, unbalances, basis=None, batch=None, rcond_
     basis : (n_dof, m) array, optional
         Reduced basis ``q = basis @ z`` (:func:`rotorjax.modal_basis`, :func:`rotorjax.guyan`).
     batch : int, optional
-        Points per ``vmap`` batch (default: about 64 MB of matrices per batch).
+        Points per ``vmap`` batch (default: about 10 MB of matrices per batch, which keeps
+        the batch in cache; larger batches are slower on CPU).
     rcond_tol : float
         Points whose estimated reciprocal condition number is below this are flagged ``singular``.
 
@@ -493,7 +528,8 @@ def harmonic_response(rotor, speed, frequencies, forces, basis=None, batch=None,
     ----------
     rotor : Rotor
     speed : float
-        Rotor speed [rad/s] (gyroscopics, speed-dependent bearings).
+        Rotor speed [rad/s] (gyroscopics, speed-dependent bearings; bearing
+        coefficients depend on the speed only, not on ``w``).
     frequencies : float or (n,) array
         Excitation frequencies ``w`` [rad/s], finite and non-negative.
     forces : sequence of (node, dof, amplitude[, phase]) or (n_dof,) complex array

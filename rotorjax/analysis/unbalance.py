@@ -72,14 +72,15 @@ class Unbalance:
 
     Parameters
     ----------
+    node : int, optional
+        Node of a point unbalance (``Unbalance(node, me, phase)`` positionally, as
+        :class:`rotorjax.analysis.transient.Unbalance`).
     amount : float or (2,) array
         Point unbalance: ``m e`` [kg m]. Distributed unbalance: eccentricity of
         the mass centre at the element's left and right ends ``(e_L, e_R)`` [m].
     phase : float or (2,) array
         Angle of the unbalance [rad] from ``x`` towards ``y`` at ``t = 0``
         (distributed: ``(phi_L, phi_R)``).
-    node : int, optional
-        Node of a point unbalance.
     element : int, optional
         Index of the shaft element of a distributed unbalance (in the order the
         elements were given to :class:`~rotorjax.Rotor`).
@@ -90,12 +91,15 @@ class Unbalance:
     (``Fx = m e w^2 e^{i phi}, Fy = -i m e w^2 e^{i phi}``).
     """
 
-    amount: object
-    phase: object = 0.0
     node: int = None
+    amount: object = None
+    phase: object = 0.0
     element: int = None
 
     def __post_init__(self):
+        if self.amount is None:
+            raise ValueError("Unbalance.amount: required (m e in kg m, or the end eccentricities of a "
+                             "distributed unbalance)")
         if (self.node is None) == (self.element is None):
             raise ValueError("Unbalance: give exactly one of node= (point unbalance) or element= "
                              "(distributed unbalance)")
@@ -155,6 +159,11 @@ class Unbalance:
             Angular position [rad] of the eccentricity at the two ends.
         """
         return cls(amount=eccentricity, phase=phase, element=element)
+
+    @property
+    def me(self):
+        """``amount`` (the name used by :class:`rotorjax.analysis.transient.Unbalance`)."""
+        return self.amount
 
     @property
     def kind(self):

@@ -14,6 +14,9 @@ plot_mode_shape
     3-D mode shape (orbits along the shaft) of a :class:`~rotorjax.ModalResult`.
 plot_critical_speed_map
     Undamped critical speed map of a :class:`~rotorjax.CriticalSpeedMap`.
+plot_bode, plot_polar, plot_orbit, plot_frf
+    Forced response (:class:`~rotorjax.ForcedResponse`, :class:`~rotorjax.FRFResult`):
+    Bode, polar (Nyquist), orbits at one speed, receptance FRFs.
 """
 from .campbell import plot_campbell, plot_campbell_log_dec
 from .modes import node_amplitudes, plot_mode_shape
@@ -21,3 +24,15 @@ from .ucs import plot_critical_speed_map
 
 __all__ = ["plot_campbell", "plot_campbell_log_dec", "plot_mode_shape", "node_amplitudes",
            "plot_critical_speed_map"]
+
+from .forced import plot_bode, plot_frf, plot_orbit, plot_polar  # noqa: E402
+
+__all__ += ["plot_bode", "plot_polar", "plot_orbit", "plot_frf"]
+
+# transient results (rotorjax.TransientResult, rotorjax.signal): time histories, orbits with clearance circles,
+# amplitude spectra with order lines, run-up waterfalls, Poincare sections, bifurcation diagrams
+from .transient import (plot_bifurcation, plot_poincare, plot_spectrum, plot_time, plot_waterfall,  # noqa: E402
+                        plot_orbit as plot_transient_orbit)
+
+__all__ += ["plot_time", "plot_transient_orbit", "plot_spectrum", "plot_waterfall", "plot_poincare",
+            "plot_bifurcation"]
