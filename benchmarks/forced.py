@@ -287,7 +287,8 @@ def table(rows, args, ross_note):
     for r in rows:
         fn = ratio(r["full_ms"], r["np_ms"])
         rf = ratio(r["ross_ms"], r["full_ms"])
-        tg.append(f"{r['n_el']} el {r['case']}: full/numpy {fmt(fn, '.2f')} {'ok' if fn is not None and fn <= 1.5 else 'MISS'}"
+        ok = "ok" if fn is not None and fn <= 1.5 else "MISS"
+        tg.append(f"{r['n_el']} el {r['case']}: full/numpy {fmt(fn, '.2f')} {ok}"
                   + (f", ROSS/full {fmt(rf, '.0f')} {'ok' if rf >= 20 else 'MISS'}" if rf is not None else ""))
     notes.append("targets (full/numpy <= 1.5, ROSS/full >= 20): " + "; ".join(tg))
     return "\n".join(out + [""] + ["  " + n for n in notes])

@@ -29,7 +29,8 @@ def rotor():
 @pytest.fixture(scope="module")
 def res(rotor):
     speeds = np.linspace(0.0, 1100.0, 221)
-    return unbalance_response(rotor, speeds, [Unbalance(node=2, amount=1e-4), Unbalance(node=4, amount=1e-4, phase=2.0)])
+    ub = [Unbalance(node=2, amount=1e-4), Unbalance(node=4, amount=1e-4, phase=2.0)]
+    return unbalance_response(rotor, speeds, ub)
 
 
 @pytest.fixture(scope="module")

@@ -49,14 +49,14 @@ def _dof_label(dof):
 
 
 def _phase_lag_deg(z):
-    """Unwrapped phase lag ``-angle(z)`` in degrees, shifted so that its first finite value is in [0, 360)."""
+    """Unwrapped phase lag ``-angle(z)`` in degrees, shifted so that its first finite value is in [-180, 180]."""
     z = np.asarray(z, dtype=complex)
     out = np.full(z.shape, np.nan)
     ok = np.isfinite(z) & (np.abs(z) > 0)
     if not np.any(ok):
         return out
     lag = np.degrees(np.unwrap(-np.angle(z[ok])))
-    lag -= 360.0 * math.floor(lag[0] / 360.0)
+    lag -= 360.0 * round(lag[0] / 360.0)
     out[ok] = lag
     return out
 
@@ -288,7 +288,8 @@ def plot_polar(result, node, dof="x", unit="rpm", ax=None, length_unit="um", n_l
         ax.set_ylim(cy - half, cy + half)
     ax.set_aspect("equal", adjustable="box")
     if idx.size > 1:
-        marks = [int(idx[np.argmin(np.abs(x[idx] - v))]) for v in np.linspace(x[idx[0]], x[idx[-1]], max(int(n_labels), 2))]
+        targets = np.linspace(x[idx[0]], x[idx[-1]], max(int(n_labels), 2))
+        marks = [int(idx[np.argmin(np.abs(x[idx] - v))]) for v in targets]
         k = int(idx[np.argmax(np.abs(z[idx]))])
         picks = sorted(set(marks + [k]))
         ax.plot(re[picks], im[picks], linestyle="none", marker="o", ms=4.5, color=AMP_COLOR, zorder=4)
