@@ -33,15 +33,16 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")      # before numpy / jax loa
 
 import argparse  # noqa: E402
 import json  # noqa: E402
-import math  # noqa: E402
+
 import statistics  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-if _ROOT not in sys.path:
-    sys.path.insert(0, _ROOT)
+for _p in (_ROOT, os.path.dirname(os.path.abspath(__file__))):
+    if _p not in sys.path:
+        sys.path.insert(0, _p)
 
 import numpy as np  # noqa: E402
 import scipy.linalg  # noqa: E402
@@ -49,77 +50,17 @@ import jax  # noqa: E402
 import jax.monitoring  # noqa: E402
 
 import rotorjax as rj  # noqa: E402
+from _common import (COMPILE, DISKS, ROSS_HOWTO, SHAFT, build_rotor as _build, disk_nodes, fmt, ratio,  # noqa: E402
+                     ross_python, subset, wall)
 
 # ----------------------------------------------------------------------------- model
-SHAFT = dict(length=1.5, outer_diameter=0.05, inner_diameter=0.0, E=211e9, rho=7810.0, nu=0.3)
-DISKS = [dict(position=0.5, width=0.07, outer_diameter=0.28, inner_diameter=0.05),
-         dict(position=1.0, width=0.07, outer_diameter=0.35, inner_diameter=0.05)]
 BEARING = dict(kxx=1e6, kyy=8e5, cxx=0.0, cyy=0.0)
 ROSS_SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "_ross_campbell.py")
-ROSS_DEFAULT = "/tmp/rossvenv/bin/python"
-ROSS_HOWTO = ("create a Python >= 3.10 venv with ROSS, e.g. `python3.13 -m venv /tmp/rossvenv && "
-              "/tmp/rossvenv/bin/pip install ross-rotordynamics`, or point $ROSS_PYTHON at an interpreter "
-              "that can `import ross` (see benchmarks/README.md)")
-
-
-def disk_nodes(n_el):
-    pos = np.linspace(0.0, SHAFT["length"], n_el + 1)
-    return [int(np.argmin(np.abs(pos - d["position"]))) for d in DISKS]
 
 
 def build_rotor(n_el):
-    """The benchmark rotor with ``n_el`` equal shaft elements."""
-    steel = rj.Material(E=SHAFT["E"], rho=SHAFT["rho"], nu=SHAFT["nu"], name="steel")
-    L = SHAFT["length"] / n_el
-    elements = [rj.ShaftElement(L=L, outer_diameter=SHAFT["outer_diameter"],
-                                inner_diameter=SHAFT["inner_diameter"], material=steel) for _ in range(n_el)]
-    disks = [rj.Disk.from_geometry(n, steel, d["width"], d["outer_diameter"], d["inner_diameter"])
-             for n, d in zip(disk_nodes(n_el), DISKS)]
-    bearings = [rj.Bearing(node=n, **BEARING) for n in (0, n_el)]
-    return rj.Rotor(elements, disks, bearings)
-
-
-# ----------------------------------------------------------------------------- timing helpers
-class CompileTimer:
-    """Sums JAX's trace / lowering / XLA-compile durations (jax.monitoring events) while active."""
-
-    EVENTS = ("/jax/core/compile/jaxpr_trace_duration", "/jax/core/compile/jaxpr_to_mlir_module_duration",
-              "/jax/core/compile/backend_compile_duration")
-
-    def __init__(self):
-        self.total = 0.0
-        self.by_event = {}
-        self._on = False
-        jax.monitoring.register_event_duration_secs_listener(self._cb)
-
-    def _cb(self, event, duration, *args, **kwargs):
-        if self._on and event in self.EVENTS:
-            self.total += duration
-            self.by_event[event] = self.by_event.get(event, 0.0) + duration
-
-    def __enter__(self):
-        self.total, self.by_event, self._on = 0.0, {}, True
-        return self
-
-    def __exit__(self, *exc):
-        self._on = False
-
-
-COMPILE = CompileTimer()
-
-
-def wall(fn):
-    """``(result, seconds)`` of ``fn()``, blocking on JAX results."""
-    t0 = time.perf_counter()
-    out = jax.block_until_ready(fn())
-    return out, time.perf_counter() - t0
-
-
-def subset(n, k):
-    """Indices of ``k`` speeds spread evenly over a grid of ``n`` (all when ``k`` is None or >= n)."""
-    if k is None or k >= n:
-        return np.arange(n)
-    return np.unique(np.round(np.linspace(0, n - 1, max(k, 2))).astype(int))
+    """The benchmark rotor with ``n_el`` equal shaft elements (undamped bearings)."""
+    return _build(n_el, BEARING)
 
 
 def rel_diff(a, b):
@@ -149,11 +90,6 @@ def scipy_loop(rotor, speeds, n_modes):
     # lowest n_modes damped frequencies (one per conjugate pair), for a sanity check
     wd = np.array([np.sort(np.imag(l[np.imag(l) > 0]))[:n_modes] for l in wd_rows])
     return t, wd
-
-
-def ross_python():
-    exe = os.environ.get("ROSS_PYTHON") or ROSS_DEFAULT
-    return exe if exe and os.path.exists(exe) else None
 
 
 def run_ross(exe, n_el, speeds, n_modes, timeout):
@@ -266,14 +202,6 @@ def bench_size(n_el, args, ross_exe):
 
 
 # ----------------------------------------------------------------------------- report
-def fmt(x, spec):
-    return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
-
-
-def ratio(a, b):
-    return None if a is None or b is None or b == 0 else a / b
-
-
 def table(rows, args, ross_note):
     head = ["elements", "DOFs", "red m", "full ms/spd", "red ms/spd", "scipy ms/spd", "ROSS ms/spd",
             "full/scipy", "ROSS/red", "ROSS/full", "compile full s", "compile red s", "red-vs-full",

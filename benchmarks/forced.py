@@ -46,8 +46,9 @@ import sys  # noqa: E402
 import time  # noqa: E402
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-if _ROOT not in sys.path:
-    sys.path.insert(0, _ROOT)
+for _p in (_ROOT, os.path.dirname(os.path.abspath(__file__))):
+    if _p not in sys.path:
+        sys.path.insert(0, _p)
 
 import numpy as np  # noqa: E402
 import jax  # noqa: E402
@@ -56,60 +57,17 @@ import jax.monitoring  # noqa: E402
 import rotorjax as rj  # noqa: E402
 from rotorjax.analysis.forced import frequency_response, unbalance_response  # noqa: E402
 from rotorjax.analysis.unbalance import Unbalance  # noqa: E402
+from _common import (COMPILE, DISKS, SHAFT, build_rotor as _build, disk_nodes, fmt, ratio,  # noqa: E402
+                     ross_python, subset, wall)
 
-SHAFT = dict(length=1.5, outer_diameter=0.05, inner_diameter=0.0, E=211e9, rho=7810.0, nu=0.3)
-DISKS = [dict(position=0.5, width=0.07, outer_diameter=0.28, inner_diameter=0.05),
-         dict(position=1.0, width=0.07, outer_diameter=0.35, inner_diameter=0.05)]
 BEARING = dict(kxx=1e6, kyy=8e5, cxx=100.0, cyy=100.0)
 UNBALANCE = [(0, 1e-4, 0.0), (1, 1e-4, math.pi / 2)]       # (disk, m e [kg m], phase [rad])
 ROSS_SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "_ross_forced.py")
-ROSS_DEFAULT = "/tmp/rossvenv/bin/python"
-
-
-def disk_nodes(n_el):
-    pos = np.linspace(0.0, SHAFT["length"], n_el + 1)
-    return [int(np.argmin(np.abs(pos - d["position"]))) for d in DISKS]
 
 
 def build_rotor(n_el):
-    steel = rj.Material(E=SHAFT["E"], rho=SHAFT["rho"], nu=SHAFT["nu"], name="steel")
-    L = SHAFT["length"] / n_el
-    els = [rj.ShaftElement(L=L, outer_diameter=SHAFT["outer_diameter"], inner_diameter=SHAFT["inner_diameter"],
-                           material=steel) for _ in range(n_el)]
-    disks = [rj.Disk.from_geometry(n, steel, d["width"], d["outer_diameter"], d["inner_diameter"])
-             for n, d in zip(disk_nodes(n_el), DISKS)]
-    return rj.Rotor(els, disks, [rj.Bearing(node=n, **BEARING) for n in (0, n_el)])
-
-
-class CompileTimer:
-    """Sums JAX's trace / lowering / XLA-compile durations (jax.monitoring events) while active."""
-
-    EVENTS = ("/jax/core/compile/jaxpr_trace_duration", "/jax/core/compile/jaxpr_to_mlir_module_duration",
-              "/jax/core/compile/backend_compile_duration")
-
-    def __init__(self):
-        self.total, self._on = 0.0, False
-        jax.monitoring.register_event_duration_secs_listener(self._cb)
-
-    def _cb(self, event, duration, *args, **kwargs):
-        if self._on and event in self.EVENTS:
-            self.total += duration
-
-    def __enter__(self):
-        self.total, self._on = 0.0, True
-        return self
-
-    def __exit__(self, *exc):
-        self._on = False
-
-
-COMPILE = CompileTimer()
-
-
-def wall(fn):
-    t0 = time.perf_counter()
-    out = jax.block_until_ready(fn())
-    return out, time.perf_counter() - t0
+    """The benchmark rotor with ``n_el`` equal shaft elements (damped bearings)."""
+    return _build(n_el, BEARING)
 
 
 def numpy_unbalance(rotor, speeds, f0):
@@ -136,11 +94,6 @@ def numpy_frf(rotor, speed, freqs, inp):
     return time.perf_counter() - t0, out
 
 
-def ross_python():
-    exe = os.environ.get("ROSS_PYTHON") or ROSS_DEFAULT
-    return exe if exe and os.path.exists(exe) else None
-
-
 def run_ross(exe, n_el, speeds, freqs, frf_speed, timeout):
     dn = disk_nodes(n_el)
     cfg = dict(n_elements=n_el, shaft=SHAFT, bearing=BEARING, speeds=[float(x) for x in speeds],
@@ -160,12 +113,6 @@ def run_ross(exe, n_el, speeds, freqs, frf_speed, timeout):
             return json.loads(line[len("ROSS_JSON: "):]), None
     tail = (p.stderr or p.stdout).strip().splitlines()[-5:]
     return None, f"failed (rc {p.returncode}): " + " | ".join(tail)
-
-
-def subset(n, k):
-    if k is None or k >= n:
-        return np.arange(n)
-    return np.unique(np.round(np.linspace(0, n - 1, max(k, 2))).astype(int))
 
 
 def rel(a, b):
@@ -250,14 +197,6 @@ def bench_size(n_el, args, ross_exe):
                   f"(subprocess {time.perf_counter() - t0:.1f} s); rotorjax vs ROSS: unbalance x at the disks "
                   f"{rows[0]['err_ross']:.1e}, receptances {rows[1]['err_ross']:.1e}", flush=True)
     return rows
-
-
-def fmt(x, spec):
-    return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, spec)
-
-
-def ratio(a, b):
-    return None if a is None or b is None or b == 0 else a / b
 
 
 def table(rows, args, ross_note):
