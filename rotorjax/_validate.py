@@ -1,8 +1,6 @@
 """Build-time validation helpers: clear ``ValueError`` naming field and value."""
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 __all__ = ["finite", "positive", "nonnegative", "check_array"]

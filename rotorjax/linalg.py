@@ -17,8 +17,6 @@ solve only when a derivative is taken.
 """
 from __future__ import annotations
 
-import functools
-
 import jax
 import jax.numpy as jnp
 

@@ -1,7 +1,5 @@
 """Element kernels against closed forms; global matrix properties."""
 import numpy as np
-import jax
-import jax.numpy as jnp
 import pytest
 
 import rotorjax as rj

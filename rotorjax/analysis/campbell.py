@@ -61,8 +61,6 @@ def track_modes(shapes, n_track):
         ``order[s, j]``: candidate index at speed ``s`` of tracked mode ``j``.
     mac_min : (n_speeds,) worst MAC of the assignment at each step (1 = clean).
     """
-    n_cand = shapes.shape[2]
-
     def step(prev, cur):
         S = mac(prev, cur)
         a = _greedy_assign(S, n_track)

@@ -21,7 +21,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
-from .._validate import positive, speeds_array
+from .._validate import positive
 from .linear import linear_model, node_xy_index
 from .modal import modal_core, modal_quantities, whirl_of
 
@@ -225,13 +225,12 @@ def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=N
     res = campbell_result if campbell_result is not None else campbell(rotor, speeds, n_modes, basis=basis)
     lam = np.asarray(res.eigenvalues)
     # a mode counts as unstable when its damping ratio is below -_UNSTABLE_TOL (round-off of
-    # conservative systems gives |zeta| ~ 1e-13)
-    re = np.where(np.abs(lam) > 0, -np.real(lam) / np.where(np.abs(lam) > 0, np.abs(lam), 1.0), 0.0)
-    re = -re - _UNSTABLE_TOL
+    # conservative systems gives |zeta| ~ 1e-13): re > 0 <=> Re(lambda)/|lambda| > _UNSTABLE_TOL
+    a = np.abs(lam)
+    re = np.where(a > 0, np.real(lam) / np.where(a > 0, a, 1.0), 0.0) - _UNSTABLE_TOL
     if np.any(re[0] > 0):
         j = int(np.argmax(re[0]))
         return ThresholdResult(float(res.speeds[0]), float(res.wd[0, j]), j, int(res.whirl[0, j]), "unstable_at_start")
-    sp = np.asarray(res.speeds)
     br = []
     for j in range(re.shape[1]):
         idx = np.nonzero(re[1:, j] > 0)[0]

@@ -23,7 +23,6 @@ import jax
 import jax.numpy as jnp
 
 from .._validate import finite, positive
-from ..model.nodal import NodalElement
 from ..model.rotor import Rotor
 from .sensitivity import eigenvalues_at
 

@@ -74,10 +74,6 @@ class Topology:
     free: tuple               # retained global DOF indices
 
 
-class _Frozen:
-    pass
-
-
 @pytree_dataclass(static=("topology", "names"))
 class Rotor:
     """A rotor-bearing model.

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..units import from_rads
-from .campbell import WHIRL_STYLE, _fmt_value, _new_axes, _unit_name
+from .campbell import WHIRL_STYLE, _fmt_value, _unit_name
 
 __all__ = ["plot_mode_shape", "node_amplitudes"]
 
