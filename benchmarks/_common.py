@@ -31,15 +31,17 @@ def disk_nodes(n_el):
     return [int(np.argmin(np.abs(pos - d["position"]))) for d in DISKS]
 
 
-def build_rotor(n_el, bearing, **element_kw):
-    """The benchmark rotor with ``n_el`` equal shaft elements and bearings ``Bearing(node, **bearing)`` at the ends."""
+def build_rotor(n_el, bearing=None, **element_kw):
+    """The benchmark rotor with ``n_el`` equal shaft elements and bearings ``Bearing(node, **bearing)`` at the
+    ends (none when ``bearing`` is None)."""
     steel = rj.Material(E=SHAFT["E"], rho=SHAFT["rho"], nu=SHAFT["nu"], name="steel")
     L = SHAFT["length"] / n_el
     elements = [rj.ShaftElement(L=L, outer_diameter=SHAFT["outer_diameter"], inner_diameter=SHAFT["inner_diameter"],
                                 material=steel, **element_kw) for _ in range(n_el)]
     disks = [rj.Disk.from_geometry(n, steel, d["width"], d["outer_diameter"], d["inner_diameter"])
              for n, d in zip(disk_nodes(n_el), DISKS)]
-    return rj.Rotor(elements, disks, [rj.Bearing(node=n, **bearing) for n in (0, n_el)])
+    bearings = [] if bearing is None else [rj.Bearing(node=n, **bearing) for n in (0, n_el)]
+    return rj.Rotor(elements, disks, bearings)
 
 
 class CompileTimer:

@@ -64,55 +64,16 @@ from rotorjax.analysis.transient import Unbalance, transient, transient_basis  #
 from rotorjax.forces import SqueezeFilmDamper  # noqa: E402
 from rotorjax.signal import bifurcation  # noqa: E402
 from _ross_transient import sfd_force_np  # noqa: E402
+from _common import COMPILE, DISKS, SHAFT, build_rotor, disk_nodes, ross_python, wall  # noqa: E402
 
-SHAFT = dict(length=1.5, outer_diameter=0.05, inner_diameter=0.0, E=211e9, rho=7810.0, nu=0.3)
-DISKS = [dict(position=0.5, width=0.07, outer_diameter=0.28, inner_diameter=0.05),
-         dict(position=1.0, width=0.07, outer_diameter=0.35, inner_diameter=0.05)]
 SFD = dict(radius=0.05, length=0.025, clearance=2.5e-4, viscosity=0.01, centring_stiffness=5e6)
 N_QUAD = 64
 ROSS_SCRIPT = os.path.join(_HERE, "_ross_transient.py")
 
 
-class CompileTimer:
-    """Sums JAX trace / lowering / XLA compile durations while active."""
-
-    EVENTS = ("/jax/core/compile/jaxpr_trace_duration", "/jax/core/compile/jaxpr_to_mlir_module_duration",
-              "/jax/core/compile/backend_compile_duration")
-
-    def __init__(self):
-        self.total, self._on = 0.0, False
-        jax.monitoring.register_event_duration_secs_listener(self._cb)
-
-    def _cb(self, event, duration, *a, **k):
-        if self._on and event in self.EVENTS:
-            self.total += duration
-
-    def __enter__(self):
-        self.total, self._on = 0.0, True
-        return self
-
-    def __exit__(self, *exc):
-        self._on = False
-
-
-COMPILE = CompileTimer()
-
-
-def wall(fn):
-    t0 = time.perf_counter()
-    out = jax.block_until_ready(fn())
-    return out, time.perf_counter() - t0
-
-
 def build(n_el=40):
-    steel = rj.Material(E=SHAFT["E"], rho=SHAFT["rho"], nu=SHAFT["nu"])
-    L = SHAFT["length"] / n_el
-    els = [rj.ShaftElement(L=L, outer_diameter=SHAFT["outer_diameter"], material=steel) for _ in range(n_el)]
-    pos = np.linspace(0, SHAFT["length"], n_el + 1)
-    dn = [int(np.argmin(np.abs(pos - d["position"]))) for d in DISKS]
-    disks = [rj.Disk.from_geometry(n, steel, d["width"], d["outer_diameter"], d["inner_diameter"])
-             for n, d in zip(dn, DISKS)]
-    rotor = rj.Rotor(els, disks=disks)
+    """The benchmark rotor without linear bearings, and a squeeze-film damper at each end."""
+    rotor, dn = build_rotor(n_el), disk_nodes(n_el)
     sfds = [SqueezeFilmDamper(n, n_quad=N_QUAD, **SFD) for n in (0, n_el)]
     return rotor, sfds, dn
 
@@ -181,11 +142,6 @@ def run_scipy(rotor, sfds, unb, W, t_out, method, basis=None, rtol=1e-9, atol=1e
     dt_wall = time.perf_counter() - t0
     return dict(wall=dt_wall, nfev=sol.nfev, nsteps=len(sol.t) and sol.nfev, status=sol.status,
                 q=(T @ sol.y[:m]).T, ok=sol.success)
-
-
-def ross_python():
-    exe = os.environ.get("ROSS_PYTHON") or "/tmp/rossvenv/bin/python"
-    return exe if os.path.exists(exe) else None
 
 
 def run_ross(exe, dn, W, dt, t_end, unb, every, timeout=3000):
