@@ -24,24 +24,7 @@ warnings.filterwarnings("ignore")
 
 import numpy as np  # noqa: E402
 
-
-def build(cfg):
-    import ross as rs
-    sh, bc = cfg["shaft"], cfg["bearing"]
-    steel = rs.Material(name="steel", rho=sh["rho"], E=sh["E"], Poisson=sh["nu"])
-    ne = int(cfg["n_elements"])
-    L = sh["length"] / ne
-    # ROSS's defaults (shear_effects, rotary_inertia, gyroscopic on, Cowper's shear coefficient) match
-    # rotorjax's; they are spelled out here (as in _ross_campbell.py).
-    shaft = [rs.ShaftElement(L=L, idl=sh["inner_diameter"], odl=sh["outer_diameter"], material=steel,
-                             shear_effects=True, rotary_inertia=True, gyroscopic=True,
-                             shear_method_calc="cowper") for _ in range(ne)]
-    disks = [rs.DiskElement.from_geometry(n=d["node"], material=steel, width=d["width"],
-                                          i_d=d["inner_diameter"], o_d=d["outer_diameter"])
-             for d in cfg["disks"]]
-    bearings = [rs.BearingElement(n=n, kxx=bc["kxx"], kyy=bc["kyy"], cxx=bc["cxx"], cyy=bc["cyy"])
-                for n in (0, ne)]
-    return rs.Rotor(shaft, disks, bearings)
+from _ross_campbell import build  # noqa: E402,F401  (the same ROSS rotor as the Campbell benchmark)
 
 
 def cplx(a):
