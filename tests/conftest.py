@@ -1,5 +1,8 @@
 """Test configuration: single-threaded BLAS (see DEVELOPERS notes) and float64."""
 import os
+import sys
+
+import pytest
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
@@ -17,6 +20,15 @@ if _cache:
     jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.2)
 
 import rotorjax  # noqa: E402,F401
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    """Close every matplotlib figure a test opened (only if pyplot was imported)."""
+    yield
+    plt = sys.modules.get("matplotlib.pyplot")
+    if plt is not None:
+        plt.close("all")
 
 
 def pytest_configure(config):

@@ -20,3 +20,8 @@ def compressor(n_el=6, kxx=1e6, kyy=8e5, cxx=0.0, kxy=0.0, kyx=0.0, **kw):
 def rel(a, b):
     a, b = np.asarray(a), np.asarray(b)
     return np.max(np.abs(a - b) / np.abs(b))
+
+
+def lines(ax, gid):
+    """The Line2D objects of ``ax`` tagged with ``gid``."""
+    return [ln for ln in ax.get_lines() if ln.get_gid() == gid]

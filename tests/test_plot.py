@@ -17,6 +17,7 @@ from rotorjax.units import from_rads  # noqa: E402
 from rotorjax.plot import (node_amplitudes, plot_campbell, plot_campbell_log_dec,  # noqa: E402
                            plot_critical_speed_map, plot_mode_shape)
 from rotorjax.plot.campbell import WHIRL_STYLE, _whirl_runs  # noqa: E402
+from helpers import lines  # noqa: E402
 
 STEEL = rj.Material(E=211e9, rho=7810, nu=0.3)
 
@@ -73,15 +74,6 @@ def modal(camp):
 def ucs(rotor):
     return rj.critical_speed_map(rotor, jnp.logspace(5, 9, 12), n_modes=4)
 
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
-
-
-def lines(ax, gid):
-    return [ln for ln in ax.get_lines() if ln.get_gid() == gid]
 
 
 def curve(ax, gid):

@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import rotorjax as rj  # noqa: E402
 from rotorjax.analysis.critical import CriticalSpeed  # noqa: E402
 from rotorjax.analysis.forced import frequency_response, unbalance_response  # noqa: E402
+from helpers import lines  # noqa: E402
 from rotorjax.analysis.unbalance import Unbalance, peaks  # noqa: E402
 from rotorjax.plot.forced import plot_bode, plot_frf, plot_orbit, plot_polar  # noqa: E402
 
@@ -37,15 +38,6 @@ def res(rotor):
 def frf(rotor):
     return frequency_response(rotor, 300.0, np.linspace(5.0, 1500.0, 300), [(2, "x"), (4, "y")], [(2, "x"), (4, "x")])
 
-
-@pytest.fixture(autouse=True)
-def _close():
-    yield
-    plt.close("all")
-
-
-def lines(ax, gid):
-    return [ln for ln in ax.get_lines() if ln.get_gid() == gid]
 
 
 def test_bode_amplitude_phase_critical_operating_and_peaks(res, tmp_path):

@@ -77,6 +77,22 @@ def _critical_entries(critical):
     return out
 
 
+def _amplitude_phase_axes(ax, phase, width, height):
+    """``(amplitude_axes, phase_axes or None)``: new stacked axes when ``ax`` is None, else the given ones
+    (one Axes, or an (amplitude, phase) pair)."""
+    if ax is None:
+        import matplotlib.pyplot as plt
+        if phase:
+            _, (ax_a, ax_p) = plt.subplots(2, 1, sharex=True, figsize=(width, height), layout="constrained",
+                                           gridspec_kw=dict(height_ratios=(1.6, 1.0)))
+            return ax_a, ax_p
+        _, ax_a = plt.subplots(figsize=(width, 4.6), layout="constrained")
+        return ax_a, None
+    if isinstance(ax, (tuple, list)):
+        return tuple(ax)
+    return ax, None
+
+
 def plot_bode(result, node, dof="major", unit="rpm", ax=None, log=True, length_unit="um", critical=None,
               operating=None, peaks=False, label=None, phase=True):
     """Bode plot: amplitude and phase lag against speed (or frequency) at one node.
@@ -120,18 +136,7 @@ def plot_bode(result, node, dof="major", unit="rpm", ax=None, log=True, length_u
     x = np.asarray(from_rads(np.asarray(result.x_axis, dtype=float), unit), dtype=float)
     amp = np.asarray(result.amplitude(node, dof), dtype=float) * f
     own = ax is None
-    if own:
-        import matplotlib.pyplot as plt
-        if phase:
-            fig, (ax_a, ax_p) = plt.subplots(2, 1, sharex=True, figsize=(10.0, 6.6), layout="constrained",
-                                             gridspec_kw=dict(height_ratios=(1.6, 1.0)))
-        else:
-            fig, ax_a = plt.subplots(figsize=(10.0, 4.6), layout="constrained")
-            ax_p = None
-    elif isinstance(ax, (tuple, list)):
-        ax_a, ax_p = ax
-    else:
-        ax_a, ax_p = ax, None
+    ax_a, ax_p = _amplitude_phase_axes(ax, phase, 10.0, 6.6)
     sing = np.asarray(result.singular, dtype=bool)
     shown = np.where(np.isfinite(amp) & (~log | (amp > 0)), amp, np.nan)
     name = label or f"node {node}, {_dof_label(dof)}"
@@ -399,19 +404,7 @@ def plot_frf(frf, pairs=None, unit="Hz", ax=None, log=True, phase=True):
     un = _unit_name(unit)
     if pairs is None:
         pairs = [(o, i) for i in frf.inputs for o in frf.outputs]
-    own = ax is None
-    if own:
-        import matplotlib.pyplot as plt
-        if phase:
-            fig, (ax_m, ax_p) = plt.subplots(2, 1, sharex=True, figsize=(8.0, 6.4), layout="constrained",
-                                             gridspec_kw=dict(height_ratios=(1.6, 1.0)))
-        else:
-            fig, ax_m = plt.subplots(figsize=(8.0, 4.6), layout="constrained")
-            ax_p = None
-    elif isinstance(ax, (tuple, list)):
-        ax_m, ax_p = ax
-    else:
-        ax_m, ax_p = ax, None
+    ax_m, ax_p = _amplitude_phase_axes(ax, phase, 8.0, 6.4)
     x = np.asarray(from_rads(np.asarray(frf.frequencies, dtype=float), unit), dtype=float)
     cmap = mpl.colormaps["tab10"]
     for k, (o, i) in enumerate(pairs):
