@@ -67,14 +67,13 @@ from _ross_transient import sfd_force_np  # noqa: E402
 from _common import COMPILE, DISKS, SHAFT, build_rotor, disk_nodes, ross_python, wall  # noqa: E402
 
 SFD = dict(radius=0.05, length=0.025, clearance=2.5e-4, viscosity=0.01, centring_stiffness=5e6)
-N_QUAD = 64
 ROSS_SCRIPT = os.path.join(_HERE, "_ross_transient.py")
 
 
 def build(n_el=40):
     """The benchmark rotor without linear bearings, and a squeeze-film damper at each end."""
     rotor, dn = build_rotor(n_el), disk_nodes(n_el)
-    sfds = [SqueezeFilmDamper(n, n_quad=N_QUAD, **SFD) for n in (0, n_el)]
+    sfds = [SqueezeFilmDamper(n, **SFD) for n in (0, n_el)]
     return rotor, sfds, dn
 
 
@@ -186,13 +185,10 @@ def main(argv=None):
     ap.add_argument("--scipy-window", type=float, default=0.005,
                     help="simulated time [s] for scipy Radau on the full model (default 0.005; its time is "
                          "extrapolated to the whole run)")
-    ap.add_argument("--n-quad", type=int, default=64, help="quadrature nodes of the SFD film integral (default 64)")
     ap.add_argument("--linear-sweep", action="store_true",
                     help="also time the sweep with the SFDs replaced by their centring springs (linear model)")
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args(argv)
-    global N_QUAD
-    N_QUAD = args.n_quad
     if args.quick:
         args.t_end, args.sweep, args.no_ross, args.repeats = 0.1, 20, True, 2
     print(f"rotorjax {rj.__version__}, jax {jax.__version__} ({jax.default_backend()}), numpy {np.__version__}, "

@@ -228,10 +228,15 @@ def test_vmap_over_speeds_equals_sequential_runs():
 
 
 def test_failure_is_recorded_and_the_state_frozen():
-    """A large unbalance drives the SFD journal into its clearance: status 'clearance_exceeded' with time and
-    element, no NaN, outputs frozen after the failure. An RK4 step 20x beyond the limit (check disabled)
-    gives 'diverged' with finite outputs."""
-    res = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=[Unbalance(UNB_NODE, 0.2)], **SFD_KW)
+    """Newmark with a large unbalance: the pi-film force grows without bound at contact, so the exact step keeps
+    the SFD journals inside their clearance (eccentricity above 0.95, status ok). Explicit RK4 on the same case
+    steps the journal to its clearance: status 'clearance_exceeded' with time and element, no NaN, outputs frozen
+    after the failure. An RK4 step 20x beyond the limit (check disabled) gives 'diverged' with finite outputs."""
+    unb = [Unbalance(UNB_NODE, 0.2)]
+    ok = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=unb, **SFD_KW)
+    ecc = np.max(np.hypot(*np.moveaxis(np.asarray(ok.displacements), -1, 0)), axis=0) / SFDS[0].clearance
+    assert ok.status_name == "ok" and 0.95 < np.max(ecc) < 1.0
+    res = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=unb, method="rk4", **SFD_KW)
     assert res.status_name == "clearance_exceeded"
     assert int(res.fail_element) in (0, 1) and 0.0 < float(res.fail_time) < 0.5
     q = np.asarray(res.q)

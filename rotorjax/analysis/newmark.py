@@ -21,7 +21,8 @@ coordinates: with ``q_lin = A^-1 b`` and ``S = U^T A^-1 U``,
     q1 = q_lin + A^-1 U F.
 
 Newton's method on that small system uses the Jacobian of ``F`` from
-``jax.linearize`` (forward mode) and is wrapped in ``jax.lax.custom_root``,
+``jax.linearize`` (forward mode, two tangents: it is block diagonal) and is
+wrapped in ``jax.lax.custom_root``,
 so forward- and reverse-mode derivatives of a step are those of the exact
 discrete solution (implicit function theorem), not of the iterations.
 ``beta = 1/4, gamma = 1/2`` (average acceleration) is unconditionally stable
@@ -36,41 +37,130 @@ import jax.numpy as jnp
 __all__ = ["newton_ports", "newmark_matrices", "newmark_step"]
 
 
-def newton_ports(resid, guess, atol, rtol, maxiter):
-    """Solve ``resid(d) = 0`` by Newton's method, differentiable by implicit differentiation.
+def small_solve(J, r):
+    """``J^-1 r`` (``r`` a vector or a matrix) for a small dense ``J``: Gauss-Jordan with partial pivoting, unrolled.
 
-    Returns ``(d, converged)``; ``converged`` is False when the residual (a
-    length here) did not fall below ``atol + rtol |d|`` within ``maxiter``
-    iterations or became non-finite.
+    Used for the port Newton systems (``p`` = 2 per element): unrolled
+    elementwise code vectorises across a ``vmap`` batch, where LAPACK's getrf
+    is called once per matrix (measured 20 % of a vmapped bifurcation step on
+    CPU). Larger systems go to :func:`jax.numpy.linalg.solve`.
+    """
+    p = J.shape[0]
+    if p > 8:
+        return jnp.linalg.solve(J, r)
+    vec = r.ndim == 1
+    A = jnp.concatenate([J, r[:, None] if vec else r], axis=1)
+    rows = jnp.arange(p)
+    for i in range(p):
+        piv = i + jnp.argmax(jnp.abs(A[i:, i]))
+        swap = jnp.where(rows == i, piv, jnp.where(rows == piv, i, rows))
+        A = A[swap]
+        A = A.at[i].set(A[i] / A[i, i])
+        A = A - jnp.where((rows != i)[:, None], A[:, i:i + 1] * A[i][None, :], 0.0)
+    return A[:, p] if vec else A[:, p:]
+
+
+def _block_jacobian(g, x):
+    """``g(x)`` and its 2x2 diagonal blocks ``(n_e, 2, 2)`` from two forward-mode tangents.
+
+    Each element's force depends on its own two port coordinates only, so the
+    Jacobian of the stacked forces is block diagonal and the tangents
+    ``(1, 0, 1, 0, ...)`` and ``(0, 1, 0, 1, ...)`` recover every block at once
+    (column colouring), whatever the number of elements.
+    """
+    n = x.shape[0] // 2
+    e = jnp.tile(jnp.eye(2), (1, n))                        # (2, p): the two colour tangents
+    gx, lin = jax.linearize(g, x)
+    cols = jax.vmap(lin)(e)                                 # (2, p): row j = column j of every block
+    return gx, jnp.transpose(cols.reshape(2, n, 2), (1, 2, 0))
+
+
+def newton_ports(g, base, S, guess, atol, rtol, maxiter, ratio=None):
+    """Solve ``d = base + S g(d)`` by Newton's method, differentiable by implicit differentiation.
+
+    ``g`` maps stacked port coordinates ``(2 n_e,)`` to stacked element
+    forces; element ``i``'s force depends on its ports ``2i, 2i+1`` only (the
+    plug-in contract of :class:`rotorjax.forces.ForceElement`), so the
+    Jacobian ``I - S g'(d)`` is formed from two tangents (:func:`_block_jacobian`),
+    once, at the guess (simplified Newton). Where that stops contracting,
+    full Newton takes over; with ``ratio`` (port coordinates -> clearance
+    ratios, ``>= 1`` outside the film) its updates are halved until every
+    journal stays inside its clearance (at most 12 halvings).
+    Returns ``(d, converged)``; ``converged`` is False when the estimated
+    error (a length, from the last update and the observed contraction) did
+    not fall below ``atol + rtol |d|`` within ``maxiter`` iterations or became
+    non-finite.
     """
     p = guess.shape[0]
     eye = jnp.eye(p)
+    Sb = S.reshape(p, p // 2, 2)
+
+    def resid(d):
+        return d - base - S @ g(d)
 
     def newton(f, x0):
-        # converged when |resid| <= atol + rtol |x| (the residual is a length, like the update); the
-        # Jacobian (forward mode, p tangents) is formed only when another update is needed, so a step from a
-        # good predictor costs one linearisation and one plain evaluation
+        # simplified Newton (Hairer & Wanner, Solving ODEs II, 1996, section IV.8): the Jacobian is formed
+        # once per step at the predictor and its inverse reused, so an iteration costs one force evaluation;
+        # stop when the error estimate theta/(1 - theta) |dx|, theta = |dx_k| / |dx_k-1| the observed
+        # contraction (ibid. eq. 8.10), or |dx| on the first iteration, is below atol + rtol |x|
         def tol(x):
             return atol + rtol * jnp.max(jnp.abs(x))
 
+        def jac(blocks):
+            return eye - jnp.einsum("pej,ejk->pek", Sb, blocks).reshape(p, p)
+
+        g0, blocks = _block_jacobian(g, x0)
+        Jinv = small_solve(jac(blocks), eye)
+
+        def update(it, x, gx, ndx0, Jinv, frozen=True):
+            dx = Jinv @ (x - base - S @ gx)
+            ndx = jnp.max(jnp.abs(dx))
+            theta = ndx / jnp.where(ndx0 > 0, ndx0, 1.0)
+            err = jnp.where((it > 0) & (theta < 1.0), theta / (1.0 - theta) * ndx, ndx)
+            if frozen:
+                err = jnp.where((it > 0) & (theta >= 1.0), jnp.inf, err)     # not contracting: give up
+            return it + 1, x - dx, ndx, err
+
         def cond(c):
-            it, x, r = c
-            return (it < maxiter) & (jnp.max(jnp.abs(r)) > tol(x)) & jnp.all(jnp.isfinite(r))
+            it, x, ndx, err = c
+            return (it < maxiter) & (err > tol(x)) & jnp.isfinite(ndx) & ~jnp.isposinf(err)
+
+        def cond_full(c):
+            it, x, ndx, err = c
+            return (it < maxiter) & (err > tol(x)) & jnp.isfinite(ndx)
 
         def body(c):
-            it, x, _ = c
-            r, lin = jax.linearize(f, x)
-            J = jax.vmap(lin, out_axes=1)(eye)
-            x = x - jnp.linalg.solve(J, r)
-            return it + 1, x, f(x)
+            it, x, ndx, _ = c
+            return update(it, x, g(x), ndx, Jinv)
 
-        it, x, r = jax.lax.while_loop(cond, body, (jnp.zeros((), int), x0, f(x0)))
-        ok = (jnp.max(jnp.abs(r)) <= tol(x)) & jnp.all(jnp.isfinite(x))
+        c = jax.lax.while_loop(cond, body, update(jnp.zeros((), int), x0, g0, jnp.zeros((), x0.dtype), Jinv))
+
+        # fallback where the frozen Jacobian stops contracting (a journal near its clearance): full Newton from
+        # the guess; under vmap this loop costs only while some member of the batch still needs it
+        def body_full(c):
+            it, x, ndx, _ = c
+            gx, bl = _block_jacobian(g, x)
+            it, x1, ndx, err = update(it, x, gx, ndx, small_solve(jac(bl), eye), frozen=False)
+            if ratio is not None:
+                lam = jnp.ones(())
+                for _ in range(12):
+                    out = jnp.max(ratio(x + lam * (x1 - x))) >= 1.0
+                    lam = jnp.where(out, 0.5 * lam, lam)
+                x1 = x + lam * (x1 - x)
+                err = jnp.where(lam < 1.0, jnp.maximum(err, tol(x) * 2.0), err)     # a cut step is no convergence
+            return it, x1, ndx, err
+
+        ok1 = c[3] <= tol(c[1])
+        start = jax.tree_util.tree_map(lambda a, b: jnp.where(ok1, a, b), c,
+                                       (jnp.zeros((), int), x0, jnp.zeros((), x0.dtype), jnp.asarray(jnp.inf)))
+        c = jax.lax.while_loop(cond_full, body_full, start)
+        _, x, _, err = c
+        ok = (err <= tol(x)) & jnp.all(jnp.isfinite(x))
         return x, ok.astype(float)          # float aux: custom_root's JVP rule rejects bool aux tangents
 
-    def tangent_solve(g, y):
-        J = jax.jacfwd(g)(y)
-        return jnp.linalg.solve(J, y)
+    def tangent_solve(fl, y):
+        J = jax.jacfwd(fl)(y)
+        return small_solve(J, y)
 
     x, ok = jax.lax.custom_root(resid, guess, newton, tangent_solve, has_aux=True)
     return x, jax.lax.stop_gradient(ok) > 0.5
@@ -91,8 +181,12 @@ def newmark_matrices(M, K, D, U, h, beta, gamma):
     return dict(Ai=Ai, AE=Ai @ E, AD=Ai @ D, AiU=AiU, S=U.T @ AiU)
 
 
-def newmark_step(state, t1, h, beta, gamma, lin_solve, nl_force, U, newton_opts):
-    """One Newmark step from ``state = (q, v, a, F_prev)`` to time ``t1``.
+def newmark_step(state, t1, h, beta, gamma, lin_solve, nl_force, U, newton_opts, ratio=None):
+    """One Newmark step from ``state = (q, v, a, F_prev, dF_prev)`` to time ``t1``.
+
+    ``dF_prev`` is the change of the element forces over the previous step;
+    the Newton guess extrapolates it linearly (``F_prev + dF_prev``), which
+    cuts the predictor error from ``O(h)`` to ``O(h^2)``.
 
     Parameters
     ----------
@@ -102,12 +196,15 @@ def newmark_step(state, t1, h, beta, gamma, lin_solve, nl_force, U, newton_opts)
         Stacked element forces (p,) from port displacements/velocities.
     U : (m, p) port matrix (``p = 0`` without elements).
     newton_opts : (atol, rtol, maxiter)
+    ratio : callable ``d -> (n_e,)``, optional
+        Clearance ratios of the elements at port coordinates (keeps Newton
+        iterates inside the films, :func:`newton_ports`).
 
     Returns
     -------
     (q1, v1, a1, F1, converged)
     """
-    q, v, a, F_prev = state
+    q, v, a, F_prev, dF_prev = state   # dF_prev = (dF_n, dF_n-1)
     qt = q + h * v + h * h * (0.5 - beta) * a
     vt = v + h * (1.0 - gamma) * a
     q_lin, AiU, S = lin_solve(qt, vt, t1)
@@ -117,10 +214,10 @@ def newmark_step(state, t1, h, beta, gamma, lin_solve, nl_force, U, newton_opts)
         c1 = gamma / (beta * h)
         dl, qtp, vtp = U.T @ q_lin, U.T @ qt, U.T @ vt
 
-        def resid(dp):
-            return dp - dl - S @ nl_force(dp, vtp + c1 * (dp - qtp), t1)
+        def g(dp):
+            return nl_force(dp, vtp + c1 * (dp - qtp), t1)
 
-        dp, ok = newton_ports(resid, dl + S @ F_prev, *newton_opts)
+        dp, ok = newton_ports(g, dl, S, dl + S @ (F_prev + 2.0 * dF_prev[0] - dF_prev[1]), *newton_opts, ratio=ratio)
         F1 = nl_force(dp, vtp + c1 * (dp - qtp), t1)
         q1 = q_lin + AiU @ F1
     a1 = (q1 - qt) / (beta * h * h)

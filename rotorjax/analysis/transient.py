@@ -364,10 +364,12 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
     if method == "newmark":
         c0, c1 = 1.0 / (beta * h * h), gamma / (beta * h)
         NM = newmark_matrices(M, KDc[0], KDc[1], U, h, beta, gamma) if prof.constant else None
+        if prof.constant:       # one matrix-vector product per step: [AE, -AD, Ai] @ [q~; v~; f]
+            NM["W"] = jnp.concatenate([NM["AE"], -NM["AD"], NM["Ai"]], axis=1)
 
         def lin_solve(qt, vt, t1, th1):
             if prof.constant:
-                return NM["AE"] @ qt - NM["AD"] @ vt + NM["Ai"] @ f_lin(t1, th1), NM["AiU"], NM["S"]
+                return NM["W"] @ jnp.concatenate([qt, vt, f_lin(t1, th1)]), NM["AiU"], NM["S"]
             K1, D1 = KD(t1)
             E = c0 * M + c1 * D1
             sol = jnp.linalg.solve(E + K1, jnp.concatenate([(f_lin(t1, th1) + E @ qt - D1 @ vt)[:, None], U], 1))
@@ -380,23 +382,29 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
             th1 = angle_at(t, h, c["th"])
             ls = lambda qt, vt, tt: lin_solve(qt, vt, tt, th1)                         # noqa: E731
             nlf = (lambda dp, vp, tt: F_el(dp, vp, tt, th1)) if ne else None           # noqa: E731
-            z1, v1, a1, F1, ok = newmark_step((c["z"], c["v"], c["a"], c["F"]), t1, h, beta, gamma, ls, nlf, U,
-                                              nopts)
+            z1, v1, a1, F1, ok = newmark_step((c["z"], c["v"], c["a"], c["F"], (c["dF"], c["dF1"])), t1, h, beta, gamma, ls, nlf, U,
+                                              nopts, ratio=lambda dp: clearance_ratios(elements, dp))
         else:
             z1, v1, th1, _ = rk4_step((c["z"], c["v"], c["th"]), t, h, accel, angle_at)
             a1, F1, ok = c["a"], c["F"], jnp.asarray(True)
         good = jnp.all(jnp.isfinite(z1)) & jnp.all(jnp.isfinite(v1)) & jnp.all(jnp.isfinite(a1)) & ok
         clear, worst = jnp.asarray(True), jnp.asarray(-1)
+        near = jnp.asarray(False)
         if ne:
             d1 = U.T @ z1
             good = good & (jnp.max(jnp.sqrt(jnp.sum(d1.reshape(-1, 2) ** 2, axis=1))) <= max_disp)
             rat = clearance_ratios(elements, d1)
+            # a failed step (the film forces are not finite outside the clearance) is attributed to the
+            # clearance when the journal, moving on at its last velocity, would reach it within the step
+            rat_ext = clearance_ratios(elements, U.T @ (c["z"] + h * c["v"]))
+            rat = jnp.where(good, rat, jnp.where(jnp.isfinite(rat), jnp.maximum(rat, rat_ext), rat_ext))
             clear, worst = jnp.all(rat < 1.0), jnp.argmax(rat)
-        new = jnp.where(~good, 1, jnp.where(~clear, 2, 0)).astype(jnp.int32)
+            near = ~good & ~clear
+        new = jnp.where(~good & ~near, 1, jnp.where(~clear, 2, 0)).astype(jnp.int32)
         first = (c["status"] == 0) & (new != 0)
         upd = (c["status"] == 0) & (new == 0)
         out = dict(c)
-        for key, val in (("z", z1), ("v", v1), ("a", a1), ("F", F1), ("th", th1)):
+        for key, val in (("z", z1), ("v", v1), ("a", a1), ("F", F1), ("dF", F1 - c["F"]), ("dF1", c["dF"]), ("th", th1)):
             out[key] = jnp.where(upd, val, c[key])           # freeze on failure: no NaN reaches the outputs
         out["status"] = jnp.where(first, new, c["status"])
         out["fail_t"] = jnp.where(first, t1, c["fail_t"])
@@ -422,7 +430,7 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
     a0 = Minv @ (f_lin(t0, th0) - K0_ @ z0 - D0_ @ w0 + (U @ F0 if ne else 0.0))
     r0 = clearance_ratios(elements, U.T @ z0) if ne else jnp.zeros(1)
     bad0 = jnp.any(r0 >= 1.0)
-    carry = dict(z=z0, v=w0, a=a0, F=F0, th=jnp.asarray(th0, float), i=jnp.zeros((), jnp.int64),
+    carry = dict(z=z0, v=w0, a=a0, F=F0, dF=jnp.zeros_like(F0), dF1=jnp.zeros_like(F0), th=jnp.asarray(th0, float), i=jnp.zeros((), jnp.int64),
                  status=jnp.where(bad0, 2, 0).astype(jnp.int32), fail_t=jnp.where(bad0, t0, jnp.nan),
                  fail_el=jnp.where(bad0 & (ne > 0), jnp.argmax(r0), -1).astype(jnp.int64))
 

@@ -27,11 +27,11 @@ LinearBearingForce, from_bearing, from_rotor_bearing
 """
 from .linear import (ForceElement, LinearBearingForce, TabulatedBearingForce, from_bearing,  # noqa: F401
                      from_rotor_bearing)
-from .journal import ShortJournalBearing, short_film_force  # noqa: F401
+from .journal import ShortJournalBearing, short_film_force, short_film_force_quadrature  # noqa: F401
 from .sfd import SqueezeFilmDamper  # noqa: F401
 from .ball import BallBearing, intershaft_ball_bearing  # noqa: F401
 from .tilting_pad import TiltingPadBearing  # noqa: F401
 
 __all__ = ["ForceElement", "LinearBearingForce", "TabulatedBearingForce", "from_bearing", "from_rotor_bearing",
-           "ShortJournalBearing", "short_film_force", "SqueezeFilmDamper", "BallBearing", "intershaft_ball_bearing",
+           "ShortJournalBearing", "short_film_force", "short_film_force_quadrature", "SqueezeFilmDamper", "BallBearing", "intershaft_ball_bearing",
            "TiltingPadBearing"]

@@ -11,8 +11,8 @@ Paper 004 eq. (14a-e) writes the same forces in terms of ``epsilon``,
 ``epsilon'``, ``psi'`` and the pi-film Sommerfeld integrals ``I1..I3`` (the
 extracted text is garbled: the prefactor ``mu R L^3 / (c^2 sqrt(x^2+y^2))``
 and the structure ``x (eps' I2 + eps psi' I1) + y (...)`` are readable); the
-Cartesian quadrature here is that expression without the ``1/e`` factor, so it
-is smooth at the centre. Closed forms for a circular centred orbit of radius
+closed form of :func:`rotorjax.forces.journal.short_film_force` used here is
+that expression without the ``1/e`` factor, so it is smooth at the centre. Closed forms for a circular centred orbit of radius
 ``e = eps c`` whirling at ``w`` (pi-film, San Andres, *Squeeze Film Dampers*,
 notes; Vance, *Rotordynamics of Turbomachinery*, 1988, section 4.6):
 
@@ -35,7 +35,7 @@ from .linear import ForceElement, check_node_fields
 __all__ = ["SqueezeFilmDamper"]
 
 
-@pytree_dataclass(static=("node", "node2", "n_quad", "name"))
+@pytree_dataclass(static=("node", "node2", "name"))
 class SqueezeFilmDamper(ForceElement):
     """Short-bearing pi-film squeeze-film damper (module docstring), optional centring spring.
 
@@ -53,8 +53,6 @@ class SqueezeFilmDamper(ForceElement):
         Linear damping in parallel [N s/m] (default 0).
     node2 : int, optional
         Node of the housing when it is not ground.
-    n_quad : int
-        Quadrature nodes (default 64).
     name : str, optional
     """
 
@@ -66,7 +64,6 @@ class SqueezeFilmDamper(ForceElement):
     centring_stiffness: object = 0.0
     cage_damping: object = 0.0
     node2: int = None
-    n_quad: int = 64
     name: str = ""
 
     def __post_init__(self):
@@ -75,14 +72,12 @@ class SqueezeFilmDamper(ForceElement):
             positive(f"SqueezeFilmDamper.{f}", getattr(self, f))
         nonnegative("SqueezeFilmDamper.centring_stiffness", self.centring_stiffness)
         nonnegative("SqueezeFilmDamper.cage_damping", self.cage_damping)
-        if int(self.n_quad) < 8:
-            raise ValueError(f"SqueezeFilmDamper.n_quad: at least 8 quadrature nodes, got {self.n_quad!r}")
 
     def force(self, d, v, speed, t, angle=None):
         """Film + centring-spring force on the damper journal [N]."""
         d = jnp.asarray(d)
         v = jnp.asarray(v)
-        f = short_film_force(d, v, 0.0, self.radius, self.length, self.clearance, self.viscosity, self.n_quad)
+        f = short_film_force(d, v, 0.0, self.radius, self.length, self.clearance, self.viscosity)
         return f - self.centring_stiffness * d - self.cage_damping * v
 
     def clearance_ratio(self, d):
