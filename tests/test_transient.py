@@ -353,3 +353,23 @@ def test_transient_plots_draw_the_data():
     assert len([ln for ln in ax.lines if ln.get_gid() == "bifurcation"][0].get_xdata()) == 4 * 7
     import matplotlib.pyplot as plt
     plt.close("all")
+
+
+def test_reverse_mode_memory_is_bounded_by_checkpointing():
+    """Compiled temporary memory of jax.grad through a Newmark run with nonlinear SFDs (XLA's own
+    memory_analysis): with the nested checkpointed scan it hardly grows with the number of substeps (4x the
+    steps: below 1.5x the bytes; measured 161 kB -> 215 kB for 1000 -> 4000 steps); without checkpointing the
+    same 4000-step run needs over 20x more (measured 13 MB), so the check can fail."""
+    def temp_bytes(n_out, k, checkpoint=True):
+        t = np.linspace(0.0, 1e-4 * (n_out - 1), n_out)
+
+        def loss(mu):
+            el = [e.replace(viscosity=mu) for e in SFDS]
+            r = transient(SFD_ROTOR, t, elements=el, unbalance=[Unbalance(UNB_NODE, 2e-3)], basis=SFD_BASIS,
+                          speed=W, substeps=k, probes=[(UNB_NODE, "x")], checkpoint=checkpoint)
+            return jnp.sum(r.q**2)
+        return jax.jit(jax.grad(loss)).lower(0.01).compile().memory_analysis().temp_size_in_bytes
+
+    base, more_steps = temp_bytes(101, 10), temp_bytes(101, 40)
+    assert more_steps < 1.5 * base
+    assert temp_bytes(101, 40, checkpoint=False) > 20 * more_steps

@@ -159,8 +159,10 @@ def newton_ports(g, base, S, guess, atol, rtol, maxiter, ratio=None):
         return x, ok.astype(float)          # float aux: custom_root's JVP rule rejects bool aux tangents
 
     def tangent_solve(fl, y):
+        # LAPACK solve here, not small_solve: custom_root transposes this map for reverse mode, and the
+        # unrolled elimination mixes J and y in one array (not transposable)
         J = jax.jacfwd(fl)(y)
-        return small_solve(J, y)
+        return jnp.linalg.solve(J, y)
 
     x, ok = jax.lax.custom_root(resid, guess, newton, tangent_solve, has_aux=True)
     return x, jax.lax.stop_gradient(ok) > 0.5
