@@ -383,3 +383,24 @@ def test_missing_file(tmp_path):
 def test_loads_model_rejects_non_text():
     with pytest.raises(ValueError, match="expected TOML text as a str"):
         loads_model(b"x = 1")
+
+
+def test_paper004_rig_example_has_the_tables_geometry():
+    """examples/paper004_rig.toml reproduces paper 004 Table 4 (node locations, element diameters) and Table 1
+    (disk masses and polar moments); its total mass equals the closed-form shaft mass
+    rho pi/4 sum(d^2 L) plus the disks (1e-12)."""
+    x = np.array([0.001, 0.015, 0.030, 0.051, 0.066, 0.081, 0.096, 0.101, 0.116, 0.133, 0.148, 0.163, 0.178,
+                  0.193, 0.208, 0.225, 0.240, 0.255, 0.270, 0.285, 0.300, 0.315, 0.330, 0.341, 0.356, 0.371,
+                  0.386, 0.401, 0.406, 0.419, 0.436, 0.451, 0.466, 0.480, 0.490, 0.500])     # Table 4 [m]
+    d = np.array([0.010] * 7 + [0.012] * 20 + [0.010] * 8)
+    rotor = load_model(EXAMPLES / "paper004_rig.toml")
+    assert rotor.n_elements == 35 and rotor.n_nodes == 36
+    np.testing.assert_allclose(rotor.nodes_pos, x - x[0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(np.asarray(rotor.shaft.outer_diameter), d, rtol=0, atol=0)
+    disks = {n: (float(m), float(ip)) for n, m, ip in zip(rotor.topology.disk_nodes, np.asarray(rotor.disks.m), np.asarray(rotor.disks.Ip))}
+    assert disks == {3: (0.5, 0.00041), 18: (0.4, 0.00038), 25: (0.4, 0.00038)}
+    M = np.asarray(_assemble(rotor, 0.0).M)
+    ix = [rotor.dof_index(n, "x") for n in range(rotor.n_nodes)]
+    total = M[np.ix_(ix, ix)].sum()                   # rigid translation: u^T M u
+    expect = 7850.0 * np.pi / 4 * np.sum(d**2 * np.diff(x)) + 1.3
+    assert total == pytest.approx(expect, rel=1e-12)
