@@ -83,10 +83,14 @@ class CampbellResult:
     eigenvalues, wd, wn, damping_ratio, log_dec : (n_speeds, n_modes)
         As in :class:`~rotorjax.ModalResult`, column ``j`` following one mode.
     whirl : (n_speeds, n_modes) int (+1 forward, -1 backward, 0 mixed)
+        Relative to the positive reference spin (the sense of every shaft with
+        a positive speed ratio); see :meth:`whirl_relative_to` for another shaft.
     whirl_ratio : (n_speeds, n_modes)
     modes : (n_speeds, n_dof, n_modes) complex mode shapes
     mac_min : (n_speeds,) worst MAC of the tracking step into each speed
     critical : tuple of CriticalSpeed, filled when ``harmonics`` were asked for
+    speed_ratios : (n_shafts,) the rotor's shaft speed ratios (for excitation
+        lines of other shafts and whirl relative to them)
     """
 
     speeds: object
@@ -101,6 +105,7 @@ class CampbellResult:
     mac_min: object
     topology: object = None
     critical: tuple = ()
+    speed_ratios: object = None
 
     @property
     def mode_whirl(self):
@@ -108,6 +113,33 @@ class CampbellResult:
         w = np.asarray(self.whirl)[1:] if np.shape(self.whirl)[0] > 1 else np.asarray(self.whirl)
         s = np.sign(np.sum(w, axis=0))
         return s.astype(int)
+
+    def spin(self, shaft):
+        """+1 if shaft ``shaft`` turns with the positive reference spin, -1 if it counter-rotates.
+
+        Raises
+        ------
+        ValueError
+            If the shaft does not exist or the speed ratios are unknown.
+        """
+        if self.speed_ratios is None:
+            raise ValueError("CampbellResult.speed_ratios: unknown (result not made by rotorjax.campbell)")
+        r = np.asarray(self.speed_ratios, dtype=float).reshape(-1)
+        if isinstance(shaft, bool) or not isinstance(shaft, (int, np.integer)) or not 0 <= shaft < r.size:
+            raise ValueError(f"CampbellResult.spin: shaft {shaft!r} does not exist (shafts 0..{r.size - 1})")
+        return 1 if r[shaft] > 0 else -1
+
+    def whirl_relative_to(self, shaft):
+        """(n_speeds, n_modes) whirl relative to shaft ``shaft``'s spin (+1 forward, -1 backward, 0 mixed).
+
+        ``whirl`` is relative to the positive reference spin; for a
+        counter-rotating shaft forward and backward swap.
+        """
+        return np.asarray(self.whirl).astype(int) * self.spin(shaft)
+
+    def mode_whirl_relative_to(self, shaft):
+        """:attr:`mode_whirl` relative to shaft ``shaft``'s spin."""
+        return self.mode_whirl * self.spin(shaft)
 
     @property
     def unstable(self):
@@ -134,16 +166,24 @@ class CampbellResult:
         if self.critical:
             lines.append("")
             lines.append("critical speeds")
-            lines.append(f"{'harmonic':>8} {'mode':>5} {'whirl':>8} {'speed [' + unit + ']':>14} {'freq [' + freq_unit + ']':>12} {'log dec':>9}")
+            shafts = any(getattr(c, "shaft", None) is not None for c in self.critical)
+            lines.append(f"{'harmonic':>8} {'mode':>5} {'whirl':>8} {'speed [' + unit + ']':>14} "
+                         f"{'freq [' + freq_unit + ']':>12} {'log dec':>9}"
+                         + (f" {'shaft':>5} {'whirl/shaft':>11}" if shafts else ""))
             for c in self.critical:
+                extra = ""
+                if shafts:
+                    sh = "-" if c.shaft is None else str(c.shaft)
+                    extra = f" {sh:>5} {c.shaft_whirl_name:>11}"
                 lines.append(f"{c.harmonic:8.3g} {c.mode:5d} {c.whirl_name:>8} {float(from_rads(c.speed, unit)):14.6g} "
-                             f"{float(from_rads(c.frequency, freq_unit)):12.6g} {c.log_dec:9.4g}")
+                             f"{float(from_rads(c.frequency, freq_unit)):12.6g} {c.log_dec:9.4g}" + extra)
         return "\n".join(lines)
 
-    def plot(self, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None):
+    def plot(self, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, shaft_names=None):
         """Campbell diagram; see :func:`rotorjax.plot.plot_campbell`."""
         from ..plot import plot_campbell
-        return plot_campbell(self, harmonics=harmonics, unit=unit, freq_unit=freq_unit, ax=ax)
+        return plot_campbell(self, harmonics=harmonics, unit=unit, freq_unit=freq_unit, ax=ax,
+                             shaft_names=shaft_names)
 
 
 def _n_candidates(m, n_modes):
@@ -213,10 +253,12 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
         Modes to track (the lowest ``n_modes`` by natural frequency at the first speed).
     basis : array, optional
         Reduced basis from :func:`rotorjax.reduction.modal_basis` for large models.
-    harmonics : sequence of float, optional
+    harmonics : sequence, optional
         Excitation orders ``k`` (``frequency = k * speed``; 1 = synchronous,
-        0.5, 2, ...) whose crossings with every tracked mode are returned as
-        ``result.critical`` (refined by Newton iteration on the eigenproblem).
+        0.5, 2, ...) or pairs ``(k, shaft)`` (``k`` times that shaft's speed)
+        whose crossings with every tracked mode are returned as
+        ``result.critical`` (refined by Newton iteration on the eigenproblem;
+        see :func:`rotorjax.critical_speeds`).
     batch : int, optional
         Solve the speeds in batches of this size (``lax.map``) to bound memory;
         default: chosen so that a batch holds about 512 MB of eigen-workspace
@@ -237,7 +279,7 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
         batch = _auto_batch(m, speeds.shape[0])
     ix, iy = node_xy_index(rotor)
     out = _campbell_jit(rotor, speeds, int(n_modes), basis, _Key(ix), _Key(iy), batch)
-    res = CampbellResult(topology=rotor.topology, **out)
+    res = CampbellResult(topology=rotor.topology, speed_ratios=rotor.speed_ratios, **out)
     if harmonics:
         from .critical import critical_speeds
         crit = critical_speeds(rotor, res, harmonics=harmonics, basis=basis)

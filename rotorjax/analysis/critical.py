@@ -4,6 +4,10 @@
   excitation line ``k * Omega`` (thesis 002 section 3.1; thesis 000 section 5.2.1),
   bracketed on the Campbell grid and refined by safeguarded Newton iteration
   using the exact ``d lambda / d Omega`` from the eigenvalue derivative rule.
+  On a multi-shaft rotor an excitation may follow any shaft: ``(k, s)`` is
+  ``k`` times shaft ``s``'s speed, the line ``k |r_s| Omega`` (``r_s`` its speed
+  ratio), turning with that shaft, i.e. backward relative to the reference
+  spin for a counter-rotating shaft (paper 004 section 4, ``lambda = -1.6``).
 * Stability threshold: the first speed where a mode's real part crosses zero
   (thesis 000 section 5.2.1, Table 5.3), refined the same way.
 * Undamped critical speed map: synchronous whirl ``omega = Omega`` of the
@@ -25,7 +29,8 @@ from .._validate import positive
 from .linear import linear_model, node_xy_index
 from .modal import modal_core, modal_quantities, whirl_of
 
-__all__ = ["CriticalSpeed", "critical_speeds", "ThresholdResult", "stability_threshold",
+__all__ = ["CriticalSpeed", "critical_speeds", "excitations", "excitation_label", "ThresholdResult",
+           "stability_threshold",
            "CriticalSpeedMap", "critical_speed_map", "synchronous_critical_speeds"]
 
 _WHIRL = {1: "forward", -1: "backward", 0: "mixed"}
@@ -35,7 +40,33 @@ _UNSTABLE_TOL = 1e-9
 
 @dataclasses.dataclass(frozen=True)
 class CriticalSpeed:
-    """One crossing of a tracked mode with an excitation line ``frequency = harmonic * speed``."""
+    """One crossing of a tracked mode with an excitation line.
+
+    Attributes
+    ----------
+    harmonic : float
+        Excitation order ``k``: ``k`` times the reference speed (``shaft`` None)
+        or ``k`` times shaft ``shaft``'s speed.
+    mode : int
+        Tracked-mode index in the Campbell result.
+    whirl : int
+        Whirl of the mode at the crossing relative to the positive reference
+        spin (the sense of a shaft with a positive speed ratio): +1 forward,
+        -1 backward, 0 mixed.
+    speed : float
+        Reference speed [rad/s] of the crossing.
+    frequency : float
+        Damped natural frequency [rad/s] there (``order * speed``).
+    log_dec, damping_ratio : float
+    shaft : int or None
+        Shaft whose speed the excitation follows; None: the reference speed itself.
+    direction : int
+        +1 if the excitation turns with the positive reference spin, -1 against
+        it (a harmonic of a counter-rotating shaft).
+    order : float, optional
+        Slope of the excitation line, ``frequency / speed`` (``k |r_shaft|``;
+        default ``harmonic``).
+    """
 
     harmonic: float
     mode: int
@@ -44,11 +75,91 @@ class CriticalSpeed:
     frequency: float
     log_dec: float
     damping_ratio: float
+    shaft: int = None
+    direction: int = 1
+    order: float = None
+
+    def __post_init__(self):
+        if self.order is None:
+            object.__setattr__(self, "order", float(self.harmonic))
 
     @property
     def whirl_name(self):
-        """'forward', 'backward' or 'mixed'."""
+        """'forward', 'backward' or 'mixed' (relative to the positive reference spin)."""
         return _WHIRL[int(self.whirl)]
+
+    @property
+    def shaft_whirl(self):
+        """Whirl relative to the spin of the exciting shaft (``whirl * direction``): +1 means
+        the mode whirls with the excitation (the crossing an unbalance of that shaft excites)."""
+        return int(self.whirl) * int(self.direction)
+
+    @property
+    def shaft_whirl_name(self):
+        """'forward', 'backward' or 'mixed' relative to the exciting shaft's spin."""
+        return _WHIRL[self.shaft_whirl]
+
+    @property
+    def label(self):
+        """'1X' for the reference speed, '1X shaft 1' for a harmonic of shaft 1."""
+        return excitation_label(self.harmonic, self.shaft)
+
+
+def excitation_label(k, shaft=None, shaft_names=None):
+    """Label of an excitation line: ``'2X'``, ``'1X shaft 1'`` or ``'1X outer'`` (with ``shaft_names``)."""
+    base = f"{float(k):g}X"
+    if shaft is None:
+        return base
+    name = shaft_names[shaft] if shaft_names is not None else f"shaft {shaft}"
+    return f"{base} {name}"
+
+
+def excitations(harmonics, speed_ratios, where="critical_speeds.harmonics"):
+    """Normalise excitation entries to ``(k, shaft, order, direction)``.
+
+    Parameters
+    ----------
+    harmonics : sequence
+        Each entry a number ``k > 0`` (``k`` times the reference speed, turning
+        forward) or a pair ``(k, shaft)`` (``k`` times shaft ``shaft``'s speed).
+    speed_ratios : sequence of float
+        The rotor's speed ratios (one per shaft).
+    where : str
+        Field name for error messages.
+
+    Returns
+    -------
+    list of (float, int or None, float, int)
+        ``(k, shaft, order, direction)``: the line is ``frequency = order * speed``
+        with ``order = k |r_shaft|`` (``k`` for the reference speed) and
+        ``direction = sign(r_shaft)`` (+1 for the reference speed).
+
+    Raises
+    ------
+    ValueError
+        For a non-positive order, a malformed entry or a shaft that does not exist.
+    """
+    ratios = None if speed_ratios is None else np.asarray(speed_ratios, dtype=float).reshape(-1)
+    out = []
+    for i, h in enumerate(harmonics):
+        if isinstance(h, (tuple, list)):
+            if len(h) != 2:
+                raise ValueError(f"{where}[{i}]: expected a number k or a pair (k, shaft), got {h!r}")
+            k, sh = h
+            if isinstance(sh, bool) or not isinstance(sh, (int, np.integer)):
+                raise ValueError(f"{where}[{i}]: the shaft of (k, shaft) must be an integer, got {sh!r}")
+            if ratios is None:
+                raise ValueError(f"{where}[{i}]: ({k!r}, {sh}) names a shaft but the speed ratios are unknown")
+            if not 0 <= sh < ratios.size:
+                raise ValueError(f"{where}[{i}]: shaft {sh} does not exist (the rotor has shafts "
+                                 f"0..{ratios.size - 1})")
+            positive(f"{where}[{i}]", k)
+            r = float(ratios[sh])
+            out.append((float(k), int(sh), float(k) * abs(r), 1 if r > 0 else -1))
+        else:
+            positive(f"{where}[{i}]", h)
+            out.append((float(h), None, float(h), 1))
+    return out
 
 
 def _refine(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
@@ -136,38 +247,55 @@ def _solve_brackets(rotor, res, basis, brackets, a, b, k):
     return np.asarray(s)[:nb], np.asarray(lam)[:nb], np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j
 
 
-def critical_speeds(rotor, campbell_result, harmonics=(1,), basis=None):
-    """Crossings of every tracked mode with the lines ``frequency = k * speed``.
+def critical_speeds(rotor, campbell_result, harmonics=(1,), basis=None, whirl="any"):
+    """Crossings of the tracked modes with the excitation lines ``frequency = order * speed``.
 
     Parameters
     ----------
     rotor : Rotor
         The rotor the Campbell result was computed for.
     campbell_result : CampbellResult
-    harmonics : sequence of float
-        Excitation orders ``k > 0`` (1 synchronous, 2, 0.5, ...).
+    harmonics : sequence
+        Excitations. A number ``k > 0`` is ``k`` times the reference speed (1
+        synchronous, 2, 0.5, ...). A pair ``(k, shaft)`` is ``k`` times the speed
+        of shaft ``shaft``: the line ``frequency = k |r| speed`` with ``r`` that
+        shaft's speed ratio, turning with the shaft (backward relative to the
+        reference spin when ``r < 0``). ``(1, 1)`` is the unbalance of shaft 1.
     basis : array, optional
         The reduced basis used for the Campbell result, if any.
+    whirl : {'any', 'excitation'}
+        'any' (default): crossings with every tracked mode, forward and backward.
+        'excitation': only modes whose whirl at the crossing follows the
+        excitation's sense (forward relative to the exciting shaft's spin;
+        mixed modes are kept), the crossings an unbalance of that shaft excites
+        in an axisymmetric rotor. For a counter-rotating shaft these are the
+        modes that whirl backward relative to the reference spin.
 
     Returns
     -------
     list of CriticalSpeed, sorted by speed.
+        ``whirl`` is relative to the positive reference spin; ``shaft_whirl``
+        relative to the exciting shaft's spin.
     """
+    if whirl not in ("any", "excitation"):
+        raise ValueError(f"critical_speeds.whirl: must be 'any' or 'excitation', got {whirl!r}")
     out = []
-    for k in harmonics:
-        positive("critical_speeds.harmonics", k)
-        wd = np.asarray(campbell_result.wd)
-        sp = np.asarray(campbell_result.speeds)
-        br = [p for p in _brackets(sp, wd - k * sp[:, None]) if wd[p[0], p[1]] > 0]
-        r = _solve_brackets(rotor, campbell_result, basis, br, 0.0, 1.0, k)
+    wd = np.asarray(campbell_result.wd)
+    sp = np.asarray(campbell_result.speeds)
+    for k, shaft, order, direction in excitations(harmonics, rotor.speed_ratios):
+        br = [p for p in _brackets(sp, wd - order * sp[:, None]) if wd[p[0], p[1]] > 0]
+        r = _solve_brackets(rotor, campbell_result, basis, br, 0.0, 1.0, order)
         if r is None:
             continue
-        s, lam, rigid, whirl, j = r
+        s, lam, rigid, wh, j = r
         wdv, _, zeta, ld = (np.asarray(x) for x in modal_quantities(jnp.asarray(lam), jnp.asarray(rigid)))
         for n in range(len(s)):
-            out.append(CriticalSpeed(harmonic=float(k), mode=int(j[n]), whirl=int(whirl[n]), speed=float(s[n]),
-                                     frequency=float(wdv[n]), log_dec=float(ld[n]), damping_ratio=float(zeta[n])))
-    return sorted(out, key=lambda c: (c.speed, c.harmonic))
+            if whirl == "excitation" and int(wh[n]) * direction < 0:
+                continue
+            out.append(CriticalSpeed(harmonic=k, mode=int(j[n]), whirl=int(wh[n]), speed=float(s[n]),
+                                     frequency=float(wdv[n]), log_dec=float(ld[n]), damping_ratio=float(zeta[n]),
+                                     shaft=shaft, direction=direction, order=order))
+    return sorted(out, key=lambda c: (c.speed, c.harmonic, -1 if c.shaft is None else c.shaft))
 
 
 @dataclasses.dataclass(frozen=True)

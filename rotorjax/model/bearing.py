@@ -68,7 +68,8 @@ class Bearing:
         are tabulated; between them coefficients are interpolated linearly,
         outside they are held at the end values.
     node2 : int, optional
-        Second node (inter-shaft bearing); omitted: the bearing acts to ground.
+        Second node, on another shaft (inter-shaft bearing; ``Rotor.build``
+        refuses two nodes of one shaft); omitted: the bearing acts to ground.
     support : Support, optional
         Pedestal between the bearing and ground (not with ``node2``).
     name : str, optional

@@ -92,8 +92,14 @@ class Rotor:
         ``'x', 'y', 'alpha', 'beta'``.
     speed_ratios : sequence of float, optional
         Speed of each shaft divided by the reference speed (negative for
-        counter-rotation; default 1 for every shaft). Gyroscopic and internal
-        damping terms of a shaft and its disks are scaled by its speed.
+        counter-rotation, zero refused; default 1 for every shaft). Gyroscopic
+        and internal damping terms of a shaft and its disks are scaled by its speed.
+
+    Raises
+    ------
+    ValueError
+        For invalid parts, among them a bearing with ``node2`` whose two nodes
+        lie on the same shaft (an inter-shaft bearing must join two shafts).
 
     Notes
     -----
@@ -168,7 +174,9 @@ class Rotor:
             raise ValueError(f"Rotor.speed_ratios: expected {n_shafts} values (one per shaft), got {speed_ratios.size}")
         finite("Rotor.speed_ratios", speed_ratios)
         if np.any(speed_ratios == 0):
-            raise ValueError(f"Rotor.speed_ratios: a speed ratio of zero is not allowed, got {speed_ratios.tolist()}")
+            bad = int(np.flatnonzero(speed_ratios == 0)[0])
+            raise ValueError(f"Rotor.speed_ratios: a speed ratio of zero is not allowed (shaft {bad} would not "
+                             f"turn), got {speed_ratios.tolist()}")
 
         def check_node(what, node):
             if node is None or not (0 <= node < n_nodes):
@@ -185,6 +193,11 @@ class Rotor:
             check_node(f"Rotor.bearings[{i}]", b.node)
             if b.node2 is not None:
                 check_node(f"Rotor.bearings[{i}].node2", b.node2)
+                if node_shaft[b.node] == node_shaft[b.node2]:
+                    label = f" ({b.name!r})" if b.name else ""
+                    raise ValueError(
+                        f"Rotor.bearings[{i}]{label}: an inter-shaft bearing must join two shafts, but node "
+                        f"{b.node} and node2 {b.node2} both belong to shaft {node_shaft[b.node]}")
             s = -1
             if b.support is not None:
                 s = len(supports)

@@ -10,6 +10,8 @@ Artists carry a ``gid`` so that scripts and tests can find them again:
   point, so the curve is continuous;
 * ``'harmonic<k>'``: the excitation line ``frequency = k * speed`` (``k`` as
   written by ``'{:g}'``), its label has gid ``'harmonic<k>-label'``;
+  ``'harmonic<k>-shaft<s>'`` (label ``'harmonic<k>-shaft<s>-label'``): the line
+  of ``k`` times shaft ``s``'s speed, ``frequency = k |r_s| speed``;
 * ``'critical'``: the critical-speed markers (one Line2D, in the order of
   ``result.critical`` after filtering), their annotations ``'critical-label'``;
 * ``'unstable'``: markers on the points with a positive real part.
@@ -107,11 +109,6 @@ def _fmt_value(v):
     return f"{v:.3g}"
 
 
-def _harmonic_label(k):
-    """'1X', '2X', '0.5X', ..."""
-    return f"{float(k):g}X"
-
-
 def _n_modes(result, n_modes):
     total = np.shape(result.wd)[1]
     if n_modes is None:
@@ -183,7 +180,7 @@ def _annotate_points(ax, px, py, texts, gid, fontsize=8):
 
 # --------------------------------------------------------------------- Campbell
 def plot_campbell(result, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, n_modes=None, annotate=True,
-                  legend=True):
+                  legend=True, shaft_names=None, speed_ratios=None):
     """Campbell diagram: damped natural frequencies of the tracked modes against speed.
 
     Each tracked mode is one curve, drawn solid blue where it whirls forward,
@@ -193,16 +190,21 @@ def plot_campbell(result, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, n
     tolerance of :func:`rotorjax.stability_threshold`) are highlighted by a translucent red band with a
     marker at each point. The excitation lines
     ``frequency = k * speed`` of ``harmonics`` are drawn and labelled ``'1X'``,
-    ``'2X'``, ``'0.5X'``...; the critical speeds of ``result.critical`` whose
-    harmonic is among ``harmonics`` are marked (and annotated with their speed).
+    ``'2X'``, ``'0.5X'``...; a pair ``(k, shaft)`` draws ``k`` times that
+    shaft's speed, ``frequency = k |r| speed`` (``r`` its speed ratio), labelled
+    ``'1X shaft 1'`` or with ``shaft_names`` (``'1X outer'``). The critical
+    speeds of ``result.critical`` whose excitation (harmonic and shaft) is
+    among ``harmonics`` are marked (and annotated with their speed).
 
     Parameters
     ----------
     result : CampbellResult
         Output of :func:`rotorjax.campbell` (with ``harmonics=...`` there for the
         critical speeds to be available).
-    harmonics : sequence of float
-        Excitation orders ``k`` to draw; an empty sequence draws none.
+    harmonics : sequence
+        Excitation orders ``k`` (multiples of the reference speed) or pairs
+        ``(k, shaft)`` (multiples of that shaft's speed) to draw; an empty
+        sequence draws none.
     unit : {'rpm', 'rad/s', 'Hz'}
         Unit of the speed axis.
     freq_unit : {'Hz', 'rad/s', 'rpm'}
@@ -215,6 +217,12 @@ def plot_campbell(result, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, n
         Write the speed next to each critical-speed marker.
     legend : bool
         Add the legend (forward / backward / mixed, unstable, critical speed).
+    shaft_names : sequence of str, optional
+        A name per shaft for the labels of ``(k, shaft)`` lines (default
+        ``'shaft 0'``, ``'shaft 1'``, ...), e.g. ``('inner', 'outer')``.
+    speed_ratios : sequence of float, optional
+        The shafts' speed ratios (default ``result.speed_ratios``); needed only
+        for ``(k, shaft)`` lines.
 
     Returns
     -------
@@ -232,10 +240,25 @@ def plot_campbell(result, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, n
     >>> res = rj.campbell(rotor, jnp.linspace(0, 1000, 101), harmonics=(1, 2))  # doctest: +SKIP
     >>> ax = plot_campbell(res, harmonics=(1, 2))                               # doctest: +SKIP
     >>> ax.figure.savefig("campbell.png")                                       # doctest: +SKIP
+
+    Both 1X lines of a dual rotor, critical speeds of the outer shaft's unbalance:
+
+    >>> res = rj.campbell(dual, speeds, harmonics=((1, 0), (1, 1)))                       # doctest: +SKIP
+    >>> ax = plot_campbell(res, harmonics=((1, 0), (1, 1)), shaft_names=("inner", "outer"))  # doctest: +SKIP
     """
     from matplotlib.lines import Line2D
+    from ..analysis.critical import excitation_label, excitations
 
     un, fn = _unit_name(unit), _unit_name(freq_unit)
+    ratios = result.speed_ratios if speed_ratios is None else speed_ratios
+    excit = excitations(tuple(harmonics or ()), None if ratios is None else np.asarray(ratios, dtype=float),
+                         where="plot_campbell.harmonics")
+    if shaft_names is not None:
+        shaft_names = tuple(str(nm) for nm in shaft_names)
+        need = 1 + max((sh for _, sh, _, _ in excit if sh is not None), default=-1)
+        if len(shaft_names) < need:
+            raise ValueError(f"plot_campbell.shaft_names: need a name for each of shafts 0..{need - 1}, "
+                             f"got {list(shaft_names)}")
     n = _n_modes(result, n_modes)
     own = ax is None
     ax = _new_axes(ax)
@@ -260,13 +283,13 @@ def plot_campbell(result, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, n
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(0.0, ytop)
 
-    # excitation lines
-    harmonics = tuple(harmonics or ())
-    for k in harmonics:
-        k = float(k)
+    # excitation lines (other shafts' lines in other dash patterns)
+    dashes = [(0, (6, 2, 1.5, 2)), (0, (2.5, 2)), (0, (8, 2, 1.5, 2, 1.5, 2)), (0, (1, 1.5))]
+    for k, shaft, order, _ in excit:
+        gid = f"harmonic{k:g}" if shaft is None else f"harmonic{k:g}-shaft{shaft}"
         xs = np.array([xmin, xmax])
-        ys = np.asarray(from_rads(k * to_rads(xs, unit), freq_unit), dtype=float)
-        ax.plot(xs, ys, color="0.3", lw=1.0, linestyle=(0, (6, 2, 1.5, 2)), zorder=2, gid=f"harmonic{k:g}",
+        ys = np.asarray(from_rads(order * to_rads(xs, unit), freq_unit), dtype=float)
+        ax.plot(xs, ys, color="0.3", lw=1.0, linestyle=dashes[(shaft or 0) % len(dashes)], zorder=2, gid=gid,
                 label="_nolegend_")
         # label where the line leaves the plot box (right edge or top edge)
         slope = (ys[1] - ys[0]) / (xs[1] - xs[0])
@@ -277,8 +300,8 @@ def plot_campbell(result, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, n
             lx = xs[0] + (ytop - ys[0]) / slope if slope > 0 else xmax
             ly, ha, va = ytop, "right", "top"
             off = (-4, -3)
-        ax.annotate(_harmonic_label(k), (lx, ly), xytext=off, textcoords="offset points", ha=ha, va=va,
-                    fontsize=9, fontweight="bold", color="0.2", gid=f"harmonic{k:g}-label", zorder=6,
+        ax.annotate(excitation_label(k, shaft, shaft_names), (lx, ly), xytext=off, textcoords="offset points",
+                    ha=ha, va=va, fontsize=9, fontweight="bold", color="0.2", gid=f"{gid}-label", zorder=6,
                     bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.8))
 
     # instability: a translucent red band under the unstable stretches of each curve
@@ -295,7 +318,8 @@ def plot_campbell(result, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, n
 
     # critical speeds
     crit = [c for c in (result.critical or ())
-            if c.mode < n and any(_same_harmonic(c.harmonic, k) for k in harmonics)]
+            if c.mode < n and any(_same_harmonic(c.harmonic, k) and getattr(c, "shaft", None) == shaft
+                                  for k, shaft, _, _ in excit)]
     if crit:
         cx = np.array([float(from_rads(c.speed, unit)) for c in crit])
         cy = np.array([float(from_rads(c.frequency, freq_unit)) for c in crit])
