@@ -16,6 +16,10 @@ Marquardt-scaled damping, Nocedal & Wright 2006 section 10.3) or any optax
 optimiser on the same loss.  The covariance of the estimate is
 ``s^2 (J^T J)^-1`` at the optimum (``s^2`` the residual variance, or 1 when
 ``sigma`` is the known noise level), mapped to physical units by the chain rule.
+The scaling, solvers and covariance (:func:`scaled_start`, :func:`solve_least_squares`,
+:func:`covariance`) are shared with the time-domain fit of measured orbits,
+:mod:`rotorjax.design.identify_orbit`, to which :func:`identify_bearings` hands
+:class:`~rotorjax.design.identify_orbit.OrbitMeasurement` data.
 
 Measurement files (:func:`read_unbalance_csv`): a header row, then one row per
 speed::
@@ -119,98 +123,64 @@ def _probe_index(rotor, probes):
     return np.asarray(out)
 
 
-def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, start=None, method="lm",
-                      max_iter=50, optimizer=None, tol=1e-12):
-    """Fit bearing coefficients to measured unbalance responses.
-
-    Parameters
-    ----------
-    rotor : Rotor
-        The model; its current coefficients of the fitted bearings are the start unless ``start``.
-    measurements : sequence of UnbalanceMeasurement
-        One per load case (two or more independent load cases make all 8 coefficients per bearing
-        identifiable).
-    bearings : sequence of int
-        Bearings to identify (constant coefficients).
-    coefficients : sequence of str
-        Which of the 8 coefficients to fit (others stay as in ``rotor``).
-    start : dict {(bearing, name): value}, optional
-        Starting values.
-    method : {'lm', 'optax'}
-        Levenberg-Marquardt, or an optax optimiser (``optimizer``, default Adam) on the loss.
-    max_iter : int
-    optimizer : optax.GradientTransformation, optional
-    tol : float
-        Relative reduction of the cost below which LM stops.
-
-    Returns
-    -------
-    IdentificationResult
-    """
-    t0 = time.perf_counter()
+def check_bearings(rotor, bearings, coefficients, where):
+    """Validate the bearings and coefficient names to fit; returns the ``(bearing, name)`` tuple."""
     nb = len(rotor.bearings[0])
     for b in bearings:
         if not 0 <= b < nb:
-            raise ValueError(f"identify_bearings.bearings: bearing {b} does not exist (rotor has {nb})")
+            raise ValueError(f"{where}.bearings: bearing {b} does not exist (rotor has {nb})")
     for c in coefficients:
         if c not in COEFFS:
-            raise ValueError(f"identify_bearings.coefficients: unknown coefficient {c!r}; use {COEFFS}")
-    names = tuple((int(b), c) for b in bearings for c in coefficients)
-    if not measurements:
-        raise ValueError("identify_bearings.measurements: give at least one measurement")
+            raise ValueError(f"{where}.coefficients: unknown coefficient {c!r}; use {COEFFS}")
+    return tuple((int(b), c) for b in bearings for c in coefficients)
+
+
+def scaled_start(rotor, names, start, where):
+    """Scaled starting parameters ``x0``, reference values ``ref`` and the direct-coefficient mask.
+
+    Direct coefficients are ``x = log(c / ref)`` (positive: the bounds of the problem), cross coefficients
+    ``x = c / ref``; ``ref`` is the start value, or for a zero cross term the bearing's direct term of the
+    same kind (module docstring).
+    """
     start = dict(start or {})
     x0, ref = [], []
     for b, c in names:
         v = float(start.get((b, c), np.asarray(rotor.bearings[0][b][c])))
         if rotor.bearings[0][b]["speeds"] is not None or np.ndim(rotor.bearings[0][b][c]):
-            raise ValueError(f"identify_bearings: bearing {b} is tabulated; identify constant coefficients")
+            raise ValueError(f"{where}: bearing {b} is tabulated; identify constant coefficients")
         if c in _DIRECT and v <= 0:
-            raise ValueError(f"identify_bearings.start: direct coefficient {c} of bearing {b} must start "
+            raise ValueError(f"{where}.start: direct coefficient {c} of bearing {b} must start "
                              f"positive, got {v}")
         # scale of the coefficient: its own size, or that of the bearing's direct terms for a zero cross term
         kind = c[0]
         scale = abs(v) if v != 0 else max(abs(float(start.get((b, kind + 'xx'), rotor.bearings[0][b][kind + 'xx']))), 1.0)
         ref.append(scale)
         x0.append(np.log(v / scale) if c in _DIRECT else v / scale)
-    ref = np.asarray(ref)
     direct = np.asarray([c in _DIRECT for _, c in names])
-    cases = []
-    for m in measurements:
-        idx = _probe_index(rotor, m.probes)
-        vals = np.asarray(m.values)
-        sp = np.asarray(m.speeds, dtype=float)
-        if vals.shape != (sp.size, len(m.probes)):
-            raise ValueError(f"identify_bearings.measurements: values of shape {vals.shape} do not match "
-                             f"{sp.size} speeds x {len(m.probes)} probes")
-        # without a noise level, weight by the RMS amplitude of the case: dimensionless residuals (the
-        # covariance then uses the residual variance, so this choice does not change it)
-        sig = (np.sqrt(np.mean(np.abs(vals) ** 2)) * np.ones(vals.shape) if m.sigma is None
-               else np.broadcast_to(np.asarray(m.sigma, float), vals.shape))
-        cases.append((jnp.asarray(sp), tuple(m.unbalances), idx, jnp.asarray(vals), jnp.asarray(sig)))
-    known_sigma = all(m.sigma is not None for m in measurements)
+    return np.asarray(x0, dtype=float), np.asarray(ref), direct
 
-    def physical(x):
-        return jnp.where(direct, jnp.exp(x), x) * ref
 
-    def model_rotor(x):
-        p = physical(x)
-        r = rotor
-        for (b, c), v in zip(names, p):
-            r = r.with_bearing(b, **{c: v})
-        return r
+def physical(x, direct, ref):
+    """Physical coefficients from the scaled parameters ``x`` (traceable)."""
+    return jnp.where(jnp.asarray(direct), jnp.exp(x), x) * ref
 
-    def residual(x):
-        r = model_rotor(x)
-        out = []
-        for sp, ub, idx, vals, sig in cases:
-            H = unbalance_response(r, sp, list(ub)).response[:, idx]
-            d = (H - vals) / sig
-            out += [jnp.real(d).ravel(), jnp.imag(d).ravel()]
-        return jnp.concatenate(out)
 
-    res_f = jax.jit(residual)
-    jac_f = jax.jit(jax.jacfwd(residual))
-    x = jnp.asarray(x0, dtype=float)
+def with_coefficients(rotor, names, values):
+    """``rotor`` with the coefficients ``names`` set to ``values`` (traceable)."""
+    r = rotor
+    for (b, c), v in zip(names, values):
+        r = r.with_bearing(b, **{c: v})
+    return r
+
+
+def solve_least_squares(res_f, jac_f, loss_f, x, method, max_iter, optimizer, tol, where):
+    """Minimise ``1/2 |r(x)|^2``; returns ``(x, r, cost, iterations)``.
+
+    ``res_f``, ``jac_f`` (for ``'lm'``) and ``loss_f`` (for ``'optax'``) are compiled once by the caller.
+    Levenberg-Marquardt: Gauss-Newton steps ``(J^T J + lam diag(J^T J)) dx = -J^T r`` with Marquardt's
+    scaling, ``lam`` divided by 10 after an accepted step and multiplied by 10 after a rejected one
+    (Nocedal & Wright 2006 section 10.3; Marquardt 1963).
+    """
     it = 0
     if method == "lm":
         lam = 1e-3
@@ -240,34 +210,123 @@ def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, s
     elif method == "optax":
         import optax
         opt = optimizer or optax.adam(1e-2)
-        loss = jax.jit(lambda x: 0.5 * jnp.sum(residual(x) ** 2))
-        vg = jax.jit(jax.value_and_grad(lambda x: 0.5 * jnp.sum(residual(x) ** 2)))
+        vg = jax.jit(jax.value_and_grad(loss_f))
         state = opt.init(x)
         for it in range(1, max_iter + 1):
             v, g = vg(x)
             upd, state = opt.update(g, state, x)
             x = optax.apply_updates(x, upd)
         r0 = res_f(x)
-        cost = float(loss(x))
+        cost = float(loss_f(x))
     else:
-        raise ValueError(f"identify_bearings.method: use 'lm' or 'optax', got {method!r}")
-    J = np.asarray(jac_f(x))
-    r0 = np.asarray(r0)
+        raise ValueError(f"{where}.method: use 'lm' or 'optax', got {method!r}")
+    return x, r0, cost, it
+
+
+def covariance(J, r, known_sigma, x, direct, ref):
+    """Covariance of the physical coefficients: ``s^2 (J^T J)^-1`` mapped by the chain rule.
+
+    ``s^2 = 1`` when the residuals are weighted by the known noise level, else the residual variance
+    ``|r|^2 / (n - p)`` (Gauss-Newton approximation of the Hessian; Nocedal & Wright 2006 section 10.3).
+    """
+    J, r = np.asarray(J), np.asarray(r)
     n, p = J.shape
-    s2 = 1.0 if known_sigma else float(r0 @ r0) / max(n - p, 1)
+    s2 = 1.0 if known_sigma else float(r @ r) / max(n - p, 1)
     cov_x = s2 * np.linalg.pinv(J.T @ J)
     dpdx = np.where(direct, np.exp(np.asarray(x)), 1.0) * ref          # d physical / d x (diagonal)
-    cov = cov_x * dpdx[:, None] * dpdx[None, :]
-    pv = np.asarray(physical(x))
-    # unweighted residual rms
-    sig_all = np.concatenate([np.concatenate([np.broadcast_to(np.asarray(c[4]), c[3].shape).ravel()] * 2)
-                              for c in cases])
-    rms = float(np.sqrt(np.mean((r0 * sig_all) ** 2)))
+    return cov_x * dpdx[:, None] * dpdx[None, :]
+
+
+def make_result(rotor, names, x, direct, ref, J, r, weights, known_sigma, cost, it, t0):
+    """The :class:`IdentificationResult` at the optimum ``x`` (``weights``: the ``sigma`` of each residual)."""
+    cov = covariance(J, r, known_sigma, x, direct, ref)
+    pv = np.asarray(physical(x, direct, ref))
+    rms = float(np.sqrt(np.mean((np.asarray(r) * weights) ** 2)))          # unweighted residual rms
     return IdentificationResult(
         coefficients={k: float(v) for k, v in zip(names, pv)}, std={k: float(np.sqrt(cov[i, i])) for i, k in
                                                                     enumerate(names)},
-        covariance=cov, names=names, rotor=model_rotor(x), cost=float(cost), iterations=it,
-        wall_time=time.perf_counter() - t0, residual_rms=rms)
+        covariance=cov, names=names, rotor=with_coefficients(rotor, names, physical(x, direct, ref)),
+        cost=float(cost), iterations=it, wall_time=time.perf_counter() - t0, residual_rms=rms)
+
+
+def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, start=None, method="lm",
+                      max_iter=50, optimizer=None, tol=1e-12, **orbit_options):
+    """Fit bearing coefficients to measured unbalance responses.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The model; its current coefficients of the fitted bearings are the start unless ``start``.
+    measurements : sequence of UnbalanceMeasurement
+        One per load case (two or more independent load cases make all 8 coefficients per bearing
+        identifiable). A sequence of :class:`rotorjax.design.identify_orbit.OrbitMeasurement` (time
+        samples) is passed on to :func:`rotorjax.design.identify_orbit.identify_bearings_orbit`, with
+        ``orbit_options`` (``substeps``, ``initial``).
+    bearings : sequence of int
+        Bearings to identify (constant coefficients).
+    coefficients : sequence of str
+        Which of the 8 coefficients to fit (others stay as in ``rotor``).
+    start : dict {(bearing, name): value}, optional
+        Starting values.
+    method : {'lm', 'optax'}
+        Levenberg-Marquardt, or an optax optimiser (``optimizer``, default Adam) on the loss.
+    max_iter : int
+    optimizer : optax.GradientTransformation, optional
+    tol : float
+        Relative reduction of the cost below which LM stops.
+
+    Returns
+    -------
+    IdentificationResult
+    """
+    from .identify_orbit import OrbitMeasurement, identify_bearings_orbit
+    kinds = {isinstance(m, OrbitMeasurement) for m in measurements or ()}
+    if kinds == {True}:
+        return identify_bearings_orbit(rotor, measurements, bearings, coefficients, start, method, max_iter,
+                                       optimizer, tol, **orbit_options)
+    if True in kinds:
+        raise ValueError("identify_bearings.measurements: fit either UnbalanceMeasurement or OrbitMeasurement "
+                         "data, not a mix")
+    if orbit_options:
+        raise TypeError(f"identify_bearings: unexpected arguments {sorted(orbit_options)} (only for "
+                        "OrbitMeasurement data)")
+    t0 = time.perf_counter()
+    names = check_bearings(rotor, bearings, coefficients, "identify_bearings")
+    if not measurements:
+        raise ValueError("identify_bearings.measurements: give at least one measurement")
+    x0, ref, direct = scaled_start(rotor, names, start, "identify_bearings")
+    cases = []
+    for m in measurements:
+        idx = _probe_index(rotor, m.probes)
+        vals = np.asarray(m.values)
+        sp = np.asarray(m.speeds, dtype=float)
+        if vals.shape != (sp.size, len(m.probes)):
+            raise ValueError(f"identify_bearings.measurements: values of shape {vals.shape} do not match "
+                             f"{sp.size} speeds x {len(m.probes)} probes")
+        # without a noise level, weight by the RMS amplitude of the case: dimensionless residuals (the
+        # covariance then uses the residual variance, so this choice does not change it)
+        sig = (np.sqrt(np.mean(np.abs(vals) ** 2)) * np.ones(vals.shape) if m.sigma is None
+               else np.broadcast_to(np.asarray(m.sigma, float), vals.shape))
+        cases.append((jnp.asarray(sp), tuple(m.unbalances), idx, jnp.asarray(vals), jnp.asarray(sig)))
+    known_sigma = all(m.sigma is not None for m in measurements)
+
+    def residual(x):
+        r = with_coefficients(rotor, names, physical(x, direct, ref))
+        out = []
+        for sp, ub, idx, vals, sig in cases:
+            H = unbalance_response(r, sp, list(ub)).response[:, idx]
+            d = (H - vals) / sig
+            out += [jnp.real(d).ravel(), jnp.imag(d).ravel()]
+        return jnp.concatenate(out)
+
+    res_f = jax.jit(residual)
+    jac_f = jax.jit(jax.jacfwd(residual))
+    loss_f = jax.jit(lambda x: 0.5 * jnp.sum(residual(x) ** 2))
+    x, r0, cost, it = solve_least_squares(res_f, jac_f, loss_f, jnp.asarray(x0, dtype=float), method, max_iter,
+                                          optimizer, tol, "identify_bearings")
+    sig_all = np.concatenate([np.concatenate([np.broadcast_to(np.asarray(c[4]), c[3].shape).ravel()] * 2)
+                              for c in cases])
+    return make_result(rotor, names, x, direct, ref, jac_f(x), r0, sig_all, known_sigma, cost, it, t0)
 
 
 _COL = re.compile(r"^(x|y)@(\d+)\.(re|im)$")
