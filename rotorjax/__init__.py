@@ -34,3 +34,12 @@ from .analysis.transient import (TransientResult, coast_down, highest_frequency,
 __all__ += ["forces", "signal", "Equilibrium", "bearing_tables", "linearize_element", "linearized_bearings",
             "linearized_rotor", "static_equilibrium", "TransientResult", "coast_down", "highest_frequency", "run_up",
             "transient", "transient_basis"]
+
+# moving base: ground motion and aircraft manoeuvres
+from .analysis.base_motion import (BaseMotion, base_motion_force, base_motion_load, base_motion_matrices,  # noqa: E402
+                                   base_transient, kanai_tajimi, manoeuvre, manoeuvre_campbell, manoeuvre_static,
+                                   manoeuvre_system, read_ground_motion_csv)
+
+__all__ += ["BaseMotion", "base_motion_force", "base_motion_load", "base_motion_matrices", "base_transient",
+            "kanai_tajimi", "manoeuvre", "manoeuvre_campbell", "manoeuvre_static", "manoeuvre_system",
+            "read_ground_motion_csv"]

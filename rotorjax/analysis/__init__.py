@@ -16,3 +16,12 @@ from .unbalance import Peak, Unbalance, peaks  # noqa: E402
 
 __all__ += ["FRFResult", "ForcedResponse", "frequency_response", "harmonic_response", "unbalance_response", "Peak",
             "Unbalance", "peaks"]
+
+# moving base: ground motion and aircraft manoeuvres (issue 6)
+from .base_motion import (BaseMotion, base_motion_force, base_motion_load, base_motion_matrices,  # noqa: E402
+                          base_transient, kanai_tajimi, manoeuvre, manoeuvre_campbell, manoeuvre_static,
+                          manoeuvre_system, read_ground_motion_csv)
+
+__all__ += ["BaseMotion", "base_motion_force", "base_motion_load", "base_motion_matrices", "base_transient",
+            "kanai_tajimi", "manoeuvre", "manoeuvre_campbell", "manoeuvre_static", "manoeuvre_system",
+            "read_ground_motion_csv"]

@@ -269,7 +269,7 @@ def _dof_labels(rotor):
                  for g in rotor.topology.free)
 
 
-def _plant(rotor, unbalance, gravity, loads, basis, U_np):
+def _plant(rotor, unbalance, gravity, loads, basis, U_np, base=None):
     """Matrices and forcing in generalised coordinates (traced).
 
     Unbalance patterns ``f0_u`` per unit ``w^2`` come from
@@ -286,6 +286,8 @@ def _plant(rotor, unbalance, gravity, loads, basis, U_np):
     else:
         Fu, ratio = jnp.zeros((rotor.n_dof, 0), complex), jnp.zeros(0)
     M, K0, C0, G, Kc1, P = d["M"], d["K"], d["C"], d["G"], d["Kc1"], d["P"]
+    if base is not None:      # added (C, K, K per unit speed) of a moving base (rotorjax.analysis.base_motion)
+        C0, K0, Kc1 = C0 + base[0], K0 + base[1], Kc1 + base[2]
     Tt = None
     if basis is not None:
         T = basis
@@ -319,8 +321,8 @@ def _unbalance_force(pl, prof, t, th):
 
 
 # ------------------------------------------------------------------------------------------------ scan
-_plant_jit = jax.jit(lambda rotor, unbalance, gvec, loads, basis, U_key: _plant(rotor, unbalance, gvec, loads,
-                                                                                   basis, U_key.a),
+_plant_jit = jax.jit(lambda rotor, unbalance, gvec, loads, basis, U_key, base=None: _plant(
+                         rotor, unbalance, gvec, loads, basis, U_key.a, base),
                      static_argnames=("U_key",))
 
 
@@ -497,7 +499,7 @@ def _time_grid(t, dt, substeps):
 def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, loads=None, force=None,
               method="newmark", beta=0.25, gamma=0.5, dt=None, substeps=None, q0=None, v0=None, angle0=0.0,
               basis=None, probes=None, store_velocity=False, checkpoint=True, newton_tol=1e-10, newton_maxiter=30,
-              max_displacement=None, check_dt=True):
+              max_displacement=None, check_dt=True, base=None):
     """Transient response of a rotor with nonlinear force elements (module docstring).
 
     Parameters
@@ -544,6 +546,9 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
         Element displacement [m] above which the run counts as diverged.
     check_dt : bool
         Refuse explicit steps beyond the stability limit (below).
+    base : (C_B, K_B0, K_B1), optional
+        Constant added damping and stiffness ``K_B0 + W K_B1`` on the free DOFs (moving base; build it with
+        :func:`rotorjax.analysis.base_motion.base_transient`). Not seen by ``q0='equilibrium'`` or the dt check.
 
     Returns
     -------
@@ -607,7 +612,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     gvec = gravity_vector(gravity)
     md = jnp.inf if max_displacement is None else jnp.asarray(max_displacement, float)
     bound = tuple(e.bind(rotor) for e in elements)
-    pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, _Key(U))
+    pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, _Key(U), base)
     obs, fin = _impl_jit(pl, rotor.bearings[0], bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),
                          jnp.asarray(t0, float), jnp.asarray(sp, float),
                          jnp.asarray(beta, float), jnp.asarray(gamma, float), jnp.asarray(newton_tol, float), md,

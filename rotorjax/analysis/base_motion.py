@@ -1,0 +1,553 @@
+"""Rotor on a moving base: seismic excitation and aircraft manoeuvres (issue 6).
+
+Formulation (derived here; compared with paper 003 eq. 6 and paper 004 eq. 3-11)
+--------------------------------------------------------------------------------
+The base frame B carries the bearings; its reference point O is on the rotor axis at axial coordinate
+``origin``. ``a`` is the absolute acceleration of O, ``w`` and ``wd`` the angular velocity and acceleration
+of B, all in B axes [m/s^2, rad/s, rad/s^2]; base rotation *angles* are small (B and gravity keep their
+undisturbed directions). A centre-line point at ``z`` (from O) is at ``r = (x, y, z)`` in B, its section
+tilted by ``(alpha, beta)`` (rotorjax's DOFs, ``beta = x'``, ``alpha = -y'``) and spinning at ``Omega``
+relative to B. Everything is linear in ``(x, y, alpha, beta)``.
+
+Translation (paper 004 eq. 3, 8): ``T = 1/2 mu |v_O + w x r + r'|^2`` gives ``mu (r'' + 2 w x r' + wd x r
++ w x (w x r)) = -mu a + elastic``; its lateral components (``z' = 0``; the axial ones go to the thrust
+bearing)::
+
+    x: mu (x'' - 2 wz y' - (wy^2 + wz^2) x + (wx wy - wdz) y) = -mu (ax + z (wdy + wx wz))
+    y: mu (y'' + 2 wz x' + (wx wy + wdz) x - (wx^2 + wz^2) y) = -mu (ay + z (wy wz - wdx))
+
+Rotation (derived here, Newton-Euler in B): a rigid section or disk with axis ``n = (beta, -alpha, 1)``,
+absolute angular velocity ``w_a = w + (alpha', beta', 0) + Omega n`` and momentum ``H = Id w_a + (Ip - Id)
+(n.w_a) n`` obeys ``dH/dt|_B + w x H = M``, where ``M`` holds the drive torque ``Ip wdz n`` that keeps the
+relative spin constant (its lateral part cancels that of ``Ip (n.w_a)' n``, as the base model does for
+``dOmega/dt``)::
+
+    alpha: Id alpha'' + g beta' + (kz - D wy^2) alpha + (D wx wy - Id wdz) beta = -Id wdx - h wy
+    beta:  Id beta''  - g alpha' + (kz - D wx^2) beta + (D wx wy + Id wdz) alpha = -Id wdy + h wx
+
+``D = Ip - Id``, ``h = Ip Omega + D wz``, ``g = Ip Omega + (Ip - 2 Id) wz``, ``kz = wz h``. For ``wz = 0`` the
+loads are paper 003 eq. 6 (``I_T`` times the base angular acceleration, ``I_P omega`` times the base rate)
+and the rotational rows of paper 004 F_db (eq. 7) and F_eb (eq. 10, ``rho I (2 Omega wx - wdy)``: ``Ip = 2 rho
+I``). Paper 004 drops ``wz`` from the rotational energy (eq. 5), so it has neither the ``wz`` terms nor the
+tilt stiffness ``-D w^2`` (order ``Id w^2``, small beside bending stiffness); both are kept here. For a
+constant ``wz`` these are the inertial disk equations with absolute spin ``Omega + wz`` seen from a frame
+turning at ``wz`` (tests). A Lagrangian in the Euler angles (alpha, beta) gives the same equations but
+``+D wdz`` for ``-Id wdz`` in the alpha row, which is not invariant under rotations about z (this form is).
+
+Finite elements: with ``x = X q, y = Y q, alpha = A q, beta = B q`` (Nelson's shape functions,
+:mod:`rotorjax.model.shaft`) the 90-degree field rotation ``J`` about z (``(x, y, alpha, beta) -> (-y, x,
+-beta, alpha)`` at nodes, ``(x, y) -> (-y, x)`` at supports) gives ``Y = -X J`` and ``A = B J`` exactly, so
+every Galerkin integral above is a product of assembled inertia matrices with ``J``, the projections
+``Px, Py`` on the x-z-plane DOFs (x, beta) and y-z-plane DOFs (y, alpha), and rigid-body fields the shape
+functions reproduce exactly: ``r_x, r_y`` (unit translations), ``r_zx`` (``x = z, beta = 1``), ``r_zy`` (``y = z,
+alpha = -1``). With ``M`` the mass matrix, ``Mt`` its translational part, ``Md = M - Mt``, ``Mp = G1 J`` the
+polar inertia (``G1``: gyroscopic matrix with unit speed ratios), ``Ms = G J`` (speed ratios applied),
+``Dm = Mp - Md``, ``P(A) = Px A Px``, ``Q(A) = Py A Py``::
+
+    C_B = wz (2 M - Mp) J
+    K_B = -wz^2 Mt - wy^2 P(Mt) - wx^2 Q(Mt) + wx wy (J P(Mt) - P(Mt) J) + wdz M J
+          + wz^2 Dm + Omega wz Ms - wy^2 Q(Dm) - wx^2 P(Dm) + wx wy (P(Dm) J - J P(Dm))
+    f_B = -Mt (ax r_x + ay r_y + (wdy + wx wz) r_zx + (wy wz - wdx) r_zy) - Md (wdy r_zx - wdx r_zy)
+          + (Omega Ms + wz Dm) (wx r_zx + wy r_zy)
+
+and ``M q'' + (C + Omega G + C_B) q' + (K + K_B) q = f + f_B``. Paper 004: for a disk these are eq. 7
+(C_db, K_db with its first entry read as ``-m (wy^2 + wz^2)``, F_db with ``Xdd_B - wz Yd_B + wy Zd_B = ax``,
+the acceleration of O for a body-frame velocity ``v_B``); for shaft elements eq. 9-10 with ``2 wz Mt J = 2
+rho A wz H1`` once the minus signs lost in the extracted H1 are restored (H1 is skew), H2..H5 the
+``P(Mt), Q(Mt)``, ``J`` products and the ``A_i`` load rows ``Mt r``. ``-Mt a`` is the consistent inertial load
+(as :func:`rotorjax.analysis.static.gravity_load`). Not modelled: the axial inertial force and its
+geometric stiffness (needs the thrust-bearing position), the tilt of gravity with the base angles, axial
+and torsional DOFs. Nodal point masses must be ``diag(m, m, Id, Id)``.
+
+Transient (:func:`base_transient`): ``f_B(t)`` (histories interpolated linearly, current ``w(t), wd(t)``
+and speed) goes through ``transient(force=)``, the added matrices through its ``base=`` argument. Those
+are *constant*, evaluated at ``omega_ref`` (default the time average): exact for a constant base angular
+velocity (manoeuvres, ground translation), an approximation when ``w`` varies (neglected parametric
+terms ``O(|w - w_ref| q)``, tiny for seismic rotation rates).
+"""
+from __future__ import annotations
+
+import csv
+import functools
+import math
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from .._config import require_x64
+from .._pytree import pytree_dataclass
+from .._validate import check_array, finite, positive, show, speeds_array
+from ..model.assembly import _index_maps, assemble, assemble_parts
+from ..model.rotor import Rotor
+from .campbell import CampbellResult, _Key, _n_candidates, track_modes
+from .linear import linear_model, node_xy_index
+from .modal import modal_core, modal_quantities
+from .static import gravity_load, load_vector
+from .transient import as_profile, transient
+
+__all__ = ["BaseMotion", "base_motion_matrices", "base_motion_load", "base_motion_force", "base_transient",
+           "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "TABLE3",
+           "read_ground_motion_csv", "kanai_tajimi", "G0"]
+
+G0 = 9.80665   # standard gravity [m/s^2]
+_Z3 = (0.0, 0.0, 0.0)
+
+
+def _tracing(*xs):
+    return any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves(xs))
+
+
+# ------------------------------------------------------------------------------------------------ input
+@pytree_dataclass(static=())
+class BaseMotion:
+    """Motion of the base frame, constant or sampled in time (linear interpolation, end values held outside).
+
+    Parameters
+    ----------
+    accel : (3,) or (n_t, 3) array
+        Absolute acceleration of the base reference point in base axes [m/s^2] (``az``, along the rotor
+        axis, has no lateral effect).
+    omega : (3,) or (n_t, 3) array, default zero
+        Base angular velocity [rad/s].
+    omega_dot : (3,) or (n_t, 3) array, optional
+        Base angular acceleration [rad/s^2]; default zero, or for a sampled ``omega`` its derivative
+        (``jnp.gradient``, second-order differences).
+    t : (n_t,) array, optional
+        Strictly increasing sample times [s]; None for a constant motion.
+    """
+
+    accel: object
+    omega: object = None
+    omega_dot: object = None
+    t: object = None
+
+    def __post_init__(self):
+        n = None if self.t is None else int(np.shape(self.t)[0]) if np.ndim(self.t) == 1 else -1
+        if self.t is not None and not _tracing(self.t):
+            tt = np.asarray(self.t, dtype=float)
+            if tt.ndim != 1 or tt.size < 2:
+                raise ValueError(f"BaseMotion.t: expected a 1-D array of at least 2 times, got shape {tt.shape}")
+            finite("BaseMotion.t", tt)
+            bad = np.nonzero(np.diff(tt) <= 0)[0]
+            if bad.size:
+                i = int(bad[0])
+                raise ValueError(f"BaseMotion.t: times must be strictly increasing; t[{i + 1}] = {tt[i + 1]!r} "
+                                 f"<= t[{i}] = {tt[i]!r}")
+        if self.accel is None:
+            raise ValueError("BaseMotion.accel: the base acceleration is required (zeros for none)")
+        shape = (3,) if n is None else (n, 3)
+        vals = {}
+        for name in ("accel", "omega", "omega_dot"):
+            v = getattr(self, name)
+            if v is not None:
+                if not _tracing(v) and np.shape(v) != shape:
+                    what = "a constant (x, y, z)" if n is None else "one (x, y, z) row per time"
+                    raise ValueError(f"BaseMotion.{name}: expected shape {shape} ({what}), got {np.shape(v)}")
+                vals[name] = jnp.asarray(check_array(f"BaseMotion.{name}", v), dtype=float)
+        om = vals.get("omega", jnp.zeros(shape))
+        if "omega_dot" not in vals:
+            vals["omega_dot"] = (jnp.zeros(shape) if n is None or "omega" not in vals
+                                 else jnp.gradient(om, jnp.asarray(self.t, dtype=float), axis=0))
+        for name, v in (("accel", vals["accel"]), ("omega", om), ("omega_dot", vals["omega_dot"])):
+            object.__setattr__(self, name, v)
+        if n is not None:
+            object.__setattr__(self, "t", jnp.asarray(self.t, dtype=float))
+
+    @property
+    def constant(self):
+        """True for a motion without time history."""
+        return self.t is None
+
+    def at(self, t):
+        """``(accel, omega, omega_dot)`` at time ``t``, each (3,) (traceable)."""
+        if self.t is None:
+            return self.accel, self.omega, self.omega_dot
+        tab = jnp.concatenate([self.accel, self.omega, self.omega_dot], axis=1)          # (n_t, 9)
+        v = jax.vmap(lambda col: jnp.interp(t, self.t, col), in_axes=1)(tab)
+        return v[0:3], v[3:6], v[6:9]
+
+    def mean(self):
+        """Time averages ``(accel, omega, omega_dot)`` (trapezoidal rule)."""
+        if self.t is None:
+            return self.accel, self.omega, self.omega_dot
+        avg = lambda a: jnp.trapezoid(a, self.t, axis=0) / (self.t[-1] - self.t[0])   # noqa: E731
+        return avg(self.accel), avg(self.omega), avg(self.omega_dot)
+
+
+def _vec3(name, v):
+    """A finite (3,) vector (checked outside tracing)."""
+    if not _tracing(v) and np.shape(v) != (3,):
+        raise ValueError(f"{name}: expected a 3-vector (x, y, z components), got shape {np.shape(v)}")
+    return jnp.asarray(check_array(name, v), dtype=float)
+
+
+def _check(rotor, motion, where, constant=False):
+    """Validate the rotor (axisymmetric nodal inertias) and, if given, the motion."""
+    if not isinstance(rotor, Rotor):
+        raise ValueError(f"{where}: expected a Rotor, got {type(rotor).__name__}")
+    if not _tracing(rotor.nodal_M):
+        for i, Mn in enumerate(np.asarray(rotor.nodal_M)):
+            ref = np.diag([Mn[0, 0], Mn[0, 0], Mn[2, 2], Mn[2, 2]])
+            if not np.allclose(Mn, ref, rtol=1e-12, atol=1e-12 * max(1.0, np.abs(Mn).max())):
+                raise ValueError(f"{where}: nodal element {i} has mass matrix {show(Mn)}; base motion needs "
+                                 "axisymmetric point inertias diag(m, m, Id, Id)")
+    if motion is not None and not isinstance(motion, BaseMotion):
+        raise ValueError(f"{where}.motion: expected a BaseMotion, got {type(motion).__name__}")
+    if constant and not motion.constant:
+        raise ValueError(f"{where}.motion: a constant manoeuvre is needed (BaseMotion without time history)")
+
+
+# ------------------------------------------------------------------------------------------------ kernel
+@functools.lru_cache(maxsize=64)
+def _static_maps(topo):
+    """Static numpy operators on all DOFs: field rotation J, x-z-plane mask, rigid fields, node-position map."""
+    n, n_all = topo.n_nodes, topo.n_dof_all
+    J, px = np.zeros((n_all, n_all)), np.zeros(n_all)
+    ex, ey, ezx, ezy = (np.zeros(n_all) for _ in range(4))   # r_x, r_y and the constant parts of r_zx, r_zy
+    Zx, Zy = np.zeros((n_all, n)), np.zeros((n_all, n))      # r_zx = ezx + Zx z, r_zy = ezy + Zy z
+    for k in range(n):
+        x, y, a, b = 4 * k + np.arange(4)
+        J[x, y], J[y, x], J[a, b], J[b, a] = -1.0, 1.0, -1.0, 1.0
+        px[[x, b]] = 1.0
+        ex[x], ey[y], ezx[b], ezy[a], Zx[x, k], Zy[y, k] = 1.0, 1.0, 1.0, -1.0, 1.0, 1.0
+    for node, _, s in topo.bearing_nodes:
+        if s >= 0:                                           # support (pedestal) DOFs at the bearing's position
+            x, y = 4 * n + 2 * s, 4 * n + 2 * s + 1
+            J[x, y], J[y, x] = -1.0, 1.0
+            px[x], ex[x], ey[y], Zx[x, node], Zy[y, node] = 1.0, 1.0, 1.0, 1.0, 1.0
+    # node axial positions from the (traced) lengths: z_k = sum of L_e over the elements of k's shaft left of k
+    S = np.array([[float(topo.element_shaft[e] == topo.node_shaft[k] and topo.element_nodes[e] < k)
+                   for e in range(len(topo.element_nodes))] for k in range(n)])
+    shaft = np.zeros(n_all, dtype=int)                       # shaft of each DOF (supports: 0, no gyroscopics)
+    shaft[:4 * n] = np.repeat(np.asarray(topo.node_shaft, dtype=int), 4)
+    return dict(J=J, px=px, py=1.0 - px, rx=ex, ry=ey, ezx=ezx, ezy=ezy, Zx=Zx, Zy=Zy, S=S, shaft=shaft)
+
+
+def _parts(rotor, origin):
+    """Inertia matrices and rigid fields on all DOFs (traced)."""
+    sm = {k: jnp.asarray(v) for k, v in _static_maps(rotor.topology).items()}
+    p = assemble_parts(rotor)
+    s, d, keep = rotor.shaft, rotor.disks, jnp.diag(jnp.array([1.0, 1.0, 0.0, 0.0]))
+    Mt = assemble_parts(rotor.replace(shaft=s.replace(rotary_inertia=0.0 * s.rotary_inertia),
+                                      disks=d.replace(Id=0.0 * d.Id), nodal_M=keep @ rotor.nodal_M @ keep))["M"]
+    G1 = p["G"] / rotor.speed_ratios[sm["shaft"]][:, None]        # G couples DOFs of one shaft only
+    z = sm["S"] @ s.L - origin
+    return dict(M=p["M"], Mt=Mt, Mp=G1 @ sm["J"], Ms=p["G"] @ sm["J"], J=sm["J"], px=sm["px"], py=sm["py"],
+                rx=sm["rx"], ry=sm["ry"], rzx=sm["ezx"] + sm["Zx"] @ z, rzy=sm["ezy"] + sm["Zy"] @ z)
+
+
+def _matrices(P, w, wd):
+    """``(C_B, K_B0, K_B1)`` on all DOFs, ``K_B = K_B0 + speed K_B1`` (module docstring)."""
+    wx, wy, wz, wdz = w[0], w[1], w[2], wd[2]
+    M, Mt, Mp, Ms, J = P["M"], P["Mt"], P["Mp"], P["Ms"], P["J"]
+    Md = M - Mt
+    Dm = Mp - Md
+    Px = lambda A: P["px"][:, None] * A * P["px"][None, :]          # noqa: E731
+    Py = lambda A: P["py"][:, None] * A * P["py"][None, :]          # noqa: E731
+    Mxx, Dx = Px(Mt), Px(Dm)
+    K0 = (-wz**2 * Mt - wy**2 * Mxx - wx**2 * Py(Mt) + wx * wy * (J @ Mxx - Mxx @ J)          # translation
+          + wz**2 * Dm - wy**2 * Py(Dm) - wx**2 * Dx + wx * wy * (Dx @ J - J @ Dx)          # rotation
+          + wdz * M @ J)                                                                    # both
+    return wz * (2.0 * M - Mp) @ J, K0, wz * Ms
+
+
+def _load(P, a, w, wd, speed):
+    """``f_B`` on all DOFs (module docstring)."""
+    wx, wy, wz = w[0], w[1], w[2]
+    Md = P["M"] - P["Mt"]
+    trans = a[0] * P["rx"] + a[1] * P["ry"] + (wd[1] + wx * wz) * P["rzx"] + (wy * wz - wd[0]) * P["rzy"]
+    return (-P["Mt"] @ trans - Md @ (wd[1] * P["rzx"] - wd[0] * P["rzy"])
+            + (speed * P["Ms"] + wz * (P["Mp"] - Md)) @ (wx * P["rzx"] + wy * P["rzy"]))
+
+
+def _mats_impl(rotor, w, wd, origin, P=None):
+    fr = _index_maps(rotor.topology)["free"]
+    return tuple(A[np.ix_(fr, fr)] for A in _matrices(_parts(rotor, origin) if P is None else P, w, wd))
+
+
+def _added_impl(rotor, a, w, wd, speed, origin):
+    """``(C_B, K_B, f_B)`` on the free DOFs from one set of parts."""
+    P = _parts(rotor, origin)
+    C, K0, K1 = _mats_impl(rotor, w, wd, origin, P)
+    return C, K0 + speed * K1, _load(P, a, w, wd, speed)[_index_maps(rotor.topology)["free"]]
+
+
+_mats_jit = jax.jit(_mats_impl)
+_added_jit = jax.jit(_added_impl)
+_parts_jit = jax.jit(_parts)
+
+
+def base_motion_matrices(rotor, omega, omega_dot=_Z3, speed=0.0, origin=0.0):
+    """Added damping and stiffness ``(C_B, K_B)``, (n_dof, n_dof) each, of a rotating base on the free DOFs
+    (module docstring), to be added to ``C + speed G`` and ``K``: base angular velocity ``omega`` [rad/s]
+    and acceleration ``omega_dot`` [rad/s^2] (3-vectors in base axes), spin ``speed`` relative to the base
+    [rad/s] (``K_B`` holds ``Ip Omega wz``), ``origin`` the axial coordinate [m] of the base reference point
+    (as ``rotor.nodes_pos``, per shaft)."""
+    _check(rotor, None, "base_motion_matrices")
+    C, K0, K1 = _mats_jit(rotor, _vec3("base_motion_matrices.omega", omega),
+                          _vec3("base_motion_matrices.omega_dot", omega_dot), jnp.asarray(origin, float))
+    return C, K0 + jnp.asarray(speed, float) * K1
+
+
+def base_motion_load(rotor, accel, omega=_Z3, omega_dot=_Z3, speed=0.0, origin=0.0):
+    """Load ``f_B`` [N, N m] of a moving base on the free DOFs: inertia ``-Mt a``, centrifugal and
+    angular-acceleration loads of the axial positions, gyroscopic moments ``Ip Omega w`` (module docstring).
+    Arguments as :func:`base_motion_matrices`, plus ``accel`` (3,) [m/s^2] of the base reference point."""
+    _check(rotor, None, "base_motion_load")
+    return _added_jit(rotor, _vec3("base_motion_load.accel", accel), _vec3("base_motion_load.omega", omega),
+                      _vec3("base_motion_load.omega_dot", omega_dot), jnp.asarray(speed, float),
+                      jnp.asarray(origin, float))[2]
+
+
+# ------------------------------------------------------------------------------------------------ transient
+def base_motion_force(rotor, motion, speed=0.0, origin=0.0):
+    """``force(t) -> f_B(t)`` on the free DOFs for ``rotorjax.transient(force=)``: the interpolated
+    ``a(t), w(t), wd(t)`` of ``motion`` and the speed of the profile ``speed`` (number, callable or profile).
+    The added matrices are not included (:func:`base_transient` adds them)."""
+    _check(rotor, motion, "base_motion_force")
+    prof, P, fr = as_profile(speed), _parts_jit(rotor, jnp.asarray(origin, float)), _index_maps(rotor.topology)["free"]
+
+    def force(t):
+        a, w, wd = motion.at(t)
+        return _load(P, a, w, wd, prof.speed(t))[fr]
+
+    return force
+
+
+def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, **kwargs):
+    """Transient response on a moving base: :func:`rotorjax.transient` with ``force = f_B (+ force)`` and
+    ``base = (C_B, K_B0, K_B1)``.
+
+    ``rotor, t, speed`` and ``**kwargs`` as for :func:`rotorjax.transient` (``q0='equilibrium'``: the linear
+    solve ``(K + K_B) q0 = f_B(t0) + f_g + f_c``, linear rotors only); ``motion`` a :class:`BaseMotion`;
+    ``origin`` the axial coordinate [m] of the base reference point; ``omega_ref = (omega, omega_dot)``, shape
+    (2, 3): rates of the *constant* added matrices, default the time average of ``motion`` (exact for a
+    constant angular velocity; module docstring).
+    """
+    _check(rotor, motion, "base_transient")
+    if omega_ref is not None and not _tracing(omega_ref) and np.shape(omega_ref) != (2, 3):
+        raise ValueError(f"base_transient.omega_ref: expected (omega, omega_dot), shape (2, 3), got "
+                         f"{np.shape(omega_ref)}")
+    w, wd = motion.mean()[1:] if omega_ref is None else jnp.asarray(check_array("base_transient.omega_ref",
+                                                                                omega_ref), float)
+    C, K0, K1 = _mats_jit(rotor, w, wd, jnp.asarray(origin, float))
+    fB, user = base_motion_force(rotor, motion, speed, origin), kwargs.pop("force", None)
+    force = fB if user is None else (lambda tt: fB(tt) + jnp.asarray(user(tt), float))
+    if isinstance(kwargs.get("q0"), str) and kwargs["q0"] == "equilibrium":
+        if kwargs.get("elements"):
+            raise ValueError("base_transient.q0: 'equilibrium' is for linear rotors; with force elements pass q0")
+        t0 = jnp.asarray(t, float)[0]
+        W0 = as_profile(speed).speed(t0)
+        s = assemble(rotor, W0)
+        f = force(t0) + gravity_load(rotor, s.M, kwargs.get("gravity")) + load_vector(rotor, kwargs.get("loads"))
+        kwargs["q0"] = jnp.linalg.solve(s.K + K0 + W0 * K1, f)
+    return transient(rotor, t, speed=speed, force=force, base=(C, K0, K1), **kwargs)
+
+
+# ------------------------------------------------------------------------------------------------ manoeuvres
+def manoeuvre_system(rotor, motion, speed=0.0, origin=0.0):
+    """Linear system of a constant manoeuvre: ``(System(M, C + C_B, G, K + K_B, speed), f_B)``."""
+    _check(rotor, motion, "manoeuvre_system", constant=True)
+    s = assemble(rotor, speed)
+    C, K, f = _added_jit(rotor, motion.accel, motion.omega, motion.omega_dot, jnp.asarray(speed, float),
+                         jnp.asarray(origin, float))
+    return s.replace(C=s.C + C, K=s.K + K), f
+
+
+def manoeuvre_static(rotor, motion, speed=0.0, gravity=None, loads=None, origin=0.0):
+    """Static offset [m, rad] of a linear rotor in a constant manoeuvre, ``(K + K_B) q = f_B + f_g + f_c``
+    (``gravity`` in base axes and ``loads`` as for :func:`rotorjax.transient`). Differentiable."""
+    s, f = manoeuvre_system(rotor, motion, speed, origin)
+    return jnp.linalg.solve(s.K, f + gravity_load(rotor, s.M, gravity) + load_vector(rotor, loads))
+
+
+def _campbell_impl(rotor, w, wd, origin, speeds, n_modes, ix, iy):
+    lm, fr = linear_model(rotor), _index_maps(rotor.topology)["free"]
+    M = assemble_parts(rotor)["M"][np.ix_(fr, fr)]
+    MiC, MiK0, MiK1 = jnp.split(jnp.linalg.solve(M, jnp.concatenate(_mats_impl(rotor, w, wd, origin), 1)), 3, 1)
+    lm = lm.replace(MiC=lm.MiC + MiC, MiK=lm.MiK + MiK0, MiKc1=lm.MiKc1 + MiK1)
+    r = jax.vmap(lambda sp: modal_core(lm, sp, _n_candidates(lm.n, n_modes), np.asarray(ix), np.asarray(iy)))(speeds)
+    order, mmin = track_modes(r["shapes"], n_modes)
+    take = lambda a: jnp.take_along_axis(a, order, axis=1)          # noqa: E731
+    lam = take(r["eigenvalues"])
+    wdm, wn, zeta, ld = modal_quantities(lam, take(r["rigid"]))
+    return dict(speeds=speeds, eigenvalues=lam, wd=wdm, wn=wn, damping_ratio=zeta, log_dec=ld, whirl=take(r["whirl"]),
+                whirl_ratio=take(r["whirl_ratio"]), modes=jnp.take_along_axis(r["shapes"], order[:, None, :], axis=2),
+                mac_min=mmin)
+
+
+_campbell_jit = jax.jit(_campbell_impl, static_argnums=(5, 6, 7))
+
+
+def manoeuvre_campbell(rotor, motion, speeds, n_modes=8, origin=0.0):
+    """Campbell diagram (:class:`CampbellResult`) of the augmented system of a constant manoeuvre.
+
+    :func:`rotorjax.campbell` builds its linear model from the rotor alone, so here ``M^-1 C_B``,
+    ``M^-1 K_B0`` and ``M^-1 K_B1`` (per unit speed) are added to the :class:`LinearModel` and all speeds
+    are solved by ``jax.vmap`` of :func:`rotorjax.analysis.modal.modal_core`, modes tracked by MAC. Full
+    model only (no reduction basis).
+    """
+    require_x64()
+    _check(rotor, motion, "manoeuvre_campbell", constant=True)
+    speeds_array("manoeuvre_campbell.speeds", speeds)
+    if not 1 <= int(n_modes) <= rotor.n_dof:
+        raise ValueError(f"manoeuvre_campbell.n_modes: must be between 1 and {rotor.n_dof}, got {n_modes}")
+    ix, iy = node_xy_index(rotor)
+    out = _campbell_jit(rotor, motion.omega, motion.omega_dot, jnp.asarray(origin, float),
+                        jnp.atleast_1d(jnp.asarray(speeds, float)), int(n_modes), _Key(ix), _Key(iy))
+    return CampbellResult(topology=rotor.topology, **out)
+
+
+# Paper 004 Table 3 as printed: manoeuvre, overload [g], Zd_B [m/s], w_By [rad/s], Yd_B [m/s], w_Bz [rad/s].
+TABLE3 = {1: ("Hovering", 10, 12.12, 8.08, 0.0, 0.0), 2: ("Hovering", 20, 17.15, 11.43, 0.0, 0.0),
+          3: ("Hovering", 30, 21.0, 14.0, 0.0, 0.0), 4: ("Rolling", 10, 0.0, 0.0, 12.12, 8.08),
+          5: ("Rolling", 20, 0.0, 0.0, 17.15, 11.43), 6: ("Rolling", 30, 0.0, 0.0, 21.0, 14.0),
+          7: ("Synthetic", 10, 10.5, 7.0, 6.06, 4.03), 8: ("Synthetic", 20, 14.85, 9.90, 8.57, 5.72),
+          9: ("Synthetic", 30, 18.19, 12.12, 10.5, 7.0)}
+_PITCH = {"hovering": 0.0, "rolling": 90.0, "synthetic": 30.0}
+
+
+def manoeuvre(name, overload, radius=1.5, pitch=None, g=G0):
+    """A steady manoeuvre of paper 004 (Table 3, section 3.1) as a constant :class:`BaseMotion`.
+
+    The rig turns the rotor on an arm of radius ``R`` about a spindle at ``wa = sqrt(n g / R)``, the rotor
+    axis pitched by ``p`` from the flight direction towards the spindle axis: ``Hovering`` ``p = 0``,
+    ``Rolling`` 90 deg, ``Synthetic`` (hovering and rolling) 30 deg. In base axes ``w = wa (0, cos p, sin p)``,
+    ``v_B = wa R (0, -sin p, cos p)``, ``a = w x v_B = (n g, 0, 0)``. Table 3 lists the magnitudes of
+    ``Zd_B, w_By, Yd_B, w_Bz`` (reproduced with ``R = 1.5 m``; its all-positive signs would give ``n g / 2``
+    for the synthetic rows). ``name`` is 'Hovering', 'Rolling' or 'Synthetic' (any case), ``overload`` the
+    factor ``n`` (10, 20, 30 in Table 3), ``radius`` the arm radius ``R`` [m]; ``pitch`` [deg] replaces the
+    named angle; ``g`` [m/s^2].
+    """
+    key = str(name).lower()
+    if key not in _PITCH:
+        raise ValueError(f"manoeuvre.name: use one of {sorted(v.capitalize() for v in _PITCH)}, got {name!r}")
+    positive("manoeuvre.overload", overload)
+    positive("manoeuvre.radius", radius)
+    p = math.radians(_PITCH[key] if pitch is None else float(finite("manoeuvre.pitch", pitch)))
+    wa = jnp.sqrt(overload * g / radius)
+    omega = wa * jnp.array([0.0, math.cos(p), math.sin(p)])
+    return BaseMotion(accel=jnp.cross(omega, wa * radius * jnp.array([0.0, -math.sin(p), math.cos(p)])), omega=omega)
+
+
+# ------------------------------------------------------------------------------------------------ ground motion
+_UNITS = {"t": {"s": 1.0, "ms": 1e-3},
+          "a": {"m/s2": 1.0, "m/s^2": 1.0, "g": G0, "cm/s2": 0.01, "cm/s^2": 0.01, "gal": 0.01},
+          "w": {"rad/s": 1.0, "deg/s": math.pi / 180.0},
+          "dw": {"rad/s2": 1.0, "rad/s^2": 1.0, "deg/s2": math.pi / 180.0, "deg/s^2": math.pi / 180.0}}
+_COLUMNS = dict(t="t", ax="a", ay="a", az="a", wx="w", wy="w", wz="w", dwx="dw", dwy="dw", dwz="dw")
+
+
+def read_ground_motion_csv(path):
+    """Read a base-motion record (:class:`BaseMotion`) from a CSV file with units in the header.
+
+    The first line that is not a ``#`` comment names the columns as ``name[unit]``, e.g. ``t[s], ax[m/s2],
+    ay[m/s2], az[m/s2]``: ``t`` [s | ms] (required); ``ax, ay, az`` [m/s2 | g | cm/s2 | gal]; optional base
+    angular velocities ``wx, wy, wz`` [rad/s | deg/s] and accelerations ``dwx, dwy, dwz`` [rad/s2 | deg/s2].
+    Absent columns are zero (angular accelerations default to the derivative of the velocities).
+
+    Raises
+    ------
+    ValueError
+        Unreadable file; no ``t`` column; a column without unit, with an unknown name or unit, or twice;
+        non-numeric or non-finite values; fewer than two rows; non-increasing times.
+    """
+    try:
+        with open(path, newline="") as fh:
+            rows = [r for r in csv.reader(fh) if "".join(r).strip() and not r[0].lstrip().startswith("#")]
+    except OSError as exc:
+        raise ValueError(f"read_ground_motion_csv: cannot read {path!r}: {exc}") from None
+    if not rows:
+        raise ValueError(f"read_ground_motion_csv: {path!r} has no header line")
+    names, scale = [], []
+    for c in (c.strip() for c in rows[0]):
+        if "[" not in c or not c.endswith("]"):
+            raise ValueError(f"read_ground_motion_csv: column {c!r} states no unit; write name[unit], e.g. 't[s]'")
+        nm, unit = (x.strip().lower() for x in c[:-1].split("[", 1))
+        if nm not in _COLUMNS:
+            raise ValueError(f"read_ground_motion_csv: unknown column {nm!r}; use {sorted(_COLUMNS)}")
+        if unit not in _UNITS[_COLUMNS[nm]]:
+            raise ValueError(f"read_ground_motion_csv: column {nm!r} has unknown unit {unit!r}; use one of "
+                             f"{sorted(_UNITS[_COLUMNS[nm]])}")
+        if nm in names:
+            raise ValueError(f"read_ground_motion_csv: column {nm!r} appears twice")
+        names.append(nm)
+        scale.append(_UNITS[_COLUMNS[nm]][unit])
+    if "t" not in names:
+        raise ValueError(f"read_ground_motion_csv: no time column 't[s]' in header {rows[0]}")
+    data = []
+    for i, r in enumerate(rows[1:], start=2):
+        try:
+            if len(r) != len(names):
+                raise ValueError
+            data.append([float(v) for v in r])
+        except ValueError:
+            raise ValueError(f"read_ground_motion_csv: data row {i} is not {len(names)} numbers: {r}") from None
+    if len(data) < 2:
+        raise ValueError(f"read_ground_motion_csv: need at least 2 data rows, got {len(data)}")
+    arr = np.asarray(data) * np.asarray(scale)[None, :]
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"read_ground_motion_csv: non-finite values in {path!r}")
+    col = {nm: arr[:, i] for i, nm in enumerate(names)}
+    vec = lambda pre: (np.stack([col.get(pre + x, 0.0 * arr[:, 0]) for x in "xyz"], 1)  # noqa: E731
+                       if pre == "a" or any(pre + x in col for x in "xyz") else None)
+    try:
+        return BaseMotion(t=col["t"], accel=vec("a"), omega=vec("w"), omega_dot=vec("dw"))
+    except ValueError as exc:
+        raise ValueError(f"read_ground_motion_csv: {path!r}: {exc}") from None
+
+
+def kanai_tajimi(duration, dt, pga=None, S0=None, omega_g=15.6, zeta_g=0.6, envelope=(2.0, 8.0, 0.5),
+                 axes=(1.0, 0.0, 0.0), seed=0, n_freq=None):
+    """Synthetic earthquake (:class:`BaseMotion`, translation only): Kanai-Tajimi noise times an envelope.
+
+    Stationary part by spectral representation (Shinozuka & Deodatis 1991): ``a(t) = sum_k sqrt(4 S(w_k) dw)
+    cos(w_k t + phi_k)``, uniform random phases, two-sided Kanai-Tajimi density (Kanai 1957, Tajimi 1960)
+    ``S(w) = S0 (wg^4 + 4 zg^2 wg^2 w^2) / ((wg^2 - w^2)^2 + 4 zg^2 wg^2 w^2)``, ``w_k = (k - 1/2) dw`` up to
+    the Nyquist frequency ``pi / dt`` (``dw = pi / duration`` by default: no repetition in the record).
+    Envelope (Jennings, Housner & Tsai 1968): ``(t / t1)^2`` before ``t1``, 1 up to ``t2``, then
+    ``exp(-c (t - t2))``. numpy (outside jit), seeded ``numpy.random.default_rng(seed)``.
+
+    Parameters
+    ----------
+    duration, dt : float
+        Record length and sampling step [s].
+    pga, S0 : float
+        Exactly one: peak ground acceleration of each component [m/s^2] (before ``axes``), or the two-sided
+        white-noise intensity [m^2/s^3].
+    omega_g, zeta_g : float
+        Ground frequency [rad/s] and damping ratio (firm-soil defaults 15.6 rad/s, 0.6).
+    envelope : (t1, t2, c)
+        Rise end, strong-motion end [s] and decay rate [1/s].
+    axes : (3,) floats
+        Factors of the independent components along base x, y, z.
+    seed : int
+    n_freq : int, optional
+        Number of harmonics (default ``ceil(duration / dt)``).
+    """
+    for nm, v in (("duration", duration), ("dt", dt), ("omega_g", omega_g), ("zeta_g", zeta_g)):
+        positive(f"kanai_tajimi.{nm}", v)
+    if (pga is None) == (S0 is None):
+        raise ValueError("kanai_tajimi: give exactly one of pga= (peak acceleration) or S0= (noise intensity)")
+    positive("kanai_tajimi.pga" if S0 is None else "kanai_tajimi.S0", S0 if pga is None else pga)
+    t1, t2, c = (float(v) for v in envelope)
+    if not (0.0 < t1 <= t2 and c > 0.0):
+        raise ValueError(f"kanai_tajimi.envelope: need 0 < t1 <= t2 and c > 0, got {envelope!r}")
+    axes = np.asarray(_vec3("kanai_tajimi.axes", axes))
+    t = np.arange(int(round(duration / dt)) + 1) * dt
+    n = int(n_freq or math.ceil(duration / dt))
+    dw = math.pi / dt / n
+    wk = (np.arange(n) + 0.5) * dw
+    amp = np.sqrt(4.0 * dw * (S0 or 1.0) * (omega_g**4 + 4 * zeta_g**2 * omega_g**2 * wk**2)
+                  / ((omega_g**2 - wk**2) ** 2 + 4 * zeta_g**2 * omega_g**2 * wk**2))
+    env = np.where(t < t1, (t / t1) ** 2, np.where(t <= t2, 1.0, np.exp(-c * (t - t2))))
+    rng = np.random.default_rng(seed)
+    acc = np.zeros((t.size, 3))
+    for j in range(3):
+        phi = rng.uniform(0.0, 2.0 * np.pi, n)
+        if axes[j] != 0.0:
+            a = sum(np.cos(np.outer(t, wk[k:k + 512]) + phi[k:k + 512]) @ amp[k:k + 512]   # blocks of 512 harmonics
+                    for k in range(0, n, 512)) * env
+            acc[:, j] = axes[j] * (a if pga is None else a * pga / np.max(np.abs(a)))
+    return BaseMotion(t=t, accel=acc)
