@@ -25,3 +25,10 @@ from .base_motion import (BaseMotion, base_motion_force, base_motion_load, base_
 __all__ += ["BaseMotion", "base_motion_force", "base_motion_load", "base_motion_matrices", "base_transient",
             "kanai_tajimi", "manoeuvre", "manoeuvre_campbell", "manoeuvre_static", "manoeuvre_system",
             "read_ground_motion_csv"]
+
+# seismic outputs and the rigid-body rotor of paper 003 (issue 6)
+from .seismic import (RigidRotor, SeismicResult, bearing_response, mass_properties, rigid_basis,  # noqa: E402
+                      rigid_rotor, rocking_from_translation, seismic_response)
+
+__all__ += ["RigidRotor", "SeismicResult", "bearing_response", "mass_properties", "rigid_basis", "rigid_rotor",
+            "rocking_from_translation", "seismic_response"]

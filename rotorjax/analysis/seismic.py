@@ -1,0 +1,421 @@
+"""Seismic analysis of a rotor-bearing system (issue 6, paper 003).
+
+What a seismic analyst reads off a transient of a rotor on linear bearings shaken by its base
+(:func:`rotorjax.analysis.base_motion.base_transient`): the bearing reaction forces, the peak journal
+displacement against the bearing clearance and the minimum film thickness (paper 003, introduction: "examine
+the required minimum fluid film thickness, withstand the bearing reaction forces").
+
+Rigid-body model (paper 003 eq. 1-5)
+------------------------------------
+:func:`rigid_rotor` builds the rigid rotor of paper 003 (mass ``m``, diametral and polar moments ``Id, Ip``
+about the centre of mass at ``z_G``, bearings at ``z_i``) as an ordinary :class:`rotorjax.Rotor` -- a disk at
+``G`` carrying ``m, Id, Ip`` on massless (``inertia=False``) shaft elements reaching the bearings -- together
+with a *rigid-body basis* ``T`` (:func:`rigid_basis`): ``x_k = x_G + (z_k - z_G) beta``, ``y_k = y_G - (z_k -
+z_G) alpha``, ``alpha_k = alpha``, ``beta_k = beta`` (rotorjax's ``beta = x'``, ``alpha = -y'``). The transient
+runs in the 4 coordinates ``(x_G, y_G, alpha, beta)`` through ``transient(basis=T)``. Nelson's shape functions
+reproduce rigid motion exactly, so the massless elements store no energy (``T^T K_shaft T = 0`` up to
+round-off, independent of their stiffness: no conditioning issue) and the projection is exact: ``T^T M T =
+diag(m, m, Id, Id)``, ``T^T G T`` the ``Ip`` gyroscopic block and ``T^T K_b T`` paper 003 eq. 2-3 (bearing
+forces and their moments ``(z_i - z_G) F_i`` about ``G``). The moving-base terms (Coriolis, base-rotation
+loads and stiffness of :mod:`rotorjax.analysis.base_motion`) are projected by the same ``T``: by virtual
+work the constrained equations of a rigid body are the Galerkin projection of those of its parts, so
+base_motion applies unchanged and the rigid model is the stiff-beam limit of the beam model (tests).
+
+Paper 003 case (:func:`paper003_models`, values not in the paper are stated there)
+-----------------------------------------------------------------------------------
+Paper 003 gives the masses (rotor 24,000 kg, flywheel 5,000 kg), moments (4.57e3 and 2,500 kg m^2, read as
+polar moments), speed (3000 rpm), length (8.5 m, 19 elements) and the El Centro record, nothing else.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from .._validate import finite, positive, show
+from ..model.assembly import assemble
+from ..model.bearing import Bearing, bearing_coefficients
+from ..model.disk import Disk
+from ..model.material import Material
+from ..model.rotor import Rotor
+from ..model.shaft import ShaftElement
+from .base_motion import BaseMotion, base_transient, kanai_tajimi, G0
+
+__all__ = ["SeismicResult", "RigidRotor", "rigid_basis", "mass_properties", "rigid_rotor", "bearing_response",
+           "seismic_response", "rocking_from_translation", "paper003_models", "paper003_record"]
+
+
+# ------------------------------------------------------------------------------------------------ result
+def _clearance(name, c, n):
+    """(n,) positive clearances, or None."""
+    if c is None:
+        return None
+    c = np.broadcast_to(np.asarray(c, dtype=float), (n,)) if np.ndim(c) == 0 else np.asarray(c, dtype=float)
+    if c.shape != (n,):
+        raise ValueError(f"{name}: expected one clearance per bearing ({n}), got shape {c.shape}")
+    for i, ci in enumerate(c):
+        if not (np.isfinite(ci) and ci > 0):
+            raise ValueError(f"{name}[{i}]: the radial clearance must be positive [m], got {show(ci)}")
+    return c
+
+
+@dataclasses.dataclass(frozen=True)
+class SeismicResult:
+    """Bearing quantities over time (numpy arrays; frozen).
+
+    Attributes
+    ----------
+    t : (n_t,) times [s]
+    displacement : (n_t, n_b, 2) journal displacement (x, y) relative to the bearing [m] (base frame)
+    velocity : (n_t, n_b, 2) its rate [m/s]
+    reaction : (n_t, n_b, 2) dynamic force of each bearing on the journal ``-(K u + C u')`` [N]
+    clearance : (n_b,) radial clearances [m], or None
+    offset : (n_b, 2) static journal eccentricity (e.g. under gravity) added for the film thickness [m]
+    bearings : tuple of bearing indices in the rotor
+    names : tuple of bearing names
+    transient : the :class:`rotorjax.TransientResult` it was computed from (None if built from arrays)
+    """
+
+    t: np.ndarray
+    displacement: np.ndarray
+    velocity: np.ndarray
+    reaction: np.ndarray
+    clearance: np.ndarray = None
+    offset: np.ndarray = None
+    bearings: tuple = ()
+    names: tuple = ()
+    transient: object = None
+
+    def __post_init__(self):
+        u = np.asarray(self.displacement, dtype=float)
+        if u.ndim != 3 or u.shape[2] != 2 or u.shape[0] != np.shape(self.t)[0]:
+            raise ValueError(f"SeismicResult.displacement: expected shape (n_t, n_bearings, 2) with n_t = "
+                             f"{np.shape(self.t)[0]}, got {u.shape}")
+        n = u.shape[1]
+        object.__setattr__(self, "clearance", _clearance("SeismicResult.clearance", self.clearance, n))
+        off = np.zeros((n, 2)) if self.offset is None else np.asarray(self.offset, dtype=float)
+        if off.shape != (n, 2):
+            raise ValueError(f"SeismicResult.offset: expected shape ({n}, 2), got {off.shape}")
+        object.__setattr__(self, "offset", off)
+        if not self.bearings:
+            object.__setattr__(self, "bearings", tuple(range(n)))
+        if not self.names:
+            object.__setattr__(self, "names", tuple(f"bearing {i}" for i in self.bearings))
+
+    # ---- peaks
+    @staticmethod
+    def _peak(t, r):
+        i = np.argmax(r, axis=0)
+        return r[i, np.arange(r.shape[1])], np.asarray(t)[i]
+
+    @property
+    def radial(self):
+        """(n_t, n_b) radial displacement ``|u|`` [m]."""
+        return np.hypot(self.displacement[..., 0], self.displacement[..., 1])
+
+    @property
+    def peak_displacement(self):
+        """``(peak |u|, time of the peak)`` per bearing, each (n_b,) [m], [s]."""
+        return self._peak(self.t, self.radial)
+
+    @property
+    def peak_reaction(self):
+        """``(peak |F|, time of the peak)`` per bearing, each (n_b,) [N], [s]."""
+        return self._peak(self.t, np.hypot(self.reaction[..., 0], self.reaction[..., 1]))
+
+    @property
+    def eccentricity(self):
+        """(n_t, n_b) journal eccentricity ``|e0 + u|`` [m] (``e0`` the static :attr:`offset`)."""
+        e = self.displacement + self.offset[None]
+        return np.hypot(e[..., 0], e[..., 1])
+
+    def _need_clearance(self, what):
+        if self.clearance is None:
+            raise ValueError(f"SeismicResult.{what}: needs the bearing clearances (clearance=)")
+        return self.clearance
+
+    @property
+    def clearance_ratio(self):
+        """``(max |e| / c, time of the peak)`` per bearing, each (n_b,); 1 means contact."""
+        c = self._need_clearance("clearance_ratio")
+        r, tp = self._peak(self.t, self.eccentricity)
+        return r / c, tp
+
+    @property
+    def film_thickness(self):
+        """(n_t, n_b) minimum film thickness of a journal bearing ``h_min = c - |e|`` [m] (rigid bearing
+        and journal; the film is thinnest opposite the journal centre's offset)."""
+        return self._need_clearance("film_thickness")[None] - self.eccentricity
+
+    @property
+    def min_film(self):
+        """``(min_t h_min, time)`` per bearing, each (n_b,) [m], [s]."""
+        h = self.film_thickness
+        i = np.argmin(h, axis=0)
+        return h[i, np.arange(h.shape[1])], np.asarray(self.t)[i]
+
+    def summary(self):
+        """One dict per bearing: peak displacement, peak reaction (values, times) and, with clearances, the
+        clearance ratio and minimum film thickness."""
+        (u, tu), (f, tf) = self.peak_displacement, self.peak_reaction
+        rows = []
+        for j, name in enumerate(self.names):
+            r = dict(bearing=name, peak_displacement=float(u[j]), t_displacement=float(tu[j]),
+                     peak_reaction=float(f[j]), t_reaction=float(tf[j]))
+            if self.clearance is not None:
+                r.update(clearance_ratio=float(self.clearance_ratio[0][j]), min_film=float(self.min_film[0][j]))
+            rows.append(r)
+        return rows
+
+    def plot(self, axes=None, label=""):
+        """Reaction force magnitudes (top) and displacement, divided by the clearance when known (bottom),
+        against time; returns the two axes."""
+        import matplotlib.pyplot as plt
+        if axes is None:
+            _, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 5))
+        F = np.hypot(self.reaction[..., 0], self.reaction[..., 1])
+        u = self.eccentricity / self.clearance[None] if self.clearance is not None else self.radial * 1e6
+        for j, name in enumerate(self.names):
+            axes[0].plot(self.t, F[:, j] / 1e3, label=f"{label} {name}".strip())
+            axes[1].plot(self.t, u[:, j], label=f"{label} {name}".strip())
+        axes[0].set_ylabel("|F| [kN]")
+        axes[1].set_ylabel("|e| / c" if self.clearance is not None else "|u| [um]")
+        axes[1].set_xlabel("t [s]")
+        axes[0].legend(fontsize=7)
+        return axes
+
+
+# ------------------------------------------------------------------------------------------------ reactions
+def _bearing_indices(rotor, bearings):
+    nb = len(rotor.topology.bearing_nodes)
+    idx = tuple(range(nb)) if bearings is None else tuple(bearings)
+    for i in idx:
+        if not (isinstance(i, (int, np.integer)) and 0 <= i < nb):
+            raise ValueError(f"bearings: bearing index {i!r} does not exist (the rotor has {nb} bearings, "
+                             f"indices 0..{nb - 1})")
+        if rotor.topology.bearing_nodes[i][1] >= 0:
+            raise ValueError(f"bearings: bearing {i} is an inter-shaft bearing (node2); only bearings to ground "
+                             "or to a support are handled")
+    return idx
+
+
+def _columns(rotor, result, i):
+    """Columns of ``result.q`` of the journal (x, y) of bearing ``i`` and of its support (or None)."""
+    node, _, s = rotor.topology.bearing_nodes[i]
+    labels = list(result.dof_labels)
+    try:
+        cj = [labels.index((node, d)) for d in "xy"]
+        cs = None if s < 0 else [labels.index((-1 - s, d)) for d in "xy"]
+    except ValueError:
+        raise ValueError(f"bearing_response: the transient did not store the x, y DOFs of bearing {i} (node "
+                         f"{node}{'' if s < 0 else f', support {s}'}); run it with probes=None") from None
+    return cj, cs
+
+
+def bearing_response(rotor, result, bearings=None, clearance=None, offset=None):
+    """Bearing reactions, displacements and film thickness from a transient of a rotor on linear bearings.
+
+    Parameters
+    ----------
+    rotor : Rotor
+        The model the transient ran on (linear bearings to ground or through supports).
+    result : TransientResult
+        From :func:`rotorjax.transient` / :func:`base_transient` with ``store_velocity=True`` and the bearings'
+        x, y DOFs stored (``probes=None`` or probes including them; with a reduction basis ``q`` is physical).
+    bearings : sequence of int, optional
+        Bearing indices (default all).
+    clearance : float or (n_b,), optional
+        Radial clearances [m] for :attr:`SeismicResult.clearance_ratio` and the film thickness.
+    offset : (n_b, 2), optional
+        Static journal eccentricities [m] (e.g. the gravity equilibrium) added for the film thickness.
+
+    Returns
+    -------
+    SeismicResult
+        ``reaction = -(K(W) u + C(W) u')`` (paper 003 eq. 4, 7), ``u`` the journal displacement relative to
+        ground or to its support, coefficients at the stored speed ``W(t)``.
+    """
+    idx = _bearing_indices(rotor, bearings)
+    clearance = _clearance("bearing_response.clearance", clearance, len(idx))
+    if result.v is None:
+        raise ValueError("bearing_response.result: no velocities stored; run the transient with store_velocity=True")
+    q, v = np.asarray(result.q), np.asarray(result.v)
+    brg = rotor.bearings[0]
+    U, V, F = [], [], []
+    for i in idx:
+        cj, cs = _columns(rotor, result, i)
+        u, ud = q[:, cj], v[:, cj]
+        if cs is not None:
+            u, ud = u - q[:, cs], ud - v[:, cs]
+        K, C = jax.vmap(lambda W, b=brg[i]: bearing_coefficients(b, W))(jnp.asarray(result.speed))
+        F.append(-(np.einsum("tij,tj->ti", np.asarray(K), u) + np.einsum("tij,tj->ti", np.asarray(C), ud)))
+        U.append(u)
+        V.append(ud)
+    names = tuple(rotor.names[1][i] or f"bearing {i}" for i in idx)
+    return SeismicResult(t=np.asarray(result.t), displacement=np.stack(U, 1), velocity=np.stack(V, 1),
+                         reaction=np.stack(F, 1), clearance=clearance, offset=offset, bearings=idx, names=names,
+                         transient=result)
+
+
+# ------------------------------------------------------------------------------------------------ rigid model
+def rigid_basis(rotor, z_ref=0.0):
+    """Rigid-body basis ``T`` (n_dof, 4) of a single-shaft rotor without supports or fixed DOFs: columns the
+    fields of ``(x_ref, y_ref, alpha, beta)`` of a rigid body about the axial point ``z_ref`` [m] (module
+    docstring; the rotor's ``nodes_pos`` coordinates)."""
+    topo = rotor.topology
+    if rotor.n_shafts != 1 or topo.n_supports or topo.fixed:
+        raise ValueError("rigid_basis: needs one shaft without supports or fixed DOFs, got "
+                         f"{rotor.n_shafts} shafts, {topo.n_supports} supports, {len(topo.fixed)} fixed DOFs")
+    T = np.zeros((4 * rotor.n_nodes, 4))
+    for k, z in enumerate(rotor.nodes_pos - float(z_ref)):
+        T[4 * k:4 * k + 4] = [[1, 0, 0, z], [0, 1, -z, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+    return T
+
+
+def mass_properties(rotor):
+    """Rigid-body inertia of a rotor: ``dict(m, z_G, Id, Ip)`` (total mass [kg], centre-of-mass position [m],
+    diametral moment about ``G`` and polar moment [kg m^2]), from ``T^T M T`` and ``T^T G T`` (speed ratio 1)."""
+    s = assemble(rotor, 0.0)
+    T = rigid_basis(rotor)
+    M, G = T.T @ np.asarray(s.M) @ T, T.T @ np.asarray(s.G) @ T
+    m = M[0, 0]
+    zG = M[0, 3] / m                       # sum m z = m z_G (x-beta coupling of the rigid field)
+    return dict(m=m, z_G=zG, Id=M[3, 3] - m * zG**2, Ip=G[2, 3])   # parallel-axis theorem
+
+
+@dataclasses.dataclass(frozen=True)
+class RigidRotor:
+    """Rigid rotor of paper 003 (module docstring): ``rotor`` (disk at ``G`` on massless elements; its own
+    mass matrix is singular, always use it with ``basis``) and the rigid-body ``basis`` (n_dof, 4) about ``G``
+    (coordinates ``x_G, y_G, alpha, beta``). Positions are absolute; the rotor's node 0 sits at ``z0`` (the
+    first bearing or ``G``), which :func:`seismic_response` subtracts from its ``origin``."""
+
+    rotor: Rotor
+    basis: np.ndarray
+    m: float
+    Id: float
+    Ip: float
+    z_G: float
+    z0: float = 0.0
+
+    def system(self, speed=0.0):
+        """The 4-DOF matrices ``(M, C, G, K)`` at ``speed`` [rad/s] (``G`` per unit speed)."""
+        s, T = assemble(self.rotor, speed), self.basis
+        return tuple(T.T @ np.asarray(A) @ T for A in (s.M, s.C, s.G, s.K))
+
+
+def rigid_rotor(m, Id, Ip, z_G, z_bearings, bearings, stiff=None):
+    """Build a :class:`RigidRotor`.
+
+    Parameters
+    ----------
+    m, Id, Ip : float
+        Mass [kg], diametral moment about ``G`` and polar moment [kg m^2].
+    z_G : float
+        Axial position of the centre of mass [m].
+    z_bearings : sequence of float
+        Axial positions of the bearings [m] (at least two, distinct).
+    bearings : sequence of Bearing
+        Their linear coefficients (the ``node`` fields are replaced by the built nodes).
+    stiff : Material, optional
+        Material of the massless connecting elements (1 m diameter); irrelevant to the result (module
+        docstring), default steel.
+    """
+    positive("rigid_rotor.m", m)
+    positive("rigid_rotor.Id", Id)
+    finite("rigid_rotor.Ip", Ip)
+    zb = [float(finite("rigid_rotor.z_bearings", z)) for z in z_bearings]
+    if len(zb) < 2 or len(set(zb)) != len(zb) or len(bearings) != len(zb):
+        raise ValueError(f"rigid_rotor.z_bearings: need at least two distinct positions, one per bearing; got "
+                         f"{zb} for {len(bearings)} bearings")
+    pos = sorted(set(zb) | {float(z_G)})
+    mat = stiff or Material(E=2.1e11, rho=7850.0, nu=0.3)
+    els = [ShaftElement(L=b - a, outer_diameter=1.0, material=mat, inertia=False) for a, b in zip(pos, pos[1:])]
+    brg = [dataclasses.replace(b, node=pos.index(z)) for b, z in zip(bearings, zb)]
+    rotor = Rotor(els, disks=[Disk(pos.index(float(z_G)), m, Id, Ip, name="G")], bearings=brg)
+    T = rigid_basis(rotor, z_G - pos[0])
+    return RigidRotor(rotor=rotor, basis=T, m=float(m), Id=float(Id), Ip=float(Ip), z_G=float(z_G),
+                      z0=pos[0])
+
+
+def _model(model):
+    if isinstance(model, RigidRotor):
+        return model.rotor, jnp.asarray(model.basis), model.z0
+    if isinstance(model, Rotor):
+        return model, None, 0.0
+    raise ValueError(f"seismic_response.model: expected a Rotor or a RigidRotor, got {type(model).__name__}")
+
+
+def seismic_response(model, t, motion, speed=0.0, origin=0.0, bearings=None, clearance=None, offset=None,
+                     **kwargs):
+    """Transient on a moving base (:func:`base_transient`, velocities stored) and its bearing quantities.
+
+    ``model`` a :class:`Rotor` (beam model) or :class:`RigidRotor` (run in its 4 rigid coordinates; ``origin``
+    in the same absolute coordinates as its positions);
+    ``t, motion, speed, origin, **kwargs`` as for :func:`base_transient`; ``bearings, clearance, offset`` as for
+    :func:`bearing_response`. Returns a :class:`SeismicResult` (``.transient`` the raw result).
+    """
+    rotor, T, z0 = _model(model)
+    _clearance("seismic_response.clearance", clearance, len(_bearing_indices(rotor, bearings)))
+    res = base_transient(rotor, t, motion, speed=speed, origin=origin - z0, basis=T, store_velocity=True, **kwargs)
+    return bearing_response(rotor, res, bearings, clearance, offset)
+
+
+# ------------------------------------------------------------------------------------------------ records
+def rocking_from_translation(motion, wave_speed):
+    """Add the base rotation of a plane wave travelling along the rotor axis to a translational record.
+
+    For ``u(z, t) = f(t - z / c)`` the base tilts by ``du/dz = -u'/c`` (Newmark 1969, "Torsional and rocking
+    response of buildings"; Trifunac 1982, BSSA 72): about x by ``theta_x = -dy/dz`` (a rotation about x moves
+    the point at ``z`` by ``-theta_x z`` in y) and about y by ``theta_y = dx/dz``, so the base angular velocity is
+    ``w = (a_y, -a_x, 0) / c`` and ``wd`` its derivative (BaseMotion's default). ``wave_speed`` ``c`` [m/s].
+    """
+    positive("rocking_from_translation.wave_speed", wave_speed)
+    if not isinstance(motion, BaseMotion) or motion.constant:
+        raise ValueError("rocking_from_translation.motion: expected a sampled BaseMotion (with t)")
+    a = motion.accel
+    w = jnp.stack([a[:, 1], -a[:, 0], jnp.zeros_like(a[:, 0])], axis=1) / wave_speed
+    return BaseMotion(accel=a, omega=w, t=motion.t)
+
+
+def paper003_record(duration=10.0, dt=0.005, pga=0.35 * G0, vertical=2.0 / 3.0, wave_speed=500.0, seed=0):
+    """Synthetic stand-in for the El Centro record of paper 003: ``(translation, translation + rocking)``.
+
+    Kanai-Tajimi ground motion for firm soil (``omega_g = 15.6 rad/s, zeta_g = 0.6``, Kanai 1957 / Tajimi
+    1960 as used by :func:`kanai_tajimi`), horizontal along base x with peak ``pga`` [m/s^2] (0.35 g, the
+    order of El Centro 1940 N-S, 0.32 g), vertical along y at ``vertical`` times it (the customary 2/3), the
+    Jennings-Housner-Tsai envelope; the rocking of :func:`rocking_from_translation` with an apparent wave speed
+    ``wave_speed`` [m/s] (a stated, plausible value for firm soil; paper 003 gives none).
+    """
+    tr = kanai_tajimi(duration, dt, pga=pga, axes=(1.0, vertical, 0.0), seed=seed)
+    return tr, rocking_from_translation(tr, wave_speed)
+
+
+def paper003_models(n_elements=19, k=1e9, c=1e6, flywheel_node=17, bearing_nodes=(2, 15)):
+    """Beam and rigid models of paper 003's rotor: ``(beam Rotor, RigidRotor, origin)``.
+
+    From the paper: 8.5 m, 24,000 kg rotor of polar moment 4.57e3 kg m^2, 5,000 kg flywheel of polar moment
+    2,500 kg m^2, 19 elements. Stated here (not in the paper): a uniform hollow steel shaft (E = 210 GPa, rho
+    = 7850 kg/m^3) whose outer/inner diameters 0.995/0.730 m give both the mass (``rho pi (R^2 - r^2) L``) and
+    the polar moment (``m (R^2 + r^2) / 2``); the flywheel a 2 m diameter disk (``Ip = m R^2 / 2`` = 2,500),
+    ``Id = Ip / 2``, at node ``flywheel_node``; isotropic bearings ``k`` [N/m], ``c`` [N s/m] (a large
+    turbine-generator's oil film) at ``bearing_nodes``. The rigid model has the beam model's total mass,
+    centre of mass and moments (:func:`mass_properties`); ``origin`` (the base reference point) is midway
+    between the bearings.
+    """
+    L, m_rotor, Ip_rotor, rho = 8.5, 24000.0, 4.57e3, 7850.0
+    d2 = m_rotor / (rho * math.pi * L)                 # R^2 - r^2
+    s2 = 2.0 * Ip_rotor / m_rotor                      # R^2 + r^2
+    D, Di = 2.0 * math.sqrt(0.5 * (s2 + d2)), 2.0 * math.sqrt(0.5 * (s2 - d2))
+    steel = Material(E=2.1e11, rho=rho, nu=0.3)
+    els = [ShaftElement(L=L / n_elements, outer_diameter=D, inner_diameter=Di, material=steel)
+           for _ in range(n_elements)]
+    brg = [Bearing(n, kxx=k, cxx=c, name=f"bearing {j + 1}") for j, n in enumerate(bearing_nodes)]
+    beam = Rotor(els, disks=[Disk(flywheel_node, 5000.0, 1250.0, 2500.0, name="flywheel")], bearings=brg)
+    mp = mass_properties(beam)
+    zb = [float(beam.nodes_pos[n]) for n in bearing_nodes]
+    rigid = rigid_rotor(mp["m"], mp["Id"], mp["Ip"], mp["z_G"], zb, brg)
+    return beam, rigid, 0.5 * (zb[0] + zb[1])
