@@ -84,7 +84,9 @@ from .campbell import CampbellResult, _Key, _n_candidates, track_modes
 from .linear import linear_model, node_xy_index
 from .modal import modal_core, modal_quantities
 from .static import gravity_load, load_vector
-from .transient import as_profile, transient
+from .rk4 import RK4_LIMIT, highest_frequency
+from .transient import _time_grid, as_profile, transient
+from .unbalance import Unbalance
 
 __all__ = ["BaseMotion", "base_motion_matrices", "base_motion_load", "base_motion_force", "base_transient",
            "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "TABLE3",
@@ -315,34 +317,102 @@ def base_motion_force(rotor, motion, speed=0.0, origin=0.0):
     return force
 
 
-def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, **kwargs):
+# transient() options that set the program's structure (static arguments of the compiled base transient);
+# every other option (numbers, arrays, elements, unbalances) is traced, so new values reuse the program.
+_STATIC_OPTS = ("method", "probes", "store_velocity", "checkpoint", "newton_maxiter", "check_dt", "force")
+
+
+def _base_transient_impl(rotor, t, motion, prof, origin, omega_ref, opts, *, k, equilibrium, static):
+    """Traced body of :func:`base_transient`: the base-motion data are arguments, so one compiled program
+    serves every call of the same structure (the force closure below is rebuilt only when this traces)."""
+    static = dict(static)
+    w, wd = motion.mean()[1:] if omega_ref is None else (omega_ref[0], omega_ref[1])
+    P, fr = _parts(rotor, origin), _index_maps(rotor.topology)["free"]
+    C, K0, K1 = _mats_impl(rotor, w, wd, origin, P)
+    user = static.pop("force", None)
+
+    def force(tt):
+        a, wt, wdt = motion.at(tt)
+        f = _load(P, a, wt, wdt, prof.speed(tt))[fr]
+        return f if user is None else f + jnp.asarray(user(tt), float)
+
+    if equilibrium:
+        t0 = t[0]
+        W0 = prof.speed(t0)
+        s = assemble(rotor, W0)
+        f = force(t0) + gravity_load(rotor, s.M, opts.get("gravity")) + load_vector(rotor, opts.get("loads"))
+        opts = dict(opts, q0=jnp.linalg.solve(s.K + K0 + W0 * K1, f))
+    return transient(rotor, t, speed=prof, force=force, base=(C, K0, K1), substeps=k, **opts, **static)
+
+
+def _check_dt(rotor, t, k, prof, method, static, opts):
+    """The explicit-step stability check of :func:`rotorjax.transient` (skipped there under tracing): ``h w_max``
+    against ``RK4_LIMIT`` or ``1 / sqrt(gamma / 2 - beta)``, ``w_max`` by :func:`highest_frequency`."""
+    ta = np.asarray(t, float)
+    h = (ta[-1] - ta[0]) / (ta.size - 1) / k
+    wmax = highest_frequency(rotor, opts.get("elements", ()), float(prof.speed(ta[0])), opts.get("basis"),
+                             opts.get("q0"), float(ta[0]))
+    limit = RK4_LIMIT if method == "rk4" else 1.0 / np.sqrt(0.5 * static.get("gamma", 0.5) - static.get("beta", 0.25))
+    if h * wmax > limit:
+        raise ValueError(f"base_transient.dt: dt = {h:.4g} s exceeds the {method} stability limit dt * w_max <= "
+                         f"{limit:.3g} (w_max = {wmax:.5g} rad/s, so dt <= {limit / wmax:.4g} s); use a smaller dt "
+                         "or method='newmark'")
+
+
+_base_transient_jit = jax.jit(_base_transient_impl, static_argnames=("k", "equilibrium", "static"))
+
+
+def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, dt=None, substeps=None, **kwargs):
     """Transient response on a moving base: :func:`rotorjax.transient` with ``force = f_B (+ force)`` and
     ``base = (C_B, K_B0, K_B1)``.
 
-    ``rotor, t, speed`` and ``**kwargs`` as for :func:`rotorjax.transient` (``q0='equilibrium'``: the linear
-    solve ``(K + K_B) q0 = f_B(t0) + f_g + f_c``, linear rotors only); ``motion`` a :class:`BaseMotion`;
-    ``origin`` the axial coordinate [m] of the base reference point; ``omega_ref = (omega, omega_dot)``, shape
-    (2, 3): rates of the *constant* added matrices, default the time average of ``motion`` (exact for a
-    constant angular velocity; module docstring).
+    ``rotor, t, speed, dt, substeps`` and ``**kwargs`` as for :func:`rotorjax.transient` (``q0='equilibrium'``:
+    the linear solve ``(K + K_B) q0 = f_B(t0) + f_g + f_c``, linear rotors only); ``motion`` a
+    :class:`BaseMotion`; ``origin`` the axial coordinate [m] of the base reference point; ``omega_ref =
+    (omega, omega_dot)``, shape (2, 3): rates of the *constant* added matrices, default the time average of
+    ``motion`` (exact for a constant angular velocity; module docstring).
+
+    Compilation: rotor, times, motion, speed profile, origin, ``omega_ref`` and the numerical options are
+    traced arguments of one jitted program, so a second call that changes only numbers (another manoeuvre,
+    overload, speed, mass, ...) reuses it; new shapes, another number of steps per output, another
+    ``method``/``probes``/``force`` function, or a motion with/without history compile anew. ``beta, gamma``
+    given as Python numbers are static (validated by :func:`rotorjax.transient`); the explicit-step ``check_dt``
+    is made here, outside the trace.
     """
     _check(rotor, motion, "base_transient")
-    if omega_ref is not None and not _tracing(omega_ref) and np.shape(omega_ref) != (2, 3):
-        raise ValueError(f"base_transient.omega_ref: expected (omega, omega_dot), shape (2, 3), got "
-                         f"{np.shape(omega_ref)}")
-    w, wd = motion.mean()[1:] if omega_ref is None else jnp.asarray(check_array("base_transient.omega_ref",
-                                                                                omega_ref), float)
-    C, K0, K1 = _mats_jit(rotor, w, wd, jnp.asarray(origin, float))
-    fB, user = base_motion_force(rotor, motion, speed, origin), kwargs.pop("force", None)
-    force = fB if user is None else (lambda tt: fB(tt) + jnp.asarray(user(tt), float))
-    if isinstance(kwargs.get("q0"), str) and kwargs["q0"] == "equilibrium":
+    if omega_ref is not None:
+        if not _tracing(omega_ref) and np.shape(omega_ref) != (2, 3):
+            raise ValueError(f"base_transient.omega_ref: expected (omega, omega_dot), shape (2, 3), got "
+                             f"{np.shape(omega_ref)}")
+        omega_ref = jnp.asarray(check_array("base_transient.omega_ref", omega_ref), float)
+    _, _, _, k = _time_grid(t, dt, substeps)
+    q0 = kwargs.get("q0")
+    equilibrium = isinstance(q0, str)
+    if equilibrium:
+        if q0 != "equilibrium":
+            raise ValueError(f"base_transient.q0: an array or 'equilibrium', got {q0!r}")
         if kwargs.get("elements"):
             raise ValueError("base_transient.q0: 'equilibrium' is for linear rotors; with force elements pass q0")
-        t0 = jnp.asarray(t, float)[0]
-        W0 = as_profile(speed).speed(t0)
-        s = assemble(rotor, W0)
-        f = force(t0) + gravity_load(rotor, s.M, kwargs.get("gravity")) + load_vector(rotor, kwargs.get("loads"))
-        kwargs["q0"] = jnp.linalg.solve(s.K + K0 + W0 * K1, f)
-    return transient(rotor, t, speed=speed, force=force, base=(C, K0, K1), **kwargs)
+        kwargs.pop("q0")
+    prof = as_profile(speed)
+    static = {n: kwargs.pop(n) for n in _STATIC_OPTS if n in kwargs}
+    if "probes" in static and static["probes"] is not None:
+        static["probes"] = tuple((int(n), str(d)) for n, d in static["probes"])
+    for n in ("beta", "gamma"):        # Python numbers stay static so that transient() validates them
+        if isinstance(kwargs.get(n), (int, float)):
+            static[n] = float(kwargs.pop(n))
+    if "unbalance" in kwargs:          # (node, me, phase) tuples -> Unbalance (static node index)
+        kwargs["unbalance"] = tuple(u if isinstance(u, Unbalance) else Unbalance(*u) for u in kwargs["unbalance"])
+    if "elements" in kwargs:
+        kwargs["elements"] = tuple(kwargs["elements"])
+    if kwargs.get("loads") is not None:
+        kwargs["loads"] = load_vector(rotor, kwargs["loads"])
+    method = static.get("method", "newmark")
+    explicit = method == "rk4" or 2 * static.get("beta", 0.25) < static.get("gamma", 0.5)
+    if static.pop("check_dt", True) and explicit and not _tracing(rotor, t, speed, kwargs):
+        _check_dt(rotor, t, k, prof, method, static, kwargs)
+    return _base_transient_jit(rotor, jnp.asarray(t, float), motion, prof, jnp.asarray(origin, float), omega_ref,
+                               kwargs, k=int(k), equilibrium=equilibrium, static=tuple(sorted(static.items())))
 
 
 # ------------------------------------------------------------------------------------------------ manoeuvres
