@@ -56,3 +56,49 @@ def test_nonlinear_intershaft_bearing_produces_combination_tones():
     for f in (2 * w2 - W1, w2 - W1):
         assert _line(w, a_nl, f) > 5 * _line(w, a_lin, f), f
     assert _line(w, a_nl, 2 * w2 - W1) > 1e-3 * _line(w, a_nl, w2)
+
+
+def test_dual_rotor_on_squeeze_film_dampers_speed_sweep_by_vmap():
+    """The dual rotor on the paper's elastic supports with squeeze-film dampers (Tables 6-7: SFD I-III as
+    centred pi-film dampers with the support stiffness as centring spring; SFD II and III take SFD I's
+    viscosity, not printed) and the nonlinear inter-shaft ball bearing, reduced to 16 modes + port shapes:
+    inner speeds 300-550 rad/s as one vmap of the transient engine. Every run ends ok with the damper
+    journals well inside their clearances; at every speed the largest line of disk 3 is one of the two 1X
+    lines (inner w1, outer 1.6 w1); the vmapped run at 300 rad/s equals the plain run (1e-10)."""
+    from rotorjax.analysis.static import static_equilibrium, transient_basis
+    from rotorjax.forces import SqueezeFilmDamper
+    import jax
+    import jax.numpy as jnp
+    data = tomllib.loads(EXAMPLE.read_text())
+    lam = float(model_from_dict(data).speed_ratios[1])
+    data["bearings"] = []
+    rotor = model_from_dict(data)
+    mu = 1.0752e-2                                                   # Table 7 [Pa s]
+    sfds = [SqueezeFilmDamper(n, radius=R, length=L, clearance=c, viscosity=mu, centring_stiffness=k)
+            for n, R, L, c, k in ((4, 25e-3, 13e-3, 0.25e-3, 2.9e7), (8, 18e-3, 13e-3, 0.18e-3, 4.4e7),
+                                  (10, 35e-3, 14e-3, 0.35e-3, 2.0e7))]
+    ball = intershaft_ball_bearing(6, 15, n_balls=9, contact_stiffness=1.0e9, clearance=3e-6,
+                                   inner_radius=9.35e-3, outer_radius=14.15e-3, damping=20.0)
+    el = sfds + [ball]
+    T = transient_basis(rotor, 16, elements=el)
+    q0 = static_equilibrium(rotor, el, speed=300.0, gravity=9.81).q
+    n_rev, per_rev = 40, 64
+
+    def run(w):
+        t = 2 * jnp.pi / w * jnp.arange(n_rev * per_rev + 1) / per_rev
+        r = transient(rotor, t, speed=w, elements=el, unbalance=UNB, gravity=9.81, q0=q0, substeps=4,
+                      probes=[(14, "x")], basis=T, check_dt=False)
+        return r.q[:, 0], r.status, jnp.max(jnp.hypot(r.displacements[..., 0], r.displacements[..., 1]), axis=0)
+
+    speeds = jnp.array([300.0, 375.0, 450.0, 550.0])
+    q, status, dmax = jax.vmap(run)(speeds)
+    assert np.all(np.asarray(status) == 0)
+    clear = np.array([s.clearance for s in sfds])
+    assert np.all(np.asarray(dmax)[:, :3] < 0.5 * clear)
+    q1, _, _ = run(speeds[0])
+    np.testing.assert_allclose(np.asarray(q[0]), np.asarray(q1), rtol=0, atol=1e-10 * float(jnp.max(jnp.abs(q1))))
+    late = slice(20 * per_rev, n_rev * per_rev)                      # the last 20 inner revolutions
+    for w, x in zip(np.asarray(speeds), np.asarray(q)):
+        ws, amp = spectrum(x[late], dt=2 * np.pi / w / per_rev)
+        top = ws[np.argmax(amp)]
+        assert min(abs(top - w), abs(top - lam * w)) < 2 * (ws[1] - ws[0]), (w, top)
