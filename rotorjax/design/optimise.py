@@ -9,6 +9,16 @@ eigen-derivative) and projects onto ``{lo <= d <= hi, mass(d) <= m_max}``; the
 projection is exact (KKT: ``d_i = clip(y_i / (1 + 2 mu a_i), lo_i, hi_i)`` with the
 multiplier ``mu`` found by bisection; ``mass = m_0 + sum_i a_i d_i^2`` with
 ``a_i = rho_i pi L_i / 4``).
+
+Optionally the design must also keep chosen synchronous critical speeds out of a
+speed band (a critical-speed separation constraint, e.g. the operating range
+widened by API 684 separation margins).  Each critical speed is followed from the
+initial design by :func:`rotorjax.design.sensitivity.track_critical_speed`
+(implicit derivatives) and must stay on the side of the band it started on; the
+constraint enters an augmented Lagrangian (see :func:`separation_objective`) that
+projected model steps minimise (a gradient step for ``q*`` plus a Gauss-Newton step
+on the active penalty terms), with step halving when the merit does not decrease
+and a multiplier update when a sub-problem has converged.
 """
 from __future__ import annotations
 
@@ -22,8 +32,11 @@ import jax.numpy as jnp
 import optax
 
 from .leakage import leakage_threshold, max_real_part
+from .separation import _auto_seeds, _check_seeds, _optimise_separated, separation_band, separation_objective
 
-__all__ = ["OptimisationResult", "optimise_diameters", "project_diameters", "shaft_mass_of"]
+__all__ = ["OptimisationResult", "optimise_diameters", "project_diameters", "shaft_mass_of",
+           "separation_objective", "separation_band"]     # the last two live in rotorjax.design.separation
+
 
 
 def shaft_mass_of(rotor, d, elements):
@@ -58,10 +71,26 @@ class OptimisationResult:
     d_initial, d_final : arrays of outer diameters [m]
     q_initial, q_final : threshold cross-coupling [N/m]
     mass_initial, mass_final, mass_limit : shaft mass [kg]
-    history : array of q* per iteration [N/m]
+    history : array of q* per iteration [N/m] (with a separation constraint: per accepted iterate)
     n_evaluations : number of q* evaluations (each with its gradient)
     wall_time : seconds, compilation included
     rotor_initial, rotor_final : Rotor
+    separation : (lower, upper) pair of floats or None
+        With a separation constraint: the band edges [rad/s] (margins applied) that the
+        tracked critical speeds must stay outside; ``None`` without one.
+    critical_initial, critical_final : arrays [rad/s]
+        The tracked critical speeds of the initial and the returned design (empty
+        without a separation constraint).
+    critical_sides : tuple of str
+        ``'below'`` or ``'above'`` the band, for each tracked critical speed.
+    separation_satisfied : bool or None
+        Whether every tracked critical speed of the returned design lies outside the
+        band, on its side (``None`` without a separation constraint).
+    multipliers : array
+        Final augmented-Lagrangian multipliers of the separation constraints
+        (dimensionless; zero for an inactive constraint).
+    critical_history : (n_history, n_critical) array [rad/s]
+        Tracked critical speeds along ``history``.
     """
 
     elements: tuple
@@ -77,6 +106,13 @@ class OptimisationResult:
     wall_time: float
     rotor_initial: object
     rotor_final: object
+    separation: object = None
+    critical_initial: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0))
+    critical_final: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0))
+    critical_sides: tuple = ()
+    separation_satisfied: object = None
+    multipliers: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0))
+    critical_history: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((0, 0)))
 
     @property
     def improvement(self):
@@ -106,7 +142,8 @@ class OptimisationResult:
 
 
 def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60, learning_rate=0.02,
-                       optimizer=None, basis=None, q_guess=1e5, tol=1e-6):
+                       optimizer=None, basis=None, q_guess=1e5, tol=1e-6, separation=None, margin=0.0,
+                       critical=None, penalty=1e3):
     """Maximise the leakage threshold ``q*`` over element outer diameters.
 
     Parameters
@@ -122,29 +159,86 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
     mass_limit : float, optional
         Largest shaft mass [kg]; default the initial shaft mass.
     steps : int
-        Iterations of projected gradient ascent.
+        Iterations of projected gradient ascent (each one evaluation of ``q*`` and its
+        gradient; with ``separation``, rejected trial steps and re-evaluations after a
+        multiplier update count too).
     learning_rate : float
         Largest change of ``d / d0`` per step of the default optimiser (gradient
         ascent on the max-normalised gradient, then projection).
     optimizer : optax.GradientTransformation, optional
-        Replaces the default; it receives the gradient of ``-q*/q*_0`` w.r.t. ``d / d0``.
+        Replaces the default; it receives the gradient of ``-q*/q*_0`` (with ``separation``:
+        of the merit of :func:`separation_objective`) w.r.t. ``d / d0``.
     basis : array, optional
         Reduced basis for the eigenproblems (fixed).
     q_guess : float
         Initial bracket for q* [N/m].
     tol : float
-        Stop when the relative change of q* over 5 iterations is below this.
+        Stop when the relative change of q* over 5 iterations is below this (with
+        ``separation``: when an accepted step changes the merit by less than this,
+        relative, the sub-problem has converged).
+    separation : (w_lo, w_hi) pair of floats, optional
+        Operating speed range [rad/s] that the tracked synchronous critical speeds must
+        stay out of, widened by ``margin`` (see :func:`separation_band`).  ``speed``
+        need not lie in it.  Default: no separation constraint.
+    margin : float or (m_below, m_above) pair
+        API 684-style separation margins (fractions): a critical speed below the range
+        must stay at or below ``w_lo (1 - m_below)``, one above at or above
+        ``w_hi (1 + m_above)``.
+    critical : None, int or sequence of CriticalSpeed
+        Which critical speeds the constraint tracks: the seeds themselves (from
+        ``rotorjax.campbell(..., harmonics=(1,)).critical`` of the initial design; any
+        harmonic works, 1 being the synchronous one), an int ``n`` for the ``n`` lowest
+        forward synchronous critical speeds of the initial design, or ``None`` for all
+        forward synchronous critical speeds of the initial design that a Campbell sweep
+        over ``[0, 2 w_hi (1 + m_above)]`` (41 speeds, 12 modes) finds.  Critical speeds
+        of the rotor without leakage are used.  Only tracked ones are constrained: a mode
+        above the sweep that comes down into the band is not.
+    penalty : float
+        Initial augmented-Lagrangian penalty ``rho`` (on relative violations); multiplied
+        by 10 when an outer iteration has not reduced the violation by a factor 4.
 
     Returns
     -------
     OptimisationResult
+        With ``separation``, the returned design is the last accepted iterate if it
+        satisfies the constraint, else the feasible accepted iterate with the largest
+        ``q*`` (the initial design, if that is feasible), else the last iterate; check
+        ``separation_satisfied``.
 
     Raises
     ------
     ValueError
         For an element index that does not exist, bounds with ``lo > hi`` or ``lo`` not above the
         inner diameter, a mass limit the bounds cannot meet, or an initial design that is already
-        unstable without leakage (then ``q* = 0``).
+        unstable without leakage (then ``q* = 0``); for a separation range with ``w_lo > w_hi``
+        (or not a non-negative finite pair), a margin outside ``[0, 1)``, ``critical`` that is
+        neither an int >= 1 nor CriticalSpeed seeds (positive speed and harmonic), or asks for
+        more critical speeds than the sweep finds, or a non-positive penalty.
+
+    Notes
+    -----
+    Separation constraint: each tracked critical speed ``w_i`` (followed by continuation,
+    each step seeded with the last accepted root and eigenvalue) must stay on the side of
+    the band it starts on, decided at the initial design: below if ``w_i <= lower``, above
+    if ``w_i >= upper``; an initial ``w_i`` inside the band is assigned to the nearer edge
+    (relative distance) and pushed out.  The merit of :func:`separation_objective` (``q*``
+    scaled by its initial value, violations relative, with a back-off of 1e-4 so that the
+    iterates converge just inside the allowed region) is minimised by projected steps (box
+    and mass constraint stay exact projections).  The default step minimises a local
+    model: the default gradient step (largest component ``lr``) plus the penalty terms
+    linearised (Gauss-Newton, active set found iteratively), so a step stops near a
+    constraint it would otherwise cross instead of zig-zagging across it.  A step that
+    raises the merit is rejected and ``lr`` halved; an accepted one lets ``lr`` grow by
+    1.25 up to ``learning_rate``.  When the sub-problem has converged (merit change below
+    ``tol`` over 5 accepted steps, or ``lr < learning_rate / 1024``) or after 15
+    iterations, the multipliers are updated, ``mu <- max(0, mu + rho c)``; the run stops
+    when converged with no violation and steady multipliers, or after ``steps``.  A user
+    ``optimizer`` takes every step it proposes (no merit test), with a multiplier update
+    every 15 iterations.  Mode-switch guard: a trial step that moves a tracked critical
+    speed by more than 2 % (or whose evaluation is not finite) is rejected and the step
+    halved (a user optimizer's update is halved and retried), since continuation can
+    jump to a neighbouring mode after a large change of the design.  ``history`` holds the
+    accepted iterates.
     """
     t0 = time.perf_counter()
     rotor0 = model.rotor
@@ -168,6 +262,15 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
         i = int(np.argmax(lo <= di))
         raise ValueError(f"optimise_diameters.bounds: lower bound {lo[i]} not above the inner diameter {di[i]} "
                          f"of element {elements[i]}")
+    if separation is not None:
+        band = separation_band(separation, margin, "optimise_diameters")
+        try:
+            penalty = float(penalty)
+        except (TypeError, ValueError):
+            penalty = math.nan
+        if not (math.isfinite(penalty) and penalty > 0):
+            raise ValueError(f"optimise_diameters.penalty: must be positive, got {penalty!r}")
+        seeds = _check_seeds(critical)
     s = rotor0.shaft
     a = np.asarray(s.rho * s.inertia * math.pi / 4 * s.L)[idx]
     m_init = float(rotor0.shaft_mass)
@@ -185,14 +288,24 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
     def rotor_of(d):
         return rotor0.with_shaft(outer_diameter=rotor0.shaft.outer_diameter.at[idx].set(d))
 
+    d0j = jnp.asarray(d0)
+    project = jax.jit(lambda y: project_diameters(y * d0j, jnp.asarray(lo), jnp.asarray(hi), jnp.asarray(a), c) / d0j)
+    x = project(jnp.ones_like(d0j))
+    if separation is not None:
+        if seeds is None:
+            seeds = _auto_seeds(rotor0, critical, band[1], basis)
+        if not seeds:
+            raise ValueError("optimise_diameters.critical: no critical speed to track (the sweep found none); "
+                             "pass the seeds (CriticalSpeed)")
+        return _optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, steps,
+                                   learning_rate, optimizer, basis, q_guess, tol, float(penalty), rotor0, m_init,
+                                   m_max, t0)
+
     def neg_q(x):
         q = leakage_threshold(model, speed, rotor=rotor_of(x * d0), basis=basis, q_guess=q_guess)
         return -q
 
     value_and_grad = jax.jit(jax.value_and_grad(neg_q))
-    d0j = jnp.asarray(d0)
-    project = jax.jit(lambda y: project_diameters(y * d0j, jnp.asarray(lo), jnp.asarray(hi), jnp.asarray(a), c) / d0j)
-    x = project(jnp.ones_like(d0j))
     # default: gradient steps scaled to a largest change of learning_rate in d/d0. (Adam's per-coordinate
     # normalisation makes every step the same in all diameters, which the mass projection undoes.)
     opt = optimizer or optax.sgd(learning_rate)

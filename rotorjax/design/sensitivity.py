@@ -12,6 +12,9 @@ mode ``j`` the one followed from the seed.  The primal is a fixed number of
 Newton steps started from a seed found by :func:`rotorjax.campbell` /
 :func:`rotorjax.stability_threshold`; the mode is followed by continuity of the
 eigenvalue.  Both functions work under ``jit``, ``vmap``, ``grad`` and ``jvp``.
+:func:`track_critical_speed` is the same root seeded by numbers, for continuation.
+At repeated eigenvalues (forward/backward pairs of an isotropic rotor) the
+derivatives stay finite; what is exact there is set out in :func:`eigenvalues_at`.
 """
 from __future__ import annotations
 
@@ -23,13 +26,41 @@ import jax.numpy as jnp
 from ..analysis.linear import linear_model, state_matrix
 from ..linalg import eig
 
-__all__ = ["critical_speed", "threshold_speed", "eigenvalues_at"]
+__all__ = ["critical_speed", "threshold_speed", "eigenvalues_at", "track_critical_speed"]
 
 _ITERS = 10
 
 
 def eigenvalues_at(rotor, speed, basis=None):
-    """All state-space eigenvalues at ``speed`` (differentiable w.r.t. rotor and speed)."""
+    """All state-space eigenvalues at ``speed`` (differentiable w.r.t. rotor and speed).
+
+    Parameters
+    ----------
+    rotor : Rotor
+    speed : float
+        Reference speed [rad/s] (traceable).
+    basis : array, optional
+        Reduced basis.
+
+    Returns
+    -------
+    w : (2 m,) complex array, in LAPACK's order (not sorted).
+
+    Notes
+    -----
+    Derivatives follow :func:`rotorjax.linalg.eig`.  At a repeated eigenvalue, e.g. the
+    forward/backward pair of an isotropic rotor at zero speed, the derivative of one
+    member of the pair is not defined (a perturbation may split the pair), but the
+    rule is still finite, never NaN: it returns the diagonal of ``V^{-1} dA V`` in the
+    eigenbasis LAPACK happened to return.  Two things are exact there: the sum (hence
+    the mean) of the derivatives over the repeated group, which is the trace of the
+    group's block and so basis-independent, and each member's derivative for a
+    perturbation that keeps the eigenvalue repeated (one that keeps the rotor
+    isotropic, such as a shaft diameter or a disk mass; it acts as a multiple of the
+    identity on the group).  A perturbation that splits the pair (one bearing
+    stiffness, or the speed through the gyroscopic terms) gets basis-dependent values
+    for the individual members.
+    """
     return eig(state_matrix(linear_model(rotor, basis), speed))[0]
 
 
@@ -86,7 +117,8 @@ def critical_speed(rotor, seed, basis=None):
         Parameters may be traced (``jax.grad`` w.r.t. diameters, bearing coefficients, ...).
     seed : CriticalSpeed
         From ``campbell(..., harmonics=...).critical`` (or :func:`rotorjax.critical_speeds`)
-        for a nearby design; fixes the mode and the harmonic ``k``.
+        for a nearby design; fixes the mode and the excitation line (its slope ``seed.order``:
+        ``k`` for a harmonic of the reference speed, ``k |r|`` for one of a shaft with speed ratio ``r``).
     basis : array, optional
         Reduced basis (held fixed under differentiation).
 
@@ -94,10 +126,47 @@ def critical_speed(rotor, seed, basis=None):
     -------
     speed : scalar [rad/s], the root of ``Im(lambda(Omega)) = k Omega`` near the seed,
         with ``d speed / d p = -(dg/dp) / (dg/dOmega)``.
+
+    Notes
+    -----
+    If the followed eigenvalue is repeated at the critical speed (forward and backward
+    whirl coincide, as for an isotropic rotor without gyroscopic or rotating-damping
+    terms), the derivative stays finite and is exact for parameters that keep the pair
+    repeated; see :func:`eigenvalues_at`.
     """
     s0 = jnp.asarray(seed.speed, dtype=float)
     lam0 = jnp.asarray(-seed.damping_ratio * seed.frequency + 1j * seed.frequency)
-    return _root(rotor, basis, s0, lam0, 0.0, 1.0, float(seed.harmonic))[0]
+    return _root(rotor, basis, s0, lam0, 0.0, 1.0, float(getattr(seed, "order", seed.harmonic)))[0]
+
+
+def track_critical_speed(rotor, speed0, eigenvalue0, harmonic=1.0, basis=None):
+    """A critical speed and its eigenvalue, followed from a previous root (for continuation).
+
+    Same root and implicit derivative as :func:`critical_speed`, but seeded by numbers
+    (traceable) instead of a :class:`rotorjax.CriticalSpeed`, and also returning the
+    eigenvalue at the root, so that a loop over slowly changing designs (e.g.
+    :func:`rotorjax.design.optimise_diameters`) can seed each step with the last root.
+
+    Parameters
+    ----------
+    rotor : Rotor
+    speed0 : float
+        Starting speed [rad/s] of the Newton iteration (no derivative flows through it).
+    eigenvalue0 : complex
+        Eigenvalue of the followed mode near ``speed0`` (upper half plane); the mode at
+        each Newton step is the eigenvalue nearest the previous one.
+    harmonic : float
+        Excitation order ``k`` (static), 1 for synchronous.
+    basis : array, optional
+
+    Returns
+    -------
+    speed : scalar [rad/s], root of ``Im(lambda(Omega)) = k Omega``
+    eigenvalue : complex scalar, the followed eigenvalue at ``speed`` (differentiable)
+    """
+    s0 = jnp.asarray(speed0, dtype=float)
+    lam0 = jnp.asarray(eigenvalue0, dtype=complex)
+    return _root(rotor, basis, s0, lam0, 0.0, 1.0, float(harmonic))
 
 
 def threshold_speed(rotor, seed, basis=None):
