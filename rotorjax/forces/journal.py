@@ -161,13 +161,8 @@ def short_film_force_quadrature(d, v, omega_bar, radius, length, clearance, visc
 
     Parameters
     ----------
-    d, v : (2,) arrays
-        Journal displacement [m] and velocity [m/s] relative to the bush.
-    omega_bar : float
-        Mean surface speed ``(omega_journal + omega_bush) / 2`` [rad/s]
-        (``omega / 2`` for a stationary bush, 0 for a squeeze-film damper).
-    radius, length, clearance, viscosity : float
-        ``R`` [m], ``L`` [m], radial clearance ``c`` [m], dynamic viscosity ``mu`` [Pa s].
+    d, v, omega_bar, radius, length, clearance, viscosity
+        As for :func:`short_film_force`.
     n_quad : int
         Gauss-Legendre nodes over the pressurised half circle.
 
