@@ -236,23 +236,58 @@ def test_jeffcott_on_base_accelerating_about_spin_axis():
         w = w0 + e * t
         return np.concatenate([y[4:], -Mi @ ((K0 + w**2 * A2 + w * A1 + e * Kd) @ y[:4] + (D0 + w * C1) @ y[4:])])
 
-    def inertial_rhs(t, y):                                      # y = (u, u_t, u', u_t') as real pairs
-        u, ut, du, dut = (y[2 * j] + 1j * y[2 * j + 1] for j in range(4))
-        dd = [du, dut, -k / m * u, (1j * Ip * (Om + w0 + e * t) * dut - kr * ut) / Id]
-        return np.array([v for z in dd for v in (z.real, z.imag)])
-
-    q0, v0 = np.array([1e-5, -2e-5, 3e-5, 1e-5]), np.array([0.01, 0.02, -0.05, 0.03])
     t = np.linspace(0.0, 0.02, 201)
     kw = dict(t_eval=t, rtol=1e-11, atol=1e-18, method="DOP853")
-    qb = scipy.integrate.solve_ivp(base_rhs, (0, 0.02), np.concatenate([q0, v0]), **kw).y[:4]
-    u0, ut0 = q0[0] + 1j * q0[1], q0[2] + 1j * q0[3]
-    du0, dut0 = v0[0] + 1j * v0[1] + 1j * w0 * u0, v0[2] + 1j * v0[3] + 1j * w0 * ut0
-    yi = scipy.integrate.solve_ivp(inertial_rhs, (0, 0.02), np.array([v for z in (u0, ut0, du0, dut0)
-                                                                       for v in (z.real, z.imag)]), **kw).y
-    rot = np.exp(-1j * (w0 * t + 0.5 * e * t**2))
-    u, ut = (yi[0] + 1j * yi[1]) * rot, (yi[2] + 1j * yi[3]) * rot
+    qb = scipy.integrate.solve_ivp(base_rhs, (0, 0.02), np.concatenate([SPIN_Q0, SPIN_V0]), **kw).y[:4]
+    u, ut = spin_up_reference(t, m, Id, Ip, k, kr, Om, w0, e)
     for got, ref in ((qb[0] + 1j * qb[1], u), (qb[2] + 1j * qb[3], ut)):
         assert np.max(np.abs(got - ref)) < 1e-9 * np.max(np.abs(ref))
+
+
+SPIN_Q0, SPIN_V0 = np.array([1e-5, -2e-5, 3e-5, 1e-5]), np.array([0.01, 0.02, -0.05, 0.03])
+
+
+def spin_up_reference(t, m, Id, Ip, k, kr, Om, w0, e, q0=SPIN_Q0, v0=SPIN_V0):
+    """Jeffcott free vibration seen from a base turning at wz = w0 + e t about the spin axis: the inertial
+    solution (absolute spin Omega + wz(t); scipy DOP853, rtol 1e-11) rotated by -theta(t); returns the base-frame
+    complex displacement u = x + i y and tilt u_t."""
+    import scipy.integrate
+
+    def inertial_rhs(tt, y):                                     # y = (u, u_t, u', u_t') as real pairs
+        u, ut, du, dut = (y[2 * j] + 1j * y[2 * j + 1] for j in range(4))
+        dd = [du, dut, -k / m * u, (1j * Ip * (Om + w0 + e * tt) * dut - kr * ut) / Id]
+        return np.array([v for z in dd for v in (z.real, z.imag)])
+
+    u0, ut0 = q0[0] + 1j * q0[1], q0[2] + 1j * q0[3]
+    du0, dut0 = v0[0] + 1j * v0[1] + 1j * w0 * u0, v0[2] + 1j * v0[3] + 1j * w0 * ut0
+    yi = scipy.integrate.solve_ivp(inertial_rhs, (t[0], t[-1]), np.array([v for z in (u0, ut0, du0, dut0)
+                                                                          for v in (z.real, z.imag)]),
+                                   t_eval=t, rtol=1e-11, atol=1e-18, method="DOP853").y
+    rot = np.exp(-1j * (w0 * t + 0.5 * e * t**2))
+    return (yi[0] + 1j * yi[1]) * rot, (yi[2] + 1j * yi[3]) * rot
+
+
+def test_base_transient_follows_a_time_varying_base_rotation():
+    """A sampled base rotation gets time-varying added matrices in base_transient: the Jeffcott rotor on a base
+    spinning up about its axis from 20 to 70 rad/s in 0.1 s (wz = w0 + e t) converges to the rotated inertial
+    solution at Newmark's second order (error ratio 4 +- 0.5 when dt halves; measured 6.3e-3, 1.6e-3 of the
+    peak at dt = 2e-5, 1e-5 s, the phase error of ~100 radians of whirl). With the added matrices frozen at
+    the mean rates (omega_ref) the error is 0.63: the check can fail."""
+    m, Id, Ip, Om, w0, e = 10.0, 0.05, 0.1, 300.0, 20.0, 500.0
+    rotor, k, kr = jeffcott(m, Id, Ip)
+    t = np.linspace(0.0, 0.1, 501)
+    motion = bm.BaseMotion(t=t, accel=np.zeros((t.size, 3)),
+                           omega=np.stack([0 * t, 0 * t, w0 + e * t], axis=1))
+    u, ut = spin_up_reference(t, m, Id, Ip, k, kr, Om, w0, e)
+
+    def error(dt, **kw):
+        q = np.asarray(bm.base_transient(rotor, t, motion, speed=Om, dt=dt, q0=SPIN_Q0, v0=SPIN_V0, **kw).q)
+        return max(np.max(np.abs(q[:, 0] + 1j * q[:, 1] - u)) / np.max(np.abs(u)),
+                   np.max(np.abs(q[:, 2] + 1j * q[:, 3] - ut)) / np.max(np.abs(ut)))
+
+    e1, e2 = error(2e-5), error(1e-5)
+    assert e2 < 2.5e-3 and 3.5 < e1 / e2 < 4.5
+    assert error(1e-5, omega_ref=np.array([[0.0, 0.0, w0 + e * 0.05], [0.0, 0.0, e]])) > 0.1
 
 
 def test_jeffcott_on_base_rotating_about_lateral_axis_and_hovering():
@@ -289,9 +324,9 @@ def test_seismic_base_rotation_transient_against_scipy():
     equations (module docstring with w = (wx(t), 0, 0), exact time-varying terms):
       m x'' + k x = 0,  m y'' + (k - m wx^2) y = m z wx',
       Id alpha'' + Ip W beta' + kr alpha = -Id wx',  Id beta'' - Ip W alpha' + (kr - (Ip - Id) wx^2) beta = Ip W wx,
-    integrated by scipy (rtol 1e-10). base_transient (average-acceleration Newmark, dt = 1e-5 s, matrices frozen at
-    the mean rates) agrees to 5e-4 of the peak (measured 1.5e-4, falling 4x when dt halves: Newmark's
-    second-order error; the frozen parametric terms are ~1e-10)."""
+    integrated by scipy (rtol 1e-10). base_transient (average-acceleration Newmark, dt = 1e-5 s, added matrices
+    following wx(t)) agrees to 5e-4 of the peak (measured 1.5e-4, falling 4x when dt halves: Newmark's
+    second-order error)."""
     import scipy.integrate
     m, Id, Ip, Om, z, eps, nu = 10.0, 0.05, 0.1, 300.0, 0.25, 0.01, 40.0
     rotor, k, kr = jeffcott(m, Id, Ip)

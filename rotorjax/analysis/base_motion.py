@@ -60,10 +60,12 @@ geometric stiffness (needs the thrust-bearing position), the tilt of gravity wit
 and torsional DOFs. Nodal point masses must be ``diag(m, m, Id, Id)``.
 
 Transient (:func:`base_transient`): ``f_B(t)`` (histories interpolated linearly, current ``w(t), wd(t)``
-and speed) goes through ``transient(force=)``, the added matrices through its ``base=`` argument. Those
-are *constant*, evaluated at ``omega_ref`` (default the time average): exact for a constant base angular
-velocity (manoeuvres, ground translation), an approximation when ``w`` varies (neglected parametric
-terms ``O(|w - w_ref| q)``, tiny for seismic rotation rates).
+and speed) goes through ``transient(force=)``, the added matrices through its ``base=`` argument. For a
+constant motion or a purely translational record they are constant (the Newmark operator is factorised
+once). For a sampled base *rotation* they follow ``w(t), wd(t)``: ``C_B, K_B`` are written as fixed terms
+(``wz Cs``, ``wz^2, wy^2, wx^2, wx wy, wdz, Omega wz`` times ``Ks``; :func:`_terms`) whose coefficients the
+engine evaluates at every step (the operator is then refactorised per step); ``omega_ref`` freezes them
+at given rates instead.
 """
 from __future__ import annotations
 
@@ -239,19 +241,35 @@ def _parts(rotor, origin):
                 rx=sm["rx"], ry=sm["ry"], rzx=sm["ezx"] + sm["Zx"] @ z, rzy=sm["ezy"] + sm["Zy"] @ z)
 
 
-def _matrices(P, w, wd):
-    """``(C_B, K_B0, K_B1)`` on all DOFs, ``K_B = K_B0 + speed K_B1`` (module docstring)."""
-    wx, wy, wz, wdz = w[0], w[1], w[2], wd[2]
+def _terms(P):
+    """The added matrices as fixed terms: ``C_B = wz Cs[0]``, ``K_B = sum_j k_j Ks[j]`` with the coefficients
+    of :func:`_coefficients` (module docstring)."""
     M, Mt, Mp, Ms, J = P["M"], P["Mt"], P["Mp"], P["Ms"], P["J"]
     Md = M - Mt
     Dm = Mp - Md
     Px = lambda A: P["px"][:, None] * A * P["px"][None, :]          # noqa: E731
     Py = lambda A: P["py"][:, None] * A * P["py"][None, :]          # noqa: E731
     Mxx, Dx = Px(Mt), Px(Dm)
-    K0 = (-wz**2 * Mt - wy**2 * Mxx - wx**2 * Py(Mt) + wx * wy * (J @ Mxx - Mxx @ J)          # translation
-          + wz**2 * Dm - wy**2 * Py(Dm) - wx**2 * Dx + wx * wy * (Dx @ J - J @ Dx)          # rotation
-          + wdz * M @ J)                                                                    # both
-    return wz * (2.0 * M - Mp) @ J, K0, wz * Ms
+    Ks = jnp.stack([Dm - Mt,                                        # wz^2 (translation and rotation)
+                    -(Mxx + Py(Dm)),                                # wy^2
+                    -(Py(Mt) + Dx),                                 # wx^2
+                    J @ Mxx - Mxx @ J + Dx @ J - J @ Dx,            # wx wy
+                    M @ J,                                          # wdz
+                    Ms])                                            # speed * wz
+    return ((2.0 * M - Mp) @ J)[None], Ks
+
+
+def _coefficients(w, wd, speed):
+    """Coefficients ``(c, k)`` of the terms of :func:`_terms` at base rates ``w, wd`` and spin ``speed``."""
+    wx, wy, wz = w[0], w[1], w[2]
+    return jnp.stack([wz]), jnp.stack([wz**2, wy**2, wx**2, wx * wy, wd[2], speed * wz])
+
+
+def _matrices(P, w, wd):
+    """``(C_B, K_B0, K_B1)`` on all DOFs, ``K_B = K_B0 + speed K_B1`` (module docstring)."""
+    Cs, Ks = _terms(P)
+    cc, ck = _coefficients(w, wd, 0.0)
+    return cc[0] * Cs[0], jnp.tensordot(ck[:5], Ks[:5], 1), w[2] * Ks[5]
 
 
 def _load(P, a, w, wd, speed):
@@ -322,13 +340,26 @@ def base_motion_force(rotor, motion, speed=0.0, origin=0.0):
 _STATIC_OPTS = ("method", "probes", "store_velocity", "checkpoint", "newton_maxiter", "check_dt", "force")
 
 
-def _base_transient_impl(rotor, t, motion, prof, origin, omega_ref, opts, *, k, equilibrium, static):
+def _base_transient_impl(rotor, t, motion, prof, origin, omega_ref, opts, *, k, equilibrium, static, varying):
     """Traced body of :func:`base_transient`: the base-motion data are arguments, so one compiled program
     serves every call of the same structure (the force closure below is rebuilt only when this traces)."""
     static = dict(static)
-    w, wd = motion.mean()[1:] if omega_ref is None else (omega_ref[0], omega_ref[1])
     P, fr = _parts(rotor, origin), _index_maps(rotor.topology)["free"]
-    C, K0, K1 = _mats_impl(rotor, w, wd, origin, P)
+    if varying:               # matrices follow w(t), wd(t): every term with its coefficient at each step
+        Cs, Ks = (X[:, fr][:, :, fr] for X in _terms(P))
+        n = fr.size
+        zero = jnp.zeros((n, n))
+
+        def coef(tt):
+            _, wt, wdt = motion.at(tt)
+            return _coefficients(wt, wdt, prof.speed(tt))
+
+        base = (zero, zero, zero, Cs, Ks, coef)
+        C, K0, K1 = _mats_impl(rotor, *motion.at(t[0])[1:], origin, P)     # for the initial equilibrium
+    else:
+        w, wd = motion.mean()[1:] if omega_ref is None else (omega_ref[0], omega_ref[1])
+        C, K0, K1 = _mats_impl(rotor, w, wd, origin, P)
+        base = (C, K0, K1)
     user = static.pop("force", None)
 
     def force(tt):
@@ -342,7 +373,7 @@ def _base_transient_impl(rotor, t, motion, prof, origin, omega_ref, opts, *, k, 
         s = assemble(rotor, W0)
         f = force(t0) + gravity_load(rotor, s.M, opts.get("gravity")) + load_vector(rotor, opts.get("loads"))
         opts = dict(opts, q0=jnp.linalg.solve(s.K + K0 + W0 * K1, f))
-    return transient(rotor, t, speed=prof, force=force, base=(C, K0, K1), substeps=k, **opts, **static)
+    return transient(rotor, t, speed=prof, force=force, base=base, substeps=k, **opts, **static)
 
 
 def _check_dt(rotor, t, k, prof, method, static, opts):
@@ -359,7 +390,7 @@ def _check_dt(rotor, t, k, prof, method, static, opts):
                          "or method='newmark'")
 
 
-_base_transient_jit = jax.jit(_base_transient_impl, static_argnames=("k", "equilibrium", "static"))
+_base_transient_jit = jax.jit(_base_transient_impl, static_argnames=("k", "equilibrium", "static", "varying"))
 
 
 def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, dt=None, substeps=None, **kwargs):
@@ -368,9 +399,9 @@ def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, d
 
     ``rotor, t, speed, dt, substeps`` and ``**kwargs`` as for :func:`rotorjax.transient` (``q0='equilibrium'``:
     the linear solve ``(K + K_B) q0 = f_B(t0) + f_g + f_c``, linear rotors only); ``motion`` a
-    :class:`BaseMotion`; ``origin`` the axial coordinate [m] of the base reference point; ``omega_ref =
-    (omega, omega_dot)``, shape (2, 3): rates of the *constant* added matrices, default the time average of
-    ``motion`` (exact for a constant angular velocity; module docstring).
+    :class:`BaseMotion`; ``origin`` the axial coordinate [m] of the base reference point. The added
+    matrices follow a sampled base rotation in time (module docstring); ``omega_ref = (omega, omega_dot)``,
+    shape (2, 3), freezes them at those rates instead (cheaper: one factorisation).
 
     Compilation: rotor, times, motion, speed profile, origin, ``omega_ref`` and the numerical options are
     traced arguments of one jitted program, so a second call that changes only numbers (another manoeuvre,
@@ -411,8 +442,14 @@ def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, d
     explicit = method == "rk4" or 2 * static.get("beta", 0.25) < static.get("gamma", 0.5)
     if static.pop("check_dt", True) and explicit and not _tracing(rotor, t, speed, kwargs):
         _check_dt(rotor, t, k, prof, method, static, kwargs)
+    # a sampled base rotation gets time-varying added matrices (unless omega_ref freezes them); a constant or
+    # purely translational motion keeps them constant (the Newmark operator is then factorised once)
+    varying = (omega_ref is None and not motion.constant
+               and (_tracing(motion.omega, motion.omega_dot)
+                    or bool(np.any(np.asarray(motion.omega) != 0) or np.any(np.asarray(motion.omega_dot) != 0))))
     return _base_transient_jit(rotor, jnp.asarray(t, float), motion, prof, jnp.asarray(origin, float), omega_ref,
-                               kwargs, k=int(k), equilibrium=equilibrium, static=tuple(sorted(static.items())))
+                               kwargs, k=int(k), equilibrium=equilibrium, static=tuple(sorted(static.items())),
+                               varying=varying)
 
 
 # ------------------------------------------------------------------------------------------------ manoeuvres

@@ -47,6 +47,7 @@ from ..model.assembly import _bearing_blocks
 from .linear import reduced_parts
 from .newmark import newmark_matrices, newmark_step
 from .rk4 import RK4_LIMIT, highest_frequency, rk4_step
+from .speed import ConstantSpeed, LinearRamp, SpeedFunction, angle_increment, as_profile, coast_down, run_up
 from .static import (_Key, check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector,
                      length_scale, load_vector, port_matrix, transient_basis)
 from .unbalance import Unbalance, unbalance_load      # the forced-response module's unbalance (point or distributed)
@@ -56,131 +57,6 @@ __all__ = ["transient", "TransientResult", "transient_basis", "highest_frequency
 # ``Unbalance`` is :class:`rotorjax.analysis.unbalance.Unbalance`, re-exported here
 
 STATUS = {0: "ok", 1: "diverged", 2: "clearance_exceeded"}
-_GL3 = (np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)]), np.array([5.0, 8.0, 5.0]) / 9.0)
-
-
-# ------------------------------------------------------------------------------------------------ speed
-@pytree_dataclass(static=())
-class ConstantSpeed:
-    """Constant reference speed ``value`` [rad/s]."""
-
-    value: object
-    closed_form = True
-    constant = True
-
-    def speed(self, t):
-        """``W(t)`` [rad/s]."""
-        return self.value + 0.0 * t
-
-    def accel(self, t):
-        """``W'(t)`` [rad/s^2]."""
-        return 0.0 * t
-
-    def angle(self, t):
-        """``int_0^t W`` [rad]."""
-        return self.value * t
-
-
-@pytree_dataclass(static=())
-class LinearRamp:
-    """Speed changing linearly from ``w0`` at ``t0`` to ``w1`` at ``t1``, constant outside (run-up, coast-down)."""
-
-    w0: object
-    w1: object
-    t0: object
-    t1: object
-    closed_form = True
-    constant = False
-
-    def _rate(self):
-        return (self.w1 - self.w0) / (self.t1 - self.t0)
-
-    def speed(self, t):
-        """``W(t)`` [rad/s]."""
-        return self.w0 + self._rate() * (jnp.clip(t, self.t0, self.t1) - self.t0)
-
-    def accel(self, t):
-        """``W'(t)`` [rad/s^2] (zero outside the ramp)."""
-        return jnp.where((t >= self.t0) & (t < self.t1), self._rate(), 0.0)
-
-    def angle(self, t):
-        """``int_0^t W`` [rad], exact (piecewise quadratic)."""
-        tc = jnp.clip(t, self.t0, self.t1) - self.t0
-        return (self.w0 * jnp.minimum(t, self.t0) + self.w0 * tc + 0.5 * self._rate() * tc**2
-                + self.w1 * jnp.maximum(t - self.t1, 0.0))
-
-
-@pytree_dataclass(static=("fun", "angle_fun"))
-class SpeedFunction:
-    """User profile ``fun(t) -> W`` (JAX-traceable); ``W'`` by ``jax.jacfwd``; optional antiderivative ``angle_fun``.
-
-    Without ``angle_fun`` the angle is integrated step by step with 3-point
-    Gauss-Legendre quadrature (exact for polynomial profiles up to degree 5
-    within a step).
-    """
-
-    fun: object
-    angle_fun: object = None
-    constant = False
-
-    @property
-    def closed_form(self):
-        """True when an antiderivative was given."""
-        return self.angle_fun is not None
-
-    def speed(self, t):
-        """``W(t)`` [rad/s]."""
-        return jnp.asarray(self.fun(t), dtype=float)
-
-    def accel(self, t):
-        """``W'(t)`` [rad/s^2] by forward-mode autodiff."""
-        return jax.jacfwd(self.speed)(jnp.asarray(t, dtype=float))
-
-    def angle(self, t):
-        """The user antiderivative ``angle_fun(t)``."""
-        return jnp.asarray(self.angle_fun(t), dtype=float)
-
-    def increment(self, t, tau):
-        """``int_t^{t+tau} W`` (3-point Gauss-Legendre)."""
-        s, w = _GL3
-        pts = t + 0.5 * tau * (1.0 + jnp.asarray(s))
-        return 0.5 * tau * jnp.sum(jnp.asarray(w) * jax.vmap(self.speed)(pts))
-
-
-def angle_increment(profile, t, tau):
-    """``int_t^{t+tau} W`` for any profile."""
-    if profile.closed_form:
-        return profile.angle(t + tau) - profile.angle(t)
-    return profile.increment(t, tau)
-
-
-def run_up(w0, w1, t1, t0=0.0):
-    """Linear run-up from ``w0`` [rad/s] at ``t0`` to ``w1`` at ``t1`` [s], constant afterwards.
-
-    Returns
-    -------
-    LinearRamp
-    """
-    for n, v in (("w0", w0), ("w1", w1), ("t0", t0), ("t1", t1)):
-        finite(f"run_up.{n}", v)
-    if not any(isinstance(x, jax.core.Tracer) for x in (t0, t1)) and float(t1) <= float(t0):
-        raise ValueError(f"run_up.t1: must be after t0 = {t0!r}, got {t1!r}")
-    return LinearRamp(*(jnp.asarray(x, dtype=float) for x in (w0, w1, t0, t1)))
-
-
-def coast_down(w0, w1, t1, t0=0.0):
-    """Linear coast-down from ``w0`` at ``t0`` to ``w1 < w0`` at ``t1`` (a :func:`run_up` going down)."""
-    return run_up(w0, w1, t1, t0)
-
-
-def as_profile(speed):
-    """A number (constant speed), a callable (:class:`SpeedFunction`) or a profile, as a profile."""
-    if isinstance(speed, (ConstantSpeed, LinearRamp, SpeedFunction)):
-        return speed
-    if callable(speed):
-        return SpeedFunction(speed)
-    finite("transient.speed", speed)
-    return ConstantSpeed(jnp.asarray(speed, dtype=float))
 
 
 # ------------------------------------------------------------------------------------------------ result
@@ -286,14 +162,19 @@ def _plant(rotor, unbalance, gravity, loads, basis, U_np, base=None):
     else:
         Fu, ratio = jnp.zeros((rotor.n_dof, 0), complex), jnp.zeros(0)
     M, K0, C0, G, Kc1, P = d["M"], d["K"], d["C"], d["G"], d["Kc1"], d["P"]
+    Cb = Kb = jnp.zeros((0,) + M.shape)
     if base is not None:      # added (C, K, K per unit speed) of a moving base (rotorjax.analysis.base_motion)
         C0, K0, Kc1 = C0 + base[0], K0 + base[1], Kc1 + base[2]
+        if len(base) > 3:     # time-varying terms sum_i c_i(t) Cb_i, sum_j k_j(t) Kb_j
+            Cb, Kb = jnp.asarray(base[3], float), jnp.asarray(base[4], float)
     Tt = None
     if basis is not None:
         T = basis
         M, K0, C0, G, Kc1 = (T.T @ X @ T for X in (M, K0, C0, G, Kc1))
+        Cb, Kb = (jnp.einsum("mi,kmn,nj->kij", T, X, T) for X in (Cb, Kb))
         P, U, Fu, f0, Tt = P @ T, T.T @ U, T.T @ Fu, T.T @ f0, T.T
-    return dict(M=M, K0=K0, C0=C0, G=G, Kc1=Kc1, P=P, U=U, Fu=Fu, f0=f0, Tt=Tt, Mphys=d["M"], unb_ratio=ratio)
+    return dict(M=M, K0=K0, C0=C0, G=G, Kc1=Kc1, P=P, U=U, Fu=Fu, f0=f0, Tt=Tt, Mphys=d["M"], unb_ratio=ratio,
+                Cb=Cb, Kb=Kb)
 
 
 def _speed_matrices(pl, bearings, W):
@@ -327,7 +208,8 @@ _plant_jit = jax.jit(lambda rotor, unbalance, gvec, loads, basis, U_key, base=No
 
 
 def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_out, beta, gamma, newton_tol,
-          max_disp, *, method, k, n_out, probe_idx, store_velocity, checkpoint, newton_maxiter, force_fn):
+          max_disp, *, method, k, n_out, probe_idx, store_velocity, checkpoint, newton_maxiter, force_fn,
+          base_coef=None):
     h = dt_out / k
     U, M, Tt = pl["U"], pl["M"], pl["Tt"]
     ne = len(elements)
@@ -338,10 +220,18 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
         z0, w0 = jnp.linalg.solve(M, MT @ q0), jnp.linalg.solve(M, MT @ v0)
     nopts = (newton_tol * length_scale(elements), newton_tol, newton_maxiter)
     Minv = jnp.linalg.solve(M, jnp.eye(M.shape[0]))
-    KDc = _speed_matrices(pl, bearings, prof.speed(t0)) if prof.constant else None
+    const = prof.constant and base_coef is None      # constant matrices: Newmark operators formed once
+    KDc = _speed_matrices(pl, bearings, prof.speed(t0)) if const else None
 
     def KD(t):
-        return KDc if prof.constant else _speed_matrices(pl, bearings, prof.speed(t))
+        if const:
+            return KDc
+        K, D = _speed_matrices(pl, bearings, prof.speed(t))
+        if base_coef is not None:         # time-varying base-motion terms (rotorjax.analysis.base_motion)
+            cc, ck = base_coef(t)
+            D = D + jnp.tensordot(jnp.asarray(cc, float), pl["Cb"], 1)
+            K = K + jnp.tensordot(jnp.asarray(ck, float), pl["Kb"], 1)
+        return K, D
 
     def f_lin(t, th):
         f = pl["f0"] + (_unbalance_force(pl, prof, t, th) if unbalance else 0.0)
@@ -365,12 +255,12 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
 
     if method == "newmark":
         c0, c1 = 1.0 / (beta * h * h), gamma / (beta * h)
-        NM = newmark_matrices(M, KDc[0], KDc[1], U, h, beta, gamma) if prof.constant else None
-        if prof.constant:       # one matrix-vector product per step: [AE, -AD, Ai] @ [q~; v~; f]
+        NM = newmark_matrices(M, KDc[0], KDc[1], U, h, beta, gamma) if const else None
+        if const:               # one matrix-vector product per step: [AE, -AD, Ai] @ [q~; v~; f]
             NM["W"] = jnp.concatenate([NM["AE"], -NM["AD"], NM["Ai"]], axis=1)
 
         def lin_solve(qt, vt, t1, th1):
-            if prof.constant:
+            if const:
                 return NM["W"] @ jnp.concatenate([qt, vt, f_lin(t1, th1)]), NM["AiU"], NM["S"]
             K1, D1 = KD(t1)
             E = c0 * M + c1 * D1
@@ -454,7 +344,7 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
 
 
 _impl_jit = jax.jit(_impl, static_argnames=("method", "k", "n_out", "probe_idx", "store_velocity", "checkpoint",
-                                            "newton_maxiter", "force_fn"))
+                                            "newton_maxiter", "force_fn", "base_coef"))
 
 
 # ------------------------------------------------------------------------------------------------ API
@@ -546,9 +436,11 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
         Element displacement [m] above which the run counts as diverged.
     check_dt : bool
         Refuse explicit steps beyond the stability limit (below).
-    base : (C_B, K_B0, K_B1), optional
-        Constant added damping and stiffness ``K_B0 + W K_B1`` on the free DOFs (moving base; build it with
-        :func:`rotorjax.analysis.base_motion.base_transient`). Not seen by ``q0='equilibrium'`` or the dt check.
+    base : (C_B, K_B0, K_B1) or (C_B, K_B0, K_B1, Cs, Ks, coef), optional
+        Added damping and stiffness ``K_B0 + W K_B1`` on the free DOFs (moving base; build it with
+        :func:`rotorjax.analysis.base_motion.base_transient`), plus optional time-varying terms
+        ``sum_i c_i(t) Cs[i]`` and ``sum_j k_j(t) Ks[j]`` with ``coef(t) -> (c, k)`` (a static callable; the
+        Newmark operator is then refactored every step). Not seen by ``q0='equilibrium'`` or the dt check.
 
     Returns
     -------
@@ -612,13 +504,16 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     gvec = gravity_vector(gravity)
     md = jnp.inf if max_displacement is None else jnp.asarray(max_displacement, float)
     bound = tuple(e.bind(rotor) for e in elements)
+    base_coef = None
+    if base is not None and len(base) > 3:
+        base, base_coef = tuple(base[:5]), base[5]
     pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, _Key(U), base)
     obs, fin = _impl_jit(pl, rotor.bearings[0], bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),
                          jnp.asarray(t0, float), jnp.asarray(sp, float),
                          jnp.asarray(beta, float), jnp.asarray(gamma, float), jnp.asarray(newton_tol, float), md,
                          method=method, k=int(k), n_out=int(n_out), probe_idx=probe_idx,
                          store_velocity=bool(store_velocity), checkpoint=bool(checkpoint),
-                         newton_maxiter=int(newton_maxiter), force_fn=force)
+                         newton_maxiter=int(newton_maxiter), force_fn=force, base_coef=base_coef)
     return TransientResult(t=obs["t"], q=obs["q"], v=obs.get("v"), forces=obs["F"], displacements=obs["d"],
                            speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
                            fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
