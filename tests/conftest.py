@@ -1,4 +1,5 @@
 """Test configuration: single-threaded BLAS (see DEVELOPERS notes) and float64."""
+import gc
 import os
 import sys
 
@@ -20,6 +21,21 @@ if _cache:
     jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.2)
 
 import rotorjax  # noqa: E402,F401
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _release_compiled_programs():
+    """Drop JAX's in-memory compiled programs after each test module.
+
+    Every XLA CPU executable keeps its own memory mappings for as long as a jit cache holds it; the whole
+    suite in one process compiles enough programs to pass the kernel's limit of 65,530 mappings per process
+    (measured: 30,000 mappings a quarter of the way through), after which XLA crashes (an abort or a
+    segmentation fault inside the compilation cache). The persistent cache on disk is kept, so a module's
+    programs that another module needs again are reloaded, not recompiled.
+    """
+    yield
+    jax.clear_caches()
+    gc.collect()
 
 
 @pytest.fixture(autouse=True)
