@@ -50,8 +50,8 @@ the centre; only the frame direction ``d/e`` is undefined at ``e = 0``, so below
 ``O(eps^3)``, Jacobian below 5e-11 relative at the switch). At the centre the
 force is ``F = pi mu R L^3/(2 c^3) (B, A)``. The closed form agrees with the
 Gauss-Legendre quadrature of the same integral (:func:`short_film_force_quadrature`,
-128 nodes) to 1e-12 relative for eccentricity ratios up to 0.97
-(tests/test_forces.py). Squeeze-film dampers use the same kernel with
+128 nodes) to 1e-11 relative (measured 9e-13) for eccentricity ratios up to
+0.97, its Jacobian to 1e-9 (tests/test_forces.py). Squeeze-film dampers use the same kernel with
 ``omega_bar = 0`` (:mod:`rotorjax.forces.sfd`).
 """
 from __future__ import annotations
