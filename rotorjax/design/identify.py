@@ -108,15 +108,21 @@ class IdentificationResult:
         return "\n".join(lines)
 
 
+def parse_probe(where, p):
+    """``(node, dof)`` of one probe entry, ``dof`` in 'x', 'y'; ValueError naming ``where`` otherwise."""
+    try:
+        node, dof = p
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}: entries must be (node, dof) pairs, got {p!r}") from None
+    if dof not in ("x", "y"):
+        raise ValueError(f"{where}: dof must be 'x' or 'y', got {dof!r} (probe {p!r})")
+    return node, dof
+
+
 def _probe_index(rotor, probes):
     out = []
     for p in probes:
-        try:
-            node, dof = p
-        except (TypeError, ValueError):
-            raise ValueError(f"probes: entries must be (node, dof) pairs, got {p!r}") from None
-        if dof not in ("x", "y"):
-            raise ValueError(f"probes: dof must be 'x' or 'y', got {dof!r}")
+        node, dof = parse_probe("probes", p)
         if not (isinstance(node, (int, np.integer)) and 0 <= node < rotor.n_nodes):
             raise ValueError(f"probes: probe at node {node!r} does not exist (nodes 0..{rotor.n_nodes - 1})")
         out.append(rotor.dof_index(int(node), dof))

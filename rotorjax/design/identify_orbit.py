@@ -56,7 +56,7 @@ from ..analysis.static import gravity_load, gravity_vector, load_vector
 from ..analysis.transient import ConstantSpeed, transient
 from ..analysis.unbalance import Unbalance
 from ..model.assembly import assemble
-from .identify import (COEFFS, _probe_index, check_bearings, make_result, physical, scaled_start,
+from .identify import (COEFFS, _probe_index, check_bearings, parse_probe, make_result, physical, scaled_start,
                        solve_least_squares, with_coefficients)
 
 __all__ = ["OrbitMeasurement", "identify_bearings_orbit", "orbit_residuals", "read_orbit_csv", "write_orbit_csv"]
@@ -91,12 +91,7 @@ def check_time(where, t):
 def _check_probes(where, probes):
     out = []
     for p in probes:
-        try:
-            node, dof = p
-        except (TypeError, ValueError):
-            raise ValueError(f"{where}: entries must be (node, dof) pairs, got {p!r}") from None
-        if dof not in ("x", "y"):
-            raise ValueError(f"{where}: dof must be 'x' or 'y', got {dof!r} (probe {p!r})")
+        node, dof = parse_probe(where, p)
         if not isinstance(node, (int, np.integer)) or node < 0:
             raise ValueError(f"{where}: node must be a non-negative integer, got {node!r} (probe {p!r})")
         out.append((int(node), str(dof)))
