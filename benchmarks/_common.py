@@ -6,8 +6,10 @@ nu = 0.3) in ``n`` equal Timoshenko elements, two disks from their geometry (wid
 """
 from __future__ import annotations
 
+import json
 import math
 import os
+import subprocess
 import time
 
 import numpy as np
@@ -88,6 +90,32 @@ def ross_python():
     """The interpreter that can import ROSS ($ROSS_PYTHON or the default venv), or None."""
     exe = os.environ.get("ROSS_PYTHON") or ROSS_DEFAULT
     return exe if exe and os.path.exists(exe) else None
+
+
+def ross_disks(nodes):
+    """The benchmark disks as the JSON config of the ROSS scripts (node and geometry)."""
+    return [dict(node=n, width=d["width"], outer_diameter=d["outer_diameter"], inner_diameter=d["inner_diameter"])
+            for n, d in zip(nodes, DISKS)]
+
+
+def run_ross_script(exe, script, cfg, timeout):
+    """Run a ``_ross_*.py`` script under the ROSS interpreter with ``cfg`` as JSON on stdin.
+
+    Returns ``(result, None)`` with the dict it printed on its ``ROSS_JSON: `` line, or ``(None, reason)``.
+    LAPACK on one thread and no PYTHONPATH (the ROSS venv must not see this checkout).
+    """
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+    env.pop("PYTHONPATH", None)
+    try:
+        p = subprocess.run([exe, script], input=json.dumps(cfg), capture_output=True, text=True, env=env,
+                           timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return None, f"timed out after {timeout} s"
+    for line in p.stdout.splitlines():
+        if line.startswith("ROSS_JSON: "):
+            return json.loads(line[len("ROSS_JSON: "):]), None
+    tail = (p.stderr or p.stdout).strip().splitlines()[-5:]
+    return None, f"failed (rc {p.returncode}): " + " | ".join(tail)
 
 
 def fmt(x, spec):

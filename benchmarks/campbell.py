@@ -32,10 +32,8 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")      # before numpy / jax load LAPACK
 
 import argparse  # noqa: E402
-import json  # noqa: E402
 
 import statistics  # noqa: E402
-import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 
@@ -50,8 +48,8 @@ import jax  # noqa: E402
 import jax.monitoring  # noqa: E402
 
 import rotorjax as rj  # noqa: E402
-from _common import (COMPILE, DISKS, ROSS_HOWTO, SHAFT, build_rotor as _build, disk_nodes, fmt, ratio,  # noqa: E402
-                     ross_python, subset, wall)
+from _common import (COMPILE, ROSS_HOWTO, SHAFT, build_rotor as _build, disk_nodes, fmt, ratio,  # noqa: E402
+                     ross_disks, ross_python, run_ross_script, subset, wall)
 
 # ----------------------------------------------------------------------------- model
 BEARING = dict(kxx=1e6, kyy=8e5, cxx=0.0, cyy=0.0)
@@ -95,20 +93,8 @@ def scipy_loop(rotor, speeds, n_modes):
 def run_ross(exe, n_el, speeds, n_modes, timeout):
     cfg = dict(n_elements=n_el, speeds=[float(x) for x in speeds], n_modes=n_modes,
                modal_speeds=[float(speeds[0]), float(speeds[-1])], shaft=SHAFT, bearing=BEARING,
-               disks=[dict(node=n, width=d["width"], outer_diameter=d["outer_diameter"],
-                           inner_diameter=d["inner_diameter"]) for n, d in zip(disk_nodes(n_el), DISKS)])
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
-    env.pop("PYTHONPATH", None)
-    try:
-        p = subprocess.run([exe, ROSS_SCRIPT], input=json.dumps(cfg), capture_output=True, text=True,
-                           env=env, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return None, f"timed out after {timeout} s"
-    for line in p.stdout.splitlines():
-        if line.startswith("ROSS_JSON: "):
-            return json.loads(line[len("ROSS_JSON: "):]), None
-    tail = (p.stderr or p.stdout).strip().splitlines()[-5:]
-    return None, f"failed (rc {p.returncode}): " + " | ".join(tail)
+               disks=ross_disks(disk_nodes(n_el)))
+    return run_ross_script(exe, ROSS_SCRIPT, cfg, timeout)
 
 
 # ----------------------------------------------------------------------------- one size

@@ -38,10 +38,8 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")      # before numpy / jax load LAPACK
 
 import argparse  # noqa: E402
-import json  # noqa: E402
 import math  # noqa: E402
 import statistics  # noqa: E402
-import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 
@@ -57,8 +55,8 @@ import jax.monitoring  # noqa: E402
 import rotorjax as rj  # noqa: E402
 from rotorjax.analysis.forced import frequency_response, unbalance_response  # noqa: E402
 from rotorjax.analysis.unbalance import Unbalance  # noqa: E402
-from _common import (COMPILE, DISKS, SHAFT, build_rotor as _build, disk_nodes, fmt, ratio,  # noqa: E402
-                     ross_python, subset, wall)
+from _common import (COMPILE, SHAFT, build_rotor as _build, disk_nodes, fmt, ratio,  # noqa: E402
+                     ross_disks, ross_python, run_ross_script, subset, wall)
 
 BEARING = dict(kxx=1e6, kyy=8e5, cxx=100.0, cyy=100.0)
 UNBALANCE = [(0, 1e-4, 0.0), (1, 1e-4, math.pi / 2)]       # (disk, m e [kg m], phase [rad])
@@ -99,20 +97,8 @@ def run_ross(exe, n_el, speeds, freqs, frf_speed, timeout):
     cfg = dict(n_elements=n_el, shaft=SHAFT, bearing=BEARING, speeds=[float(x) for x in speeds],
                frequencies=[float(x) for x in freqs], frf_speed=float(frf_speed), frf_input=dn[0], probes=dn,
                unbalance=[[dn[d], m, p] for d, m, p in UNBALANCE],
-               disks=[dict(node=n, width=d["width"], outer_diameter=d["outer_diameter"],
-                           inner_diameter=d["inner_diameter"]) for n, d in zip(dn, DISKS)])
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
-    env.pop("PYTHONPATH", None)
-    try:
-        p = subprocess.run([exe, ROSS_SCRIPT], input=json.dumps(cfg), capture_output=True, text=True, env=env,
-                           timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return None, f"timed out after {timeout} s"
-    for line in p.stdout.splitlines():
-        if line.startswith("ROSS_JSON: "):
-            return json.loads(line[len("ROSS_JSON: "):]), None
-    tail = (p.stderr or p.stdout).strip().splitlines()[-5:]
-    return None, f"failed (rc {p.returncode}): " + " | ".join(tail)
+               disks=ross_disks(dn))
+    return run_ross_script(exe, ROSS_SCRIPT, cfg, timeout)
 
 
 def rel(a, b):

@@ -40,8 +40,6 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse  # noqa: E402
-import json  # noqa: E402
-import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 
@@ -64,7 +62,7 @@ from rotorjax.analysis.transient import Unbalance, transient, transient_basis  #
 from rotorjax.forces import SqueezeFilmDamper  # noqa: E402
 from rotorjax.signal import bifurcation  # noqa: E402
 from _ross_transient import sfd_force_np  # noqa: E402
-from _common import COMPILE, DISKS, SHAFT, build_rotor, disk_nodes, ross_python, wall  # noqa: E402
+from _common import COMPILE, SHAFT, build_rotor, disk_nodes, ross_disks, ross_python, run_ross_script, wall  # noqa: E402
 
 SFD = dict(radius=0.05, length=0.025, clearance=2.5e-4, viscosity=0.01, centring_stiffness=5e6)
 ROSS_SCRIPT = os.path.join(_HERE, "_ross_transient.py")
@@ -145,25 +143,14 @@ def run_scipy(rotor, sfds, unb, W, t_out, method, basis=None, rtol=1e-9, atol=1e
 
 def run_ross(exe, dn, W, dt, t_end, unb, every, timeout=3000):
     cfg = dict(n_elements=40, shaft=SHAFT, speed=W, dt=dt, t_end=t_end, every=every, probes=[0, dn[0], dn[1], 40],
-               disks=[dict(node=n, width=d["width"], outer_diameter=d["outer_diameter"],
-                           inner_diameter=d["inner_diameter"]) for n, d in zip(dn, DISKS)],
+               disks=ross_disks(dn),
                sfd=dict(SFD, nodes=[0, 40]), unbalance=[[u.node, float(u.me), float(u.phase)] for u in unb],
                tol=1e-3, newmark_type="robust")
     # ROSS's default "simple" Newmark evaluates add_to_RHS once per step at the previous state; with the film
     # forces that lagged scheme drifts (6 % on the peak SFD displacement at 0.1 s) and blows up (x > 20 m) before
     # 0.25 s, at dt = 2e-5 and 1e-5 alike. "robust" re-evaluates it inside the Newton loop. tol: ROSS's Newton
     # tolerance is an absolute residual norm [N].
-    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
-    env.pop("PYTHONPATH", None)
-    try:
-        p = subprocess.run([exe, ROSS_SCRIPT], input=json.dumps(cfg), capture_output=True, text=True, env=env,
-                           timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return None, f"timed out after {timeout} s"
-    for line in p.stdout.splitlines():
-        if line.startswith("ROSS_JSON: "):
-            return json.loads(line[len("ROSS_JSON: "):]), None
-    return None, "failed: " + " | ".join((p.stderr or p.stdout).strip().splitlines()[-4:])
+    return run_ross_script(exe, ROSS_SCRIPT, cfg, timeout)
 
 
 def rel_err(a, b):
