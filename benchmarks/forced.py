@@ -13,8 +13,9 @@ bore 0.05 m) at the nodes nearest 0.5 m and 1.0 m, two bearings at the ends
     the rotor speed ``--frf-speed`` (input: disk 1 x; outputs: disk 1 x, disk 2 x):
     ``rj.frequency_response(rotor, speed, freqs, inp, outs)``;
 
-each as full (one LU per point of the whole dynamic stiffness) and reduced
-(``basis=rj.modal_basis(rotor, n_basis)``, built once and timed apart), against
+each as full (the default call: one banded LU with partial pivoting per point of the whole dynamic
+stiffness, reverse Cuthill-McKee order), dense (``method='dense'``: LAPACK's dense LU of the same
+system) and reduced (``basis=rj.modal_basis(rotor, n_basis)``, built once and timed apart), against
 
 * the numpy floor: a Python loop of ``np.linalg.solve`` on
   ``D = K - w^2 M + i w (C + W G)`` built from ``rj.assemble`` (building D included);
@@ -132,8 +133,10 @@ def bench_size(n_el, args, ross_exe):
     runs = dict(
         ub_full=lambda: unbalance_response(rotor, sp_j, ub).response,
         ub_red=lambda: unbalance_response(rotor, sp_j, ub, basis=T).response,
+        ub_dense=lambda: unbalance_response(rotor, sp_j, ub, method="dense").response,
         frf_full=lambda: frequency_response(rotor, args.frf_speed, fr_j, inp, outs).H,
-        frf_red=lambda: frequency_response(rotor, args.frf_speed, fr_j, inp, outs, basis=T).H)
+        frf_red=lambda: frequency_response(rotor, args.frf_speed, fr_j, inp, outs, basis=T).H,
+        frf_dense=lambda: frequency_response(rotor, args.frf_speed, fr_j, inp, outs, method="dense").H)
     comp, first, res = {}, {}, {}
     for k, f in runs.items():
         with COMPILE:
@@ -148,21 +151,26 @@ def bench_size(n_el, args, ross_exe):
     t_np_ub, q_np = numpy_unbalance(rotor, speeds, f0)
     t_np_fr, h_np = numpy_frf(rotor, args.frf_speed, freqs, ii)
     fns = [runs["ub_full"], runs["ub_red"], lambda: numpy_unbalance(rotor, speeds, f0)[1],
-           runs["frf_full"], runs["frf_red"], lambda: numpy_frf(rotor, args.frf_speed, freqs, ii)[1]]
+           runs["frf_full"], runs["frf_red"], lambda: numpy_frf(rotor, args.frf_speed, freqs, ii)[1],
+           runs["ub_dense"], runs["frf_dense"]]
     med = timed_rounds(fns, args.budget, args.repeats)
     P = args.points
     rows = []
-    for case, kf, kr, t_np, err_np, err_red in (
-            ("unbalance", "ub_full", "ub_red", med[2], rel(res["ub_full"], q_np), rel(res["ub_red"], res["ub_full"])),
-            ("FRF", "frf_full", "frf_red", med[5], rel(res["frf_full"], h_np[:, oi, :]),
+    for case, kf, kr, kd, t_np, err_np, err_red in (
+            ("unbalance", "ub_full", "ub_red", "ub_dense", med[2], rel(res["ub_full"], q_np),
+             rel(res["ub_red"], res["ub_full"])),
+            ("FRF", "frf_full", "frf_red", "frf_dense", med[5], rel(res["frf_full"], h_np[:, oi, :]),
              rel(res["frf_red"], res["frf_full"]))):
         i0 = 0 if case == "unbalance" else 3
         rows.append(dict(n_el=n_el, n_dof=n, m=m, case=case, points=P, full_ms=1e3 * med[i0] / P,
                          red_ms=1e3 * med[i0 + 1] / P, np_ms=1e3 * t_np / P, full_compile=comp[kf],
+                         dense_ms=1e3 * med[6 if case == "unbalance" else 7] / P, dense_compile=comp[kd],
+                         err_dense=rel(res[kf], res[kd]),
                          red_compile=comp[kr], err_np=err_np, err_red=err_red, ross_ms=None, err_ross=None))
     print(f"  basis: modal_basis(n_basis={args.n_basis}) -> m = {m} coordinates, built in {t_T:.2f} s (first call)")
     for r in rows:
-        print(f"  {r['case']:9s}: full {r['full_ms']:.3f} ms/pt (compile {r['full_compile']:.2f} s), reduced "
+        print(f"  {r['case']:9s}: full {r['full_ms']:.3f} ms/pt (compile {r['full_compile']:.2f} s), dense "
+              f"{r['dense_ms']:.3f} ms/pt (compile {r['dense_compile']:.2f} s, full vs dense {r['err_dense']:.1e}), reduced "
               f"{r['red_ms']:.3f} ms/pt (compile {r['red_compile']:.2f} s), numpy {r['np_ms']:.3f} ms/pt; "
               f"full vs numpy {r['err_np']:.1e}, reduced vs full {r['err_red']:.1e}", flush=True)
     if ross_exe is not None and not args.no_ross:
@@ -186,14 +194,15 @@ def bench_size(n_el, args, ross_exe):
 
 
 def table(rows, args, ross_note):
-    head = ["elements", "DOFs", "red m", "case", "full ms/pt", "red ms/pt", "numpy ms/pt", "ROSS ms/pt",
-            "full/numpy", "ROSS/full", "ROSS/red", "compile full s", "compile red s", "full-vs-numpy",
-            "red-vs-full", "rj-vs-ROSS"]
+    head = ["elements", "DOFs", "red m", "case", "full ms/pt", "dense ms/pt", "red ms/pt", "numpy ms/pt",
+            "ROSS ms/pt", "numpy/full", "ROSS/full", "ROSS/red", "compile full s", "compile red s",
+            "full-vs-dense", "full-vs-numpy", "red-vs-full", "rj-vs-ROSS"]
     lines = [[str(r["n_el"]), str(r["n_dof"]), str(r["m"]), r["case"], fmt(r["full_ms"], ".3f"),
-              fmt(r["red_ms"], ".4f"), fmt(r["np_ms"], ".3f"), fmt(r["ross_ms"], ".2f"),
-              fmt(ratio(r["full_ms"], r["np_ms"]), ".2f"), fmt(ratio(r["ross_ms"], r["full_ms"]), ".1f"),
+              fmt(r["dense_ms"], ".3f"), fmt(r["red_ms"], ".4f"), fmt(r["np_ms"], ".3f"), fmt(r["ross_ms"], ".2f"),
+              fmt(ratio(r["np_ms"], r["full_ms"]), ".1f"), fmt(ratio(r["ross_ms"], r["full_ms"]), ".1f"),
               fmt(ratio(r["ross_ms"], r["red_ms"]), ".0f"), fmt(r["full_compile"], ".2f"),
-              fmt(r["red_compile"], ".2f"), fmt(r["err_np"], ".1e"), fmt(r["err_red"], ".1e"),
+              fmt(r["red_compile"], ".2f"), fmt(r["err_dense"], ".1e"), fmt(r["err_np"], ".1e"),
+              fmt(r["err_red"], ".1e"),
               fmt(r["err_ross"], ".1e")] for r in rows]
     w = [max(len(h), *(len(l[i]) for l in lines)) for i, h in enumerate(head)]
     out = ["", f"Forced response, {args.points} points (speeds 0..{args.max_speed:g} rad/s for unbalance; "
@@ -201,6 +210,7 @@ def table(rows, args, ross_note):
            "  ".join(h.rjust(w[i]) for i, h in enumerate(head)), "  ".join("-" * x for x in w)]
     out += ["  ".join(c.rjust(w[i]) for i, c in enumerate(l)) for l in lines]
     notes = ["ms/pt: steady wall time per point (median of interleaved rounds after the compiling call); "
+             "full: the default call (banded LU); dense: method='dense' (LAPACK dense LU); "
              "numpy: Python loop of np.linalg.solve on D built from rj.assemble (building D included).",
              "compile: JAX trace + lowering + XLA compile time of the first call (jax.monitoring events).",
              "errors: max |difference| / max |reference| of the complex responses (all DOFs for full-vs-numpy and "
@@ -210,12 +220,14 @@ def table(rows, args, ross_note):
         notes.append(f"ROSS timed on {args.ross_points} of the {args.points} points (per-point ms).")
     tg = []
     for r in rows:
-        fn = ratio(r["full_ms"], r["np_ms"])
         rf = ratio(r["ross_ms"], r["full_ms"])
-        ok = "ok" if fn is not None and fn <= 1.5 else "MISS"
-        tg.append(f"{r['n_el']} el {r['case']}: full/numpy {fmt(fn, '.2f')} {ok}"
-                  + (f", ROSS/full {fmt(rf, '.0f')} {'ok' if rf >= 20 else 'MISS'}" if rf is not None else ""))
-    notes.append("targets (full/numpy <= 1.5, ROSS/full >= 20): " + "; ".join(tg))
+        need = 20 if r["n_el"] <= 50 else 40
+        ok = "ok" if r["err_dense"] <= 1e-10 else "MISS"
+        tg.append(f"{r['n_el']} el {r['case']}: full vs dense {r['err_dense']:.1e} {ok}"
+                  + (f", ROSS/full {fmt(rf, '.0f')} {'ok' if rf >= need else 'MISS'} (>= {need})"
+                     if rf is not None else ""))
+    notes.append("targets (default exact to 1e-10 of the dense solve; ROSS/full >= 20 at 50 elements, >= 40 at "
+                 "100): " + "; ".join(tg))
     return "\n".join(out + [""] + ["  " + n for n in notes])
 
 

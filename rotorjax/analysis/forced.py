@@ -49,16 +49,15 @@ import jax.numpy as jnp
 from .._config import require_x64
 from .._pytree import pytree_dataclass
 from .._validate import show
-from ..model.assembly import _bearing_blocks
 from ..model.rotor import DOF_NAMES
-from .linear import _port_matrix, node_xy_index, reduced_parts
+from ._dynamic_stiffness import auto_batch, solver_parts, sweep
+from .linear import node_xy_index
 from .unbalance import check_unbalances, unbalance_load
 
 __all__ = ["ForcedResponse", "FRFResult", "unbalance_response", "harmonic_response", "frequency_response",
            "RCOND_TOL"]
 
 RCOND_TOL = 1e-13       # points with an estimated reciprocal condition number below this are singular
-_BATCH_BYTES = 10 * 2 ** 20   # ~10 MB of complex dynamic-stiffness matrices per vmap batch (cache-sized)
 
 
 # ------------------------------------------------------------------ validation
@@ -104,27 +103,6 @@ def _dof_indices(rotor, what, pairs):
 
 
 # ------------------------------------------------------------------ the solver
-def _parts(rotor, basis):
-    """Free-DOF (or projected) M, K, C, G, Kc1 and the bearing ports.
-
-    Full model: the bearing blocks are scattered at static port indices
-    (``ports``, -1 for ground or a fixed DOF). Reduced model: ``P`` is the
-    projected port matrix ``P T`` and the blocks enter as ``P^T Z P``.
-    """
-    d = reduced_parts(rotor)
-    ms = [d[k] for k in ("M", "K", "C", "G", "Kc1")]
-    P_np = _port_matrix(rotor)
-    out = dict(zip(("M", "K", "C", "G", "Kc1"), ms), P_full=jnp.asarray(P_np))
-    if basis is not None:
-        T = basis
-        out.update(zip(("M", "K", "C", "G", "Kc1"), [T.T @ X @ T for X in ms]))
-        out["P"] = jnp.asarray(P_np) @ T
-    else:
-        has = np.abs(P_np).sum(axis=1) > 0
-        out["ports"] = np.where(has, np.argmax(P_np, axis=1), -1)
-    return out
-
-
 def _sabs(z):
     """``|z|`` with a zero (not NaN) derivative at ``z = 0``."""
     zero = z == 0
@@ -134,94 +112,6 @@ def _sabs(z):
 def _sangle(z):
     zero = z == 0
     return jnp.where(zero, 0.0, jnp.angle(jnp.where(zero, 1.0, z)))
-
-
-def _probe(n):
-    """Fixed pseudo-random unimodular complex vector for the condition estimate."""
-    return np.exp(2j * np.pi * np.random.default_rng(20240611).random(n))
-
-
-def _point(parts, bearings, W, w, B):
-    """Solve ``D(W, w) X = B`` at one point; returns X, rcond estimate, bearing K and C blocks.
-
-    ``D`` is built and equilibrated in one fused pass, ``S D S`` with
-    ``S = diag(|K| + w^2 |M| + w |C|)^{-1/2}``; bearings are added as their 4x4 port
-    blocks (thesis 002 eq. 6-10 in second-order form).
-    """
-    Kb, Cb = _bearing_blocks(bearings, W)             # (nb, 4, 4) on [journal x, y, other x, y]
-    Zb = Kb + 1j * w * Cb
-    M, K0, C0 = parts["M"], parts["K"] + W * parts["Kc1"], parts["C"] + W * parts["G"]
-    n = M.shape[0]
-    nb = Kb.shape[0]
-    reduced = "P" in parts
-    dK, dM, dC = jnp.diag(K0), jnp.diag(M), jnp.diag(C0)
-    if nb and reduced:
-        P = parts["P"]
-        Zbd = jax.scipy.linalg.block_diag(*[Zb[i] for i in range(nb)])
-        Kbd = jax.scipy.linalg.block_diag(*[Kb[i] for i in range(nb)])
-        Cbd = jax.scipy.linalg.block_diag(*[Cb[i] for i in range(nb)])
-        dK = dK + jnp.einsum("ri,rs,si->i", P, Kbd, P)
-        dC = dC + jnp.einsum("ri,rs,si->i", P, Cbd, P)
-    elif nb:
-        ports = parts["ports"].reshape(nb, 4)
-        for b in range(nb):
-            for k in range(4):
-                if ports[b, k] >= 0:
-                    dK = dK.at[ports[b, k]].add(Kb[b, k, k])
-                    dC = dC.at[ports[b, k]].add(Cb[b, k, k])
-    dg = jax.lax.stop_gradient(jnp.abs(dK) + w**2 * jnp.abs(dM) + w * jnp.abs(dC))
-    s = jnp.where(dg > 0, 1.0 / jnp.sqrt(jnp.where(dg > 0, dg, 1.0)), 1.0)
-    Ds = (s[:, None] * s[None, :]) * ((K0 - w**2 * M) + 1j * w * C0)
-    if nb and reduced:
-        Ps = P * s[None, :]
-        Ds = Ds + Ps.T @ (Zbd @ Ps)
-    elif nb:
-        r = np.broadcast_to(ports[:, :, None], (nb, 4, 4))
-        c = np.broadcast_to(ports[:, None, :], (nb, 4, 4))
-        mask = (r >= 0) & (c >= 0)
-        ss = jnp.concatenate([s, jnp.ones(1)])
-        Zs = ss[np.where(r >= 0, r, n)] * ss[np.where(c >= 0, c, n)] * Zb
-        Ds = Ds.at[r[mask], c[mask]].add(Zs[mask])
-    lu = jax.scipy.linalg.lu_factor(Ds)
-    probe = jnp.asarray(_probe(n))
-    Y = jax.scipy.linalg.lu_solve(lu, jnp.concatenate([s[:, None] * B, probe[:, None]], axis=1))
-    X = s[:, None] * Y[:, :-1]
-    # reciprocal condition number of S D S in the 1-norm with Dixon's (1983) randomised estimate
-    # ||A^-1||_1 >= ||A^-1 r||_1 / ||r||_1 (r a fixed random unimodular vector): an exactly singular
-    # system gives ~1/eps, since a generic r has a non-negligible component on every singular direction
-    ya = jax.lax.stop_gradient(Y[:, -1])
-    inv_est = jnp.sum(jnp.abs(ya)) / n
-    anorm = jnp.max(jnp.sum(jnp.abs(jax.lax.stop_gradient(Ds)), axis=0))
-    rc = 1.0 / (anorm * inv_est)
-    rc = jnp.where(jnp.isfinite(rc), rc, 0.0)
-    return X, rc, Kb[:, :2, :2], Cb[:, :2, :2]
-
-
-def _sweep(parts, bearings, speeds, freqs, B, batch):
-    """All points in one traced computation (vmap, or lax.map in batches).
-
-    The grid is padded with copies of its last point to a whole number of batches
-    (``lax.map``'s separate remainder pass hung in some of our runs with jax 0.10 on CPU).
-    """
-    f = lambda a: _point(parts, bearings, a[0], a[1], B)
-    n = speeds.shape[0]
-    if batch >= n:
-        return jax.vmap(f)((speeds, freqs))
-    pad = (-n) % batch
-    if pad:
-        speeds = jnp.concatenate([speeds, jnp.repeat(speeds[-1:], pad)])
-        freqs = jnp.concatenate([freqs, jnp.repeat(freqs[-1:], pad)])
-    out = jax.lax.map(f, (speeds, freqs), batch_size=batch)
-    return jax.tree_util.tree_map(lambda a: a[:n], out)
-
-
-def _auto_batch(m, n_pts, batch):
-    if batch is not None:
-        b = int(batch)
-        if b < 1:
-            raise ValueError(f"batch: must be a positive integer, got {batch!r}")
-        return b
-    return int(max(1, min(n_pts, _BATCH_BYTES // (16 * m * m))))
 
 
 def _orbit(x, y):
@@ -263,39 +153,39 @@ def _finish(rotor, parts, speeds, freqs, X, rcond, Kb, Cb, scale, basis, tol):
                 rcond=rcond, **orb)
 
 
-def _unbalance_impl(rotor, speeds, unbalances, basis, batch, tol):
-    parts = _parts(rotor, basis)
+def _unbalance_impl(rotor, speeds, unbalances, basis, batch, tol, method):
+    parts = solver_parts(rotor, basis, method)
     f0, ratio = unbalance_load(rotor, unbalances)
     freqs = ratio * speeds
     B = (f0 if basis is None else basis.T @ f0)[:, None]
-    X, rc, Kb, Cb = _sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    X, rc, Kb, Cb = sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
     return _finish(rotor, parts, speeds, freqs, X, rc, Kb, Cb, freqs**2, basis, tol)
 
 
-def _harmonic_impl(rotor, speed, freqs, F, basis, batch, tol):
-    parts = _parts(rotor, basis)
+def _harmonic_impl(rotor, speed, freqs, F, basis, batch, tol, method):
+    parts = solver_parts(rotor, basis, method)
     speeds = jnp.full_like(freqs, speed)
     B = (F if basis is None else basis.T @ F)[:, None]
-    X, rc, Kb, Cb = _sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    X, rc, Kb, Cb = sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
     return _finish(rotor, parts, speeds, freqs, X, rc, Kb, Cb, jnp.ones_like(freqs), basis, tol)
 
 
-def _frf_impl(rotor, speed, freqs, inp, out, basis, batch, tol):
-    parts = _parts(rotor, basis)
+def _frf_impl(rotor, speed, freqs, inp, out, basis, batch, tol, method):
+    parts = solver_parts(rotor, basis, method)
     speeds = jnp.full_like(freqs, speed)
     n = rotor.n_dof
     E = jnp.zeros((n, len(inp))).at[np.asarray(inp), np.arange(len(inp))].set(1.0)
     B = (E if basis is None else basis.T @ E).astype(complex)
-    X, rc, _, _ = _sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    X, rc, _, _ = sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
     H = X[:, np.asarray(out), :] if basis is None else jnp.einsum("oi,pij->poj", basis[np.asarray(out)], X)
     sing = (rc < tol) | ~jnp.all(jnp.isfinite(H), axis=(1, 2))
     H = jnp.where(sing[:, None, None], jnp.nan, H)
     return dict(frequencies=freqs, H=H, singular=sing, rcond=rc)
 
 
-_unbalance_jit = jax.jit(_unbalance_impl, static_argnums=(4, 5))
-_harmonic_jit = jax.jit(_harmonic_impl, static_argnums=(5, 6))
-_frf_jit = jax.jit(_frf_impl, static_argnums=(3, 4, 6, 7))
+_unbalance_jit = jax.jit(_unbalance_impl, static_argnums=(4, 5, 6))
+_harmonic_jit = jax.jit(_harmonic_impl, static_argnums=(5, 6, 7))
+_frf_jit = jax.jit(_frf_impl, static_argnums=(3, 4, 6, 7, 8))
 
 
 # ------------------------------------------------------------------ results
@@ -474,7 +364,7 @@ class FRFResult:
 
 
 # ------------------------------------------------------------------ public API
-def unbalance_response(rotor, speeds, unbalances, basis=None, batch=None, rcond_tol=RCOND_TOL):
+def unbalance_response(rotor, speeds, unbalances, basis=None, batch=None, rcond_tol=RCOND_TOL, method="auto"):
     """Steady synchronous unbalance response over a speed grid (one compiled, vectorised call).
 
     Solves ``(K(W) - w^2 M + i w (C(W) + W G)) Q = w^2 f0`` at each speed ``W``
@@ -498,6 +388,11 @@ def unbalance_response(rotor, speeds, unbalances, basis=None, batch=None, rcond_
         the batch in cache; larger batches are slower on CPU).
     rcond_tol : float
         Points whose estimated reciprocal condition number is below this are flagged ``singular``.
+    method : {'auto', 'banded', 'dense'}
+        Factorisation of the full model's dynamic stiffness: ``'auto'`` (default) uses the banded LU
+        with partial pivoting on a reverse Cuthill-McKee ordering for models of 60 DOFs or more with a
+        narrow band, else LAPACK's dense LU; both solve the same system to round-off (see
+        :mod:`rotorjax.analysis._dynamic_stiffness`). A reduced ``basis`` is always solved densely.
 
     Returns
     -------
@@ -512,12 +407,15 @@ def unbalance_response(rotor, speeds, unbalances, basis=None, batch=None, rcond_
     _grid("unbalance_response.speeds", speeds)
     unbalances = check_unbalances(rotor, unbalances)
     speeds = jnp.atleast_1d(jnp.asarray(speeds, dtype=float))
-    m = _check_basis("unbalance_response", rotor, basis)
-    out = _unbalance_jit(rotor, speeds, unbalances, basis, _auto_batch(m, speeds.shape[0], batch), float(rcond_tol))
+    _check_basis("unbalance_response", rotor, basis)
+    method = _check_method("unbalance_response", method, basis)
+    out = _unbalance_jit(rotor, speeds, unbalances, basis, auto_batch(rotor, basis, speeds.shape[0], batch, method),
+                         float(rcond_tol), method)
     return ForcedResponse(topology=rotor.topology, kind="unbalance", **out)
 
 
-def harmonic_response(rotor, speed, frequencies, forces, basis=None, batch=None, rcond_tol=RCOND_TOL):
+def harmonic_response(rotor, speed, frequencies, forces, basis=None, batch=None, rcond_tol=RCOND_TOL,
+                      method="auto"):
     """Steady response to harmonic forces at frequencies other than the rotor speed.
 
     Example: thesis 000 Appendix B case 5, ``F = 10 sin(100 t)`` kN in ``y`` at
@@ -537,7 +435,7 @@ def harmonic_response(rotor, speed, frequencies, forces, basis=None, batch=None,
         for ``'alpha'``/``'beta'``); ``amplitude`` may be complex (then
         ``Re(amplitude e^{i phase} e^{i w t})``) and traced. An array gives the
         complex amplitudes on the free DOFs directly.
-    basis, batch, rcond_tol
+    basis, batch, rcond_tol, method
         As in :func:`unbalance_response`.
 
     Returns
@@ -550,14 +448,15 @@ def harmonic_response(rotor, speed, frequencies, forces, basis=None, batch=None,
     _grid("harmonic_response.frequencies", frequencies)
     F = _force_vector(rotor, forces)
     freqs = jnp.atleast_1d(jnp.asarray(frequencies, dtype=float))
-    m = _check_basis("harmonic_response", rotor, basis)
+    _check_basis("harmonic_response", rotor, basis)
     out = _harmonic_jit(rotor, jnp.asarray(speed, dtype=float), freqs, F, basis,
-                        _auto_batch(m, freqs.shape[0], batch), float(rcond_tol))
+                        auto_batch(rotor, basis, freqs.shape[0], batch, method), float(rcond_tol),
+                        _check_method("harmonic_response", method, basis))
     return ForcedResponse(topology=rotor.topology, kind="harmonic", **out)
 
 
 def frequency_response(rotor, speed, frequencies, input_dof, output_dof, basis=None, batch=None,
-                       rcond_tol=RCOND_TOL):
+                       rcond_tol=RCOND_TOL, method="auto"):
     """Receptance FRFs ``H_oi(w) = [D(speed, w)^-1]_oi`` between (node, dof) pairs.
 
     Parameters
@@ -570,7 +469,7 @@ def frequency_response(rotor, speed, frequencies, input_dof, output_dof, basis=N
     input_dof, output_dof : (node, dof) or sequence of them
         ``dof`` one of ``'x', 'y', 'alpha', 'beta'``; all inputs are solved together
         (one LU per frequency).
-    basis, batch, rcond_tol
+    basis, batch, rcond_tol, method
         As in :func:`unbalance_response`.
 
     Returns
@@ -584,10 +483,19 @@ def frequency_response(rotor, speed, frequencies, input_dof, output_dof, basis=N
     ins, ii = _dof_indices(rotor, "frequency_response.input_dof", input_dof)
     outs, oi = _dof_indices(rotor, "frequency_response.output_dof", output_dof)
     freqs = jnp.atleast_1d(jnp.asarray(frequencies, dtype=float))
-    m = _check_basis("frequency_response", rotor, basis)
+    _check_basis("frequency_response", rotor, basis)
     out = _frf_jit(rotor, jnp.asarray(speed, dtype=float), freqs, ii, oi, basis,
-                   _auto_batch(m, freqs.shape[0], batch), float(rcond_tol))
+                   auto_batch(rotor, basis, freqs.shape[0], batch, method), float(rcond_tol),
+                   _check_method("frequency_response", method, basis))
     return FRFResult(speed=jnp.asarray(speed, dtype=float), inputs=ins, outputs=outs, **out)
+
+
+def _check_method(what, method, basis):
+    if method not in ("auto", "banded", "dense"):
+        raise ValueError(f"{what}.method: one of 'auto', 'banded', 'dense', got {method!r}")
+    if method == "banded" and basis is not None:
+        raise ValueError(f"{what}.method: 'banded' solves the full model; a reduced basis is solved densely")
+    return method
 
 
 def _check_basis(what, rotor, basis):

@@ -302,6 +302,10 @@ class Peak:
         API 684 required margin [%] for ``af`` (:func:`api684_required_margin`).
     index : int
         Grid index of the maximum.
+    singular : bool
+        True for a resonance that falls on a grid point where the response is singular
+        (an undamped mode driven exactly at its natural frequency): ``amplitude`` and ``af``
+        are ``inf``, ``speed`` is that grid speed (the middle one of a run of singular points).
     """
 
     speed: float
@@ -312,6 +316,7 @@ class Peak:
     margin: float
     required: float
     index: int
+    singular: bool = False
 
     @property
     def ok(self):
@@ -477,10 +482,22 @@ def peaks(result, node, dof="major", operating=None, min_relative=1e-3):
         if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi):
             raise ValueError(f"peaks.operating: need 0 <= lo <= hi, got {operating!r}")
     fin = np.isfinite(a)
-    if not np.any(fin):
-        return []
-    top = float(np.max(a[fin]))
+    sing = np.asarray(result.singular, dtype=bool) if hasattr(result, "singular") else ~fin
     out = []
+    # a resonance exactly on a grid point is singular there: report it, flagged, never drop it
+    run = []
+    for i in list(np.flatnonzero(sing)) + [None]:
+        if run and (i is None or i != run[-1] + 1):
+            k = run[len(run) // 2]
+            margin, req = _separation(float(x[k]), math.inf, operating)
+            out.append(Peak(speed=float(x[k]), amplitude=math.inf, n1=None, n2=None, af=math.inf, margin=margin,
+                            required=req, index=int(k), singular=True))
+            run = []
+        if i is not None:
+            run.append(int(i))
+    if not np.any(fin):
+        return out
+    top = float(np.max(a[fin]))
     for i in range(1, len(a) - 1):
         if not (fin[i - 1] and fin[i] and fin[i + 1]):
             continue
@@ -497,15 +514,21 @@ def peaks(result, node, dof="major", operating=None, min_relative=1e-3):
             n1 = n1 if n1 is not None else _crossing(x, a, level, i, -1)
             n2 = n2 if n2 is not None else _crossing(x, a, level, i, +1)
         af = float(nc / (n2 - n1)) if n1 is not None and n2 is not None and n2 > n1 else None
-        margin = req = None
-        if operating is not None:
-            if nc < lo:
-                margin = 100.0 * (lo - nc) / lo
-            elif nc > hi:
-                margin = 100.0 * (nc - hi) / hi
-            else:
-                margin = -100.0 * min((nc - lo) / max(lo, 1e-300), (hi - nc) / max(hi, 1e-300))
-            req = api684_required_margin(af)
+        margin, req = _separation(nc, af, operating)
         out.append(Peak(speed=float(nc), amplitude=float(amp), n1=n1, n2=n2, af=af, margin=margin,
                         required=req, index=i))
-    return out
+    return sorted(out, key=lambda p: p.speed)
+
+
+def _separation(nc, af, operating):
+    """Separation margin [%] of a peak at ``nc`` from the operating range and the API 684 requirement."""
+    if operating is None:
+        return None, None
+    lo, hi = (float(v) for v in operating)
+    if nc < lo:
+        margin = 100.0 * (lo - nc) / lo
+    elif nc > hi:
+        margin = 100.0 * (nc - hi) / hi
+    else:
+        margin = -100.0 * min((nc - lo) / max(lo, 1e-300), (hi - nc) / max(hi, 1e-300))
+    return margin, api684_required_margin(af)
