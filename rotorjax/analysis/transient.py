@@ -51,6 +51,7 @@ from .speed import ConstantSpeed, LinearRamp, SpeedFunction, angle_increment, as
 from .static import (_Key, check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector,
                      length_scale, load_vector, port_matrix, transient_basis)
 from .unbalance import Unbalance, unbalance_load      # the forced-response module's unbalance (point or distributed)
+from ..progress import as_progress
 
 __all__ = ["transient", "TransientResult", "transient_basis", "highest_frequency", "STATUS", "ConstantSpeed",
            "LinearRamp", "SpeedFunction", "Unbalance", "run_up", "coast_down", "as_profile"]
@@ -209,7 +210,7 @@ _plant_jit = jax.jit(lambda rotor, unbalance, gvec, loads, basis, U_key, base=No
 
 def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_out, beta, gamma, newton_tol,
           max_disp, *, method, k, n_out, probe_idx, store_velocity, checkpoint, newton_maxiter, force_fn,
-          base_coef=None):
+          base_coef=None, progress=None):
     h = dt_out / k
     U, M, Tt = pl["U"], pl["M"], pl["Tt"]
     ne = len(elements)
@@ -331,6 +332,8 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
 
     def outer(c, _):
         c, _ = jax.lax.scan(inner, c, None, length=k)
+        if progress is not None:                  # rotorjax.progress meter (NoProgress traces nothing)
+            progress.tick(c["i"] // k, n_out - 1)
         return c, observe(c)
 
     if checkpoint:
@@ -344,7 +347,7 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
 
 
 _impl_jit = jax.jit(_impl, static_argnames=("method", "k", "n_out", "probe_idx", "store_velocity", "checkpoint",
-                                            "newton_maxiter", "force_fn", "base_coef"))
+                                            "newton_maxiter", "force_fn", "base_coef", "progress"))
 
 
 # ------------------------------------------------------------------------------------------------ API
@@ -389,7 +392,7 @@ def _time_grid(t, dt, substeps):
 def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, loads=None, force=None,
               method="newmark", beta=0.25, gamma=0.5, dt=None, substeps=None, q0=None, v0=None, angle0=0.0,
               basis=None, probes=None, store_velocity=False, checkpoint=True, newton_tol=1e-10, newton_maxiter=30,
-              max_displacement=None, check_dt=True, base=None):
+              max_displacement=None, check_dt=True, base=None, progress=None):
     """Transient response of a rotor with nonlinear force elements (module docstring).
 
     Parameters
@@ -441,6 +444,8 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
         :func:`rotorjax.analysis.base_motion.base_transient`), plus optional time-varying terms
         ``sum_i c_i(t) Cs[i]`` and ``sum_j k_j(t) Ks[j]`` with ``coef(t) -> (c, k)`` (a static callable; the
         Newmark operator is then refactored every step). Not seen by ``q0='equilibrium'`` or the dt check.
+    progress : None, True, 'text', 'tqdm' or a :mod:`rotorjax.progress` meter
+        Report progress over the stored outputs (default None: silent, nothing traced).
 
     Returns
     -------
@@ -508,12 +513,18 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     if base is not None and len(base) > 3:
         base, base_coef = tuple(base[:5]), base[5]
     pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, _Key(U), base)
+    meter = as_progress(progress)
+    bar = meter.start(n_out - 1, "transient")
     obs, fin = _impl_jit(pl, rotor.bearings[0], bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),
                          jnp.asarray(t0, float), jnp.asarray(sp, float),
                          jnp.asarray(beta, float), jnp.asarray(gamma, float), jnp.asarray(newton_tol, float), md,
                          method=method, k=int(k), n_out=int(n_out), probe_idx=probe_idx,
                          store_velocity=bool(store_velocity), checkpoint=bool(checkpoint),
-                         newton_maxiter=int(newton_maxiter), force_fn=force, base_coef=base_coef)
+                         newton_maxiter=int(newton_maxiter), force_fn=force, base_coef=base_coef,
+                         progress=meter if meter.enabled else None)
+    if meter.enabled and not _tracing(fin):
+        jax.block_until_ready(fin)
+    bar.close()
     return TransientResult(t=obs["t"], q=obs["q"], v=obs.get("v"), forces=obs["F"], displacements=obs["d"],
                            speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
                            fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],

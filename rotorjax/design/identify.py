@@ -41,6 +41,7 @@ import jax
 import jax.numpy as jnp
 
 from ..analysis.forced import unbalance_response
+from ..progress import as_progress
 from ..units import to_rads
 
 __all__ = ["UnbalanceMeasurement", "IdentificationResult", "identify_bearings", "read_unbalance_csv",
@@ -179,7 +180,7 @@ def with_coefficients(rotor, names, values):
     return r
 
 
-def solve_least_squares(res_f, jac_f, loss_f, x, method, max_iter, optimizer, tol, where):
+def solve_least_squares(res_f, jac_f, loss_f, x, method, max_iter, optimizer, tol, where, progress=None):
     """Minimise ``1/2 |r(x)|^2``; returns ``(x, r, cost, iterations)``.
 
     ``res_f``, ``jac_f`` (for ``'lm'``) and ``loss_f`` (for ``'optax'``) are compiled once by the caller.
@@ -188,6 +189,7 @@ def solve_least_squares(res_f, jac_f, loss_f, x, method, max_iter, optimizer, to
     (Nocedal & Wright 2006 section 10.3; Marquardt 1963).
     """
     it = 0
+    bar = as_progress(progress).start(max_iter, where)
     if method == "lm":
         lam = 1e-3
         r0 = res_f(x)
@@ -195,6 +197,7 @@ def solve_least_squares(res_f, jac_f, loss_f, x, method, max_iter, optimizer, to
         for it in range(1, max_iter + 1):
             J = jac_f(x)
             JtJ, g = J.T @ J, J.T @ r0
+            bar.set(it - 1, loss=cost, grad_norm=float(jnp.linalg.norm(g)))
             D = jnp.diag(jnp.diag(JtJ))
             improved = False
             for _ in range(20):
@@ -220,12 +223,16 @@ def solve_least_squares(res_f, jac_f, loss_f, x, method, max_iter, optimizer, to
         state = opt.init(x)
         for it in range(1, max_iter + 1):
             v, g = vg(x)
+            bar.set(it - 1, loss=float(v), grad_norm=float(jnp.linalg.norm(g)))
             upd, state = opt.update(g, state, x)
             x = optax.apply_updates(x, upd)
         r0 = res_f(x)
         cost = float(loss_f(x))
     else:
+        bar.close()
         raise ValueError(f"{where}.method: use 'lm' or 'optax', got {method!r}")
+    bar.set(it, loss=cost)
+    bar.close()
     return x, r0, cost, it
 
 
@@ -256,7 +263,7 @@ def make_result(rotor, names, x, direct, ref, J, r, weights, known_sigma, cost, 
 
 
 def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, start=None, method="lm",
-                      max_iter=50, optimizer=None, tol=1e-12, **orbit_options):
+                      max_iter=50, optimizer=None, tol=1e-12, progress=None, **orbit_options):
     """Fit bearing coefficients to measured unbalance responses.
 
     Parameters
@@ -280,6 +287,8 @@ def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, s
     optimizer : optax.GradientTransformation, optional
     tol : float
         Relative reduction of the cost below which LM stops.
+    progress : None, True, 'text', 'tqdm' or a :mod:`rotorjax.progress` meter
+        Report the iterations (cost and gradient norm; default None: silent).
 
     Returns
     -------
@@ -289,7 +298,7 @@ def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, s
     kinds = {isinstance(m, OrbitMeasurement) for m in measurements or ()}
     if kinds == {True}:
         return identify_bearings_orbit(rotor, measurements, bearings, coefficients, start, method, max_iter,
-                                       optimizer, tol, **orbit_options)
+                                       optimizer, tol, progress=progress, **orbit_options)
     if True in kinds:
         raise ValueError("identify_bearings.measurements: fit either UnbalanceMeasurement or OrbitMeasurement "
                          "data, not a mix")
@@ -329,7 +338,7 @@ def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, s
     jac_f = jax.jit(jax.jacfwd(residual))
     loss_f = jax.jit(lambda x: 0.5 * jnp.sum(residual(x) ** 2))
     x, r0, cost, it = solve_least_squares(res_f, jac_f, loss_f, jnp.asarray(x0, dtype=float), method, max_iter,
-                                          optimizer, tol, "identify_bearings")
+                                          optimizer, tol, "identify_bearings", progress)
     sig_all = np.concatenate([np.concatenate([np.broadcast_to(np.asarray(c[4]), c[3].shape).ravel()] * 2)
                               for c in cases])
     return make_result(rotor, names, x, direct, ref, jac_f(x), r0, sig_all, known_sigma, cost, it, t0)

@@ -297,7 +297,7 @@ def orbit_residuals(rotor, measurements, substeps=1, initial="rest"):
 
 
 def identify_bearings_orbit(rotor, measurements, bearings=(0,), coefficients=COEFFS, start=None, method="lm",
-                            max_iter=50, optimizer=None, tol=1e-12, substeps=1, initial="rest"):
+                            max_iter=50, optimizer=None, tol=1e-12, substeps=1, initial="rest", progress=None):
     """Fit bearing coefficients to measured orbits (time-domain :func:`rotorjax.design.identify_bearings`).
 
     Parameters
@@ -325,6 +325,8 @@ def identify_bearings_orbit(rotor, measurements, bearings=(0,), coefficients=COE
         frequency of interest).
     initial : {'rest', 'equilibrium'}
         Initial state of the model at ``t[0]`` (module docstring).
+    progress : None, True, 'text', 'tqdm' or a :mod:`rotorjax.progress` meter
+        Report the iterations (cost and gradient norm; default None: silent).
 
     Returns
     -------
@@ -355,7 +357,7 @@ def identify_bearings_orbit(rotor, measurements, bearings=(0,), coefficients=COE
         return _loss_x_jit(x, ref_j, rotor, data, layout)
 
     x, r, cost, it = solve_least_squares(res_f, jac_f, loss_f, jnp.asarray(x0), method, max_iter, optimizer, tol,
-                                         where)
+                                         where, progress)
     return make_result(rotor, names, x, direct, ref, jac_f(x), r, weights, known, cost, it, t0)
 
 

@@ -31,6 +31,7 @@ import jax
 import jax.numpy as jnp
 import optax
 
+from ..progress import as_progress
 from .leakage import leakage_threshold, max_real_part
 from .separation import _auto_seeds, _check_seeds, _optimise_separated, separation_band, separation_objective
 
@@ -143,7 +144,7 @@ class OptimisationResult:
 
 def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60, learning_rate=0.02,
                        optimizer=None, basis=None, q_guess=1e5, tol=1e-6, separation=None, margin=0.0,
-                       critical=None, penalty=1e3):
+                       critical=None, penalty=1e3, progress=None):
     """Maximise the leakage threshold ``q*`` over element outer diameters.
 
     Parameters
@@ -196,6 +197,8 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
     penalty : float
         Initial augmented-Lagrangian penalty ``rho`` (on relative violations); multiplied
         by 10 when an outer iteration has not reduced the violation by a factor 4.
+    progress : None, True, 'text', 'tqdm' or a :mod:`rotorjax.progress` meter
+        Report the iterations (q*, gradient norm; default None: silent).
 
     Returns
     -------
@@ -299,7 +302,7 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
                              "pass the seeds (CriticalSpeed)")
         return _optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, steps,
                                    learning_rate, optimizer, basis, q_guess, tol, float(penalty), rotor0, m_init,
-                                   m_max, t0)
+                                   m_max, t0, progress)
 
     def neg_q(x):
         q = leakage_threshold(model, speed, rotor=rotor_of(x * d0), basis=basis, q_guess=q_guess)
@@ -315,8 +318,10 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
     n_eval += 1
     q_scale = max(abs(float(v)), 1.0)            # scales the gradient of a user-given optimizer
     q_first = -float(v)
+    bar = as_progress(progress).start(steps, "optimise_diameters")
     for k in range(steps):
         hist.append(-float(v))
+        bar.set(k, q=hist[-1], grad_norm=float(jnp.linalg.norm(g)))
         gn = g / jnp.maximum(jnp.max(jnp.abs(g)), 1e-300) if optimizer is None else g / q_scale
         upd, state = opt.update(gn, state, x)
         x = project(optax.apply_updates(x, upd))
@@ -325,6 +330,8 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
         if len(hist) > 5 and abs(hist[-1] - hist[-6]) <= tol * abs(hist[-1]):
             break
     hist.append(-float(v))
+    bar.set(min(k + 1, steps), q=hist[-1])
+    bar.close()
     d_final = np.asarray(x * d0j)
     r_final = rotor_of(jnp.asarray(d_final))
     return OptimisationResult(

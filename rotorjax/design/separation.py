@@ -21,6 +21,7 @@ import jax
 import jax.numpy as jnp
 import optax
 
+from ..progress import as_progress
 from .leakage import leakage_threshold
 from .sensitivity import track_critical_speed
 
@@ -260,7 +261,7 @@ def _model_step(dq_s, J, c, mult, rho, alpha):
 
 
 def _optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, steps, learning_rate,
-                        optimizer, basis, q_guess, tol, penalty, rotor0, m_init, m_max, t0):
+                        optimizer, basis, q_guess, tol, penalty, rotor0, m_init, m_max, t0, progress=None):
     """Projected steps on the augmented Lagrangian of the separation constraint (see optimise_diameters)."""
     from .optimise import OptimisationResult      # optimise imports this module
     lower, upper = band
@@ -295,7 +296,9 @@ def _optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds,
     opt = optimizer
     state = opt.init(x) if opt is not None else None
     lr, inner, prev_viol, merits, u_scale = learning_rate, 0, np.inf, [L], 1.0
+    bar = as_progress(progress).start(steps, "optimise_diameters (separation)")
     while n_eval < steps + 1:
+        bar.set(n_eval - 1, q=q, merit=float(L), grad_norm=float(np.linalg.norm(g)))
         if opt is None:
             # gradient step of largest component lr for the objective part, preconditioned by the Gauss-Newton
             # curvature rho J^T J of the active penalty terms (a Newton step across the constraint)
@@ -341,6 +344,7 @@ def _optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds,
             mult, inner = mult_new, 0
             L, g, cv, J = parts(q, dq, w, dw)
             merits = [L]
+    bar.close()
     if feasible(cv):
         q_out, x_out, w_out = q, x, w
     elif best is not None:
