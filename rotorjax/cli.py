@@ -6,6 +6,9 @@ Usage::
     rotorjax modal MODEL.toml --speed 3000 --unit rpm [--modes 8]
     rotorjax threshold MODEL.toml --speeds 0:30000:61 --unit rpm [--modes 8]
     rotorjax ucs MODEL.toml --stiffness 1e5:1e9:40 [--modes 4] [-o ucs.png]
+    rotorjax unbalance MODEL.toml --speeds 0:12000:241 [--operating 4000:9000] [--unbalance 2:1e-4] [-o bode.png]
+    rotorjax transient MODEL.toml --run-up 0:6000 --duration 2 [-o orbit.png] [--waterfall wf.png]
+    rotorjax report MODEL.toml --speeds 0:12000:121 [--operating 4000:9000] -o report.pdf
 
 ``--speeds a:b:n`` is ``numpy.linspace(a, b, n)`` in ``--unit``; a comma list
 ``0,1000,2000`` gives the speeds themselves.  ``--stiffness a:b:n`` is
@@ -217,6 +220,169 @@ def _cmd_ucs(args):
     return 0
 
 
+# ------------------------------------------------------------------ unbalance, transient, report (issue 16)
+def _parse_pair(text, name):
+    vals = _parse_list(str(text).replace(":", ","), name)
+    if len(vals) != 2 or not vals[0] <= vals[1]:
+        raise ValueError(f"{name}: expected 'lo:hi' with lo <= hi, got {text!r}")
+    return vals
+
+
+def _parse_unbalances(items, rotor):
+    """``NODE:ME[:PHASE_DEG]`` strings (me in kg m) -> Unbalance list."""
+    from .analysis import Unbalance
+    out = []
+    for text in items or ():
+        parts = str(text).split(":")
+        try:
+            node, me = int(parts[0]), float(parts[1])
+            ph = float(parts[2]) if len(parts) > 2 else 0.0
+        except (ValueError, IndexError):
+            raise ValueError(f"--unbalance: expected NODE:ME[:PHASE_DEG] (me in kg m), got {text!r}") from None
+        if len(parts) > 3 or not 0 <= node < rotor.n_nodes:
+            raise ValueError(f"--unbalance: node {node} does not exist (0..{rotor.n_nodes - 1}) in {text!r}")
+        out.append(Unbalance(node=node, amount=me, phase=float(np.deg2rad(ph))))
+    return out
+
+
+def _cmd_unbalance(args):
+    from .analysis import unbalance_response
+    from .design.api684 import api684_report, standard_unbalances
+    from .units import from_rads, to_rads
+    speeds = _nonnegative_speeds(parse_range(args.speeds, "--speeds"), "--speeds")
+    rotor = _load(args.model)
+    w = np.asarray(to_rads(speeds, args.unit), dtype=float)
+    lo, hi = (float(to_rads(v, args.unit)) for v in (_parse_pair(args.operating, "--operating") if args.operating
+                                                      else (speeds[-1] / 1.25,) * 2))
+    unb = _parse_unbalances(args.unbalance, rotor)
+    if not unb:
+        unb = standard_unbalances(rotor, hi)
+        print("API 684 standard unbalance U = 6350 W/N g mm (W = rotor mass): " + ", ".join(
+            f"{1e6 * float(u.amount):.4g} g mm at node {u.node}" for u in unb))
+    res = unbalance_response(rotor, w, unb)
+    node = args.node if args.node is not None else unb[0].node
+    if not 0 <= node < rotor.n_nodes:
+        raise ValueError(f"--node: node {node} does not exist (0..{rotor.n_nodes - 1})")
+    clear = {}
+    for item in args.clearance or ():
+        try:
+            n, c = item.split(":")
+            clear[int(n)] = float(c)
+        except ValueError:
+            raise ValueError(f"--clearance: expected NODE:DIAMETRAL_CLEARANCE (m), got {item!r}") from None
+    rep = api684_report(res, node, (lo, hi), clear)
+    print(rep.table(unit=args.unit))
+    if args.output:
+        _save_plot(lambda: res.plot(node, "major", unit=args.unit, operating=(lo, hi), peaks=True), args.output)
+    if args.polar:
+        _save_plot(lambda: res.plot_polar(node, "x", unit=args.unit), args.polar)
+    return 0 if rep.ok or not args.strict else 1
+
+
+def _cmd_transient(args):
+    from .analysis.speed import run_up
+    from .analysis.transient import transient
+    from .design.api684 import standard_unbalances
+    from .units import from_rads, to_rads
+    rotor = _load(args.model)
+    if args.run_up:
+        a, b = _parse_pair(args.run_up, "--run-up")
+        speed = run_up(float(to_rads(a, args.unit)), float(to_rads(b, args.unit)), float(args.duration))
+        w_max = float(to_rads(b, args.unit))
+    else:
+        w_max = float(to_rads(float(args.speed), args.unit))
+        if not (np.isfinite(w_max) and w_max >= 0):
+            raise ValueError(f"--speed: must be a finite non-negative number, got {args.speed!r}")
+        speed = w_max
+    if not float(args.duration) > 0:
+        raise ValueError(f"--duration: must be positive, got {args.duration!r}")
+    unb = _parse_unbalances(args.unbalance, rotor)
+    if not unb and w_max > 0:
+        unb = standard_unbalances(rotor, w_max)
+    t = np.linspace(0.0, float(args.duration), int(args.outputs))
+    node = args.node if args.node is not None else (unb[0].node if unb else rotor.n_nodes // 2)
+    res = transient(rotor, t, speed=speed, unbalance=unb, substeps=args.substeps,
+                    probes=[(node, "x"), (node, "y")], gravity=args.gravity, progress=not args.quiet)
+    if not res.ok:
+        print(f"run stopped: {res.status_name} at t = {float(res.fail_time):.6g} s")
+    x, y = (np.asarray(v) for v in res.orbit(node))
+    half = t >= 0.5 * t[-1]
+    print(f"node {node}: max |x| {1e6 * np.max(np.abs(x)):.4g} um, max |y| {1e6 * np.max(np.abs(y)):.4g} um; "
+          f"last half: x pk-pk {1e6 * np.ptp(x[half]):.4g} um, y pk-pk {1e6 * np.ptp(y[half]):.4g} um "
+          f"(speed at end {float(from_rads(float(res.speed[-1]), args.unit)):.6g} {args.unit})")
+    if args.output:
+        from .plot import plot_transient_orbit
+        _save_plot(lambda: plot_transient_orbit(res, node, start=0.5 * t[-1] if not args.run_up else None),
+                   args.output)
+    if args.waterfall:
+        from .plot import plot_waterfall
+        from .signal import waterfall
+        n_win = max(16, min(len(t) // 8, 1024))
+        sp, wf, amp = waterfall(t, x, np.asarray(res.speed), n_win, hop=max(1, n_win // 4))
+        _save_plot(lambda: plot_waterfall(sp, wf, amp, speed_unit=args.unit), args.waterfall)
+    return 0
+
+
+def _cmd_report(args):
+    from ._report import write_report
+    speeds = _nonnegative_speeds(parse_range(args.speeds, "--speeds"), "--speeds")
+    rotor = _load(args.model)
+    operating = _parse_pair(args.operating, "--operating") if args.operating else None
+    write_report(rotor, args.output, speeds, unit=args.unit, n_modes=_modes(args.modes, rotor),
+                 operating=operating, title=os.path.basename(args.model))
+    print(f"wrote {args.output}")
+    return 0
+
+
+def _add_issue16_commands(sub, common):
+    u = sub.add_parser("unbalance", help="unbalance response: Bode/polar plots and the API 684 table",
+                       description="Unbalance response over a speed range with the API 684 peaks table "
+                                   "(amplification factors, separation margins and their required values) and "
+                                   "close-clearance checks. Without --unbalance, the API 684 standard unbalance "
+                                   "(6350 W/N g mm) is placed at the largest deflection of the first forward mode.")
+    common(u)
+    u.add_argument("--speeds", required=True, help="speed range a:b:n (linspace) or a comma list, in --unit")
+    u.add_argument("--unbalance", action="append", metavar="NODE:ME[:PHASE_DEG]",
+                   help="an unbalance m e [kg m] at a node (repeat for several)")
+    u.add_argument("--node", type=int, default=None, help="response node (default: the first unbalance's)")
+    u.add_argument("--operating", default=None, metavar="LO:HI",
+                   help="operating speed range in --unit (default: the last speed / 1.25, i.e. a sweep to 125 %%)")
+    u.add_argument("--clearance", action="append", metavar="NODE:CLEARANCE",
+                   help="close-clearance location and its diametral clearance [m] (repeat for several)")
+    u.add_argument("--strict", action="store_true", help="exit with status 1 when a check fails")
+    u.add_argument("-o", "--output", metavar="FILE.png", help="write the Bode plot to this file")
+    u.add_argument("--polar", metavar="FILE.png", help="write the polar plot to this file")
+    u.set_defaults(func=_cmd_unbalance)
+
+    t = sub.add_parser("transient", help="transient run at constant speed or a run-up: orbit and waterfall",
+                       description="Time integration (Newmark) with unbalance; prints the response summary, "
+                                   "shows progress on standard error.")
+    common(t)
+    g = t.add_mutually_exclusive_group(required=True)
+    g.add_argument("--speed", default=None, help="constant speed in --unit")
+    g.add_argument("--run-up", default=None, metavar="A:B", help="linear run-up from A to B (in --unit)")
+    t.add_argument("--duration", type=float, default=1.0, help="simulated time [s] (default: 1)")
+    t.add_argument("--outputs", type=_positive_int, default=2001, help="stored time points (default: 2001)")
+    t.add_argument("--substeps", type=_positive_int, default=4, help="integration steps per output (default: 4)")
+    t.add_argument("--unbalance", action="append", metavar="NODE:ME[:PHASE_DEG]",
+                   help="an unbalance m e [kg m] (default: the API 684 standard unbalance)")
+    t.add_argument("--node", type=int, default=None, help="probe node (default: the first unbalance's)")
+    t.add_argument("--gravity", type=float, default=None, help="gravity along -y [m/s^2] (default: none)")
+    t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.add_argument("-o", "--output", metavar="FILE.png", help="write the orbit plot to this file")
+    t.add_argument("--waterfall", metavar="FILE.png", help="write the waterfall plot to this file")
+    t.set_defaults(func=_cmd_transient)
+
+    r = sub.add_parser("report", help="multi-page PDF (or HTML) report of a model",
+                       description="Modal table, Campbell diagram, critical speeds with separation margins, "
+                                   "unbalance response (API 684) and stability, in one PDF or HTML file.")
+    common(r)
+    r.add_argument("--speeds", required=True, help="speed range a:b:n of the sweeps, in --unit")
+    r.add_argument("--operating", default=None, metavar="LO:HI", help="operating speed range in --unit")
+    r.add_argument("-o", "--output", required=True, metavar="FILE.pdf|FILE.html", help="report file")
+    r.set_defaults(func=_cmd_report)
+
+
 def _modes(n, rotor):
     if n is None:
         return min(8, rotor.n_dof)
@@ -287,6 +453,7 @@ def build_parser():
     u.add_argument("--bearings", default=None, help="indices of the bearings to vary, comma separated (default: all)")
     u.add_argument("-o", "--output", metavar="FILE.png", help="write the map to this file")
     u.set_defaults(func=_cmd_ucs)
+    _add_issue16_commands(sub, common)
     return p
 
 
