@@ -254,6 +254,13 @@ def _cmd_unbalance(args):
     w = np.asarray(to_rads(speeds, args.unit), dtype=float)
     lo, hi = (float(to_rads(v, args.unit)) for v in (_parse_pair(args.operating, "--operating") if args.operating
                                                       else (speeds[-1] / 1.25,) * 2))
+    clear = {}
+    for item in args.clearance or ():
+        try:
+            n, c = item.split(":")
+            clear[int(n)] = float(c)
+        except ValueError:
+            raise ValueError(f"--clearance: expected NODE:DIAMETRAL_CLEARANCE (m), got {item!r}") from None
     unb = _parse_unbalances(args.unbalance, rotor)
     if not unb:
         unb = standard_unbalances(rotor, hi)
@@ -263,13 +270,6 @@ def _cmd_unbalance(args):
     node = args.node if args.node is not None else unb[0].node
     if not 0 <= node < rotor.n_nodes:
         raise ValueError(f"--node: node {node} does not exist (0..{rotor.n_nodes - 1})")
-    clear = {}
-    for item in args.clearance or ():
-        try:
-            n, c = item.split(":")
-            clear[int(n)] = float(c)
-        except ValueError:
-            raise ValueError(f"--clearance: expected NODE:DIAMETRAL_CLEARANCE (m), got {item!r}") from None
     rep = api684_report(res, node, (lo, hi), clear)
     print(rep.table(unit=args.unit))
     if args.output:
@@ -314,7 +314,12 @@ def _cmd_transient(args):
         from .plot import plot_transient_orbit
         _save_plot(lambda: plot_transient_orbit(res, node, start=0.5 * t[-1] if not args.run_up else None),
                    args.output)
-    if args.waterfall:
+    if args.waterfall and not args.run_up:          # constant speed: the amplitude spectrum of the last half
+        from .plot import plot_spectrum
+        from .signal import spectrum
+        wk, ak = spectrum(x[half], t=t[half])
+        _save_plot(lambda: plot_spectrum(wk, ak, speed=w_max), args.waterfall)
+    elif args.waterfall:
         from .plot import plot_waterfall
         from .signal import waterfall
         n_win = max(16, min(len(t) // 8, 1024))
@@ -370,7 +375,8 @@ def _add_issue16_commands(sub, common):
     t.add_argument("--gravity", type=float, default=None, help="gravity along -y [m/s^2] (default: none)")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.add_argument("-o", "--output", metavar="FILE.png", help="write the orbit plot to this file")
-    t.add_argument("--waterfall", metavar="FILE.png", help="write the waterfall plot to this file")
+    t.add_argument("--waterfall", metavar="FILE.png",
+                   help="write the waterfall plot (run-up) or the spectrum of the last half (constant speed)")
     t.set_defaults(func=_cmd_transient)
 
     r = sub.add_parser("report", help="multi-page PDF (or HTML) report of a model",
