@@ -312,3 +312,63 @@ def test_critical_speed_map(ucs):
         assert matplotlib.colors.same_color(pieces[0].get_color(), WHIRL_STYLE[int(wh[0, j])]["color"])
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert labels[:2] == ["Forward whirl", "Backward whirl"]
+
+
+# ------------------------------------------------------------------ crowded labels
+def _circle_hits_box(cx, cy, r, bb):
+    """True when the disc (cx, cy, r) intersects the box ``bb`` (display coordinates)."""
+    nx, ny = min(max(cx, bb.x0), bb.x1), min(max(cy, bb.y0), bb.y1)
+    return (nx - cx) ** 2 + (ny - cy) ** 2 < r * r
+
+
+def _check_labels_clear_of_markers(ax):
+    fig = ax.figure
+    fig.canvas.draw()
+    (mk,) = lines(ax, "critical")
+    pts = ax.transData.transform(np.column_stack([mk.get_xdata(), mk.get_ydata()]))
+    r = (0.5 * mk.get_markersize() + 0.5 * mk.get_markeredgewidth()) * fig.dpi / 72.0
+    boxes = [t.get_bbox_patch().get_window_extent() for t in texts(ax, "critical-label")]
+    for bb in boxes:
+        for x, y in pts:
+            assert not _circle_hits_box(x, y, r, bb), (bb, (x, y))
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:]:
+            assert not a.overlaps(b)
+    return boxes
+
+
+def test_campbell_labels_never_cover_a_marker_on_the_dual_rotor_example():
+    """examples/dual_rotor.toml: the 4,073 rpm label covered the 4,551 rpm forward critical marker (issue 16)."""
+    import pathlib
+    from rotorjax.io import load_model
+    rotor = load_model(pathlib.Path(__file__).resolve().parents[1] / "examples" / "dual_rotor.toml")
+    res = rj.campbell(rotor, jnp.linspace(0.0, 8000.0, 41) * np.pi / 30,
+                      n_modes=8)
+    res = res.replace(critical=_grid_crossings(res, (1,)))
+    speeds = sorted(round(float(from_rads(c.speed, "rpm"))) for c in res.critical)
+    assert any(abs(s - 4073) < 60 for s in speeds) and any(abs(s - 4551) < 60 for s in speeds), speeds
+    ax = plot_campbell(res, harmonics=(1,))
+    boxes = _check_labels_clear_of_markers(ax)
+    shown = " / ".join(t.get_text() for t in texts(ax, "critical-label"))
+    assert len(boxes) >= 4 and not texts(ax, "critical-label-table")      # room for every label here
+    for c in res.critical:
+        v = float(from_rads(c.speed, "rpm"))
+        assert f"{v:,.0f}" in shown
+    plt.close(ax.figure)
+
+
+def test_campbell_crowded_labels_go_to_a_side_table(camp):
+    """Thirty critical speeds packed on a short stretch of the 1X line: every label is either placed clear of all
+    markers or listed in the side table, and each value appears exactly once."""
+    res = camp
+    sp = np.linspace(400.0, 460.0, 30)
+    crit = tuple(rj.CriticalSpeed(harmonic=1.0, mode=0, whirl=1, speed=float(s), frequency=float(s), log_dec=0.1,
+                                  damping_ratio=0.01) for s in sp)
+    ax = plot_campbell(res.replace(critical=crit), harmonics=(1,))
+    _check_labels_clear_of_markers(ax)
+    placed = " / ".join(t.get_text() for t in texts(ax, "critical-label")).split(" / ")
+    table = texts(ax, "critical-label-table")
+    listed = table[0].get_text().splitlines()[1:] if table else []
+    items = [p for p in placed if p] + [v for line in listed for v in line.split(" / ")]
+    assert table and sorted(items) == sorted(f"{from_rads(s, 'rpm'):,.0f}" for s in sp)
+    plt.close(ax.figure)

@@ -123,11 +123,41 @@ def _same_harmonic(a, b):
     return math.isclose(float(a), float(b), rel_tol=1e-9, abs_tol=1e-12)
 
 
-def _annotate_points(ax, px, py, texts, gid, fontsize=8):
-    """Label data points, merging labels of coinciding points and avoiding overlaps (greedy).
+def _text_size(fig, text, fontsize):
+    """Width and height [display px] of ``text`` at ``fontsize`` (measured by the figure's renderer)."""
+    from matplotlib.font_manager import FontProperties
+    try:
+        r = fig.canvas.get_renderer()
+        w, h, _ = r.get_text_width_height_descent(text, FontProperties(size=fontsize), ismath=False)
+        return float(w), float(h)
+    except (AttributeError, TypeError):           # a canvas without a renderer: estimate
+        k = fig.dpi / 72.0
+        return 0.6 * fontsize * len(text) * k, 1.2 * fontsize * k
 
-    Labels sit next to their point; when pushed away they keep a thin leader line.
-    The limits of ``ax`` must be final (positions are planned in display space).
+
+def _overlaps(a, b):
+    return not (a[2] <= b[0] or a[0] >= b[2] or a[3] <= b[1] or a[1] >= b[3])
+
+
+# directions tried for a label, nearest first (unit offsets; NE preferred, as a reader expects)
+_DIRECTIONS = ((1, 1), (-1, 1), (1, -1), (-1, -1), (0, 1), (0, -1), (1, 0), (-1, 0))
+_DISTANCES = (6.0, 14.0, 24.0, 36.0, 52.0)         # [pt] from the point to the nearest label corner
+
+
+def _annotate_points(ax, px, py, texts, gid, fontsize=8, marker_radius=5.0):
+    """Label data points without covering any of them (collision avoidance in display space).
+
+    Coinciding points (closer than 6 pt) share one label. Each label box is placed at the
+    first of several offsets (8 directions, growing distances) where it overlaps neither
+    a marker (a square of ``marker_radius`` pt around every point), nor a label already
+    placed, nor leaves the axes; a label away from its point keeps a thin leader line.
+    Labels that find no free place are listed in a side table right of the axes instead
+    (gid ``gid + '-table'``). The limits of ``ax`` must be final.
+
+    Returns
+    -------
+    list of matplotlib.text.Annotation
+        The labels placed in the axes (the side table is not included).
     """
     if len(px) == 0:
         return []
@@ -143,38 +173,49 @@ def _annotate_points(ax, px, py, texts, gid, fontsize=8):
                 break
         else:
             groups.append([i])
-    cands = [(5, 6), (-5, 6), (5, -6), (-5, -6), (5, 18), (-5, 18), (5, -18), (-5, -18), (5, 30), (-5, 30),
-             (5, -30), (-5, -30)]
+    rm = marker_radius * k
+    markers = [(x - rm, y - rm, x + rm, y + rm) for x, y in pts]
+    pad = 0.15 * fontsize * k + 1.0                   # the round box's padding around the text
     box_ax = ax.get_window_extent()
-    placed, out = [], []
+    placed, out, crowded = [], [], []
     for g in groups:
         text = " / ".join(dict.fromkeys(texts[i] for i in g))
         X, Y = pts[g].mean(axis=0)
-        w = (0.6 * fontsize * len(text) + 4) * k
-        h = (1.3 * fontsize + 2) * k
+        tw, th = _text_size(fig, text, fontsize)
+        w, h = tw + 2 * pad, th + 2 * pad
         choice = None
-        for dx, dy in cands:
-            x0 = X + dx * k - (w if dx < 0 else 0.0)
-            y0 = Y + dy * k - (h if dy < 0 else 0.0)
-            box = (x0, y0, x0 + w, y0 + h)
-            inside = box[0] >= box_ax.x0 and box[2] <= box_ax.x1 and box[1] >= box_ax.y0 and box[3] <= box_ax.y1
-            clash = any(not (box[2] < b[0] or box[0] > b[2] or box[3] < b[1] or box[1] > b[3]) for b in placed)
-            if not clash and (inside or choice is None):
-                choice = (dx, dy, box)
-                if inside:
+        for dist in _DISTANCES:
+            for ux, uy in _DIRECTIONS:
+                d = dist * k
+                # box corner nearest to the point at distance d along (ux, uy); centred on the axis for 0
+                x0 = X + (d if ux > 0 else (-d - w if ux < 0 else -0.5 * w))
+                y0 = Y + (d if uy > 0 else (-d - h if uy < 0 else -0.5 * h))
+                box = (x0, y0, x0 + w, y0 + h)
+                inside = (box[0] >= box_ax.x0 and box[2] <= box_ax.x1 and box[1] >= box_ax.y0
+                          and box[3] <= box_ax.y1)
+                if inside and not any(_overlaps(box, m) for m in markers) \
+                        and not any(_overlaps(box, b) for b in placed):
+                    choice = (dist, box)
                     break
+            if choice is not None:
+                break
         if choice is None:
-            dx, dy = cands[0]
-            choice = (dx, dy, (X, Y, X + w, Y + h))
-        dx, dy, box = choice
+            crowded.append(text)
+            continue
+        dist, box = choice
         placed.append(box)
         xd, yd = ax.transData.inverted().transform((X, Y))
-        far = abs(dy) > 10
+        cx, cy = (box[0] + pad - X) / k, (box[1] + pad - Y) / k     # lower-left of the text [pt from point]
         out.append(ax.annotate(
-            text, (xd, yd), xytext=(dx, dy), textcoords="offset points", ha="right" if dx < 0 else "left",
-            va="top" if dy < 0 else "bottom", fontsize=fontsize, color="0.1", zorder=7, gid=gid,
+            text, (xd, yd), xytext=(cx, cy), textcoords="offset points", ha="left", va="bottom",
+            fontsize=fontsize, color="0.1", zorder=7, gid=gid,
             bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="0.75", lw=0.5, alpha=0.88),
-            arrowprops=dict(arrowstyle="-", color="0.45", lw=0.6, shrinkA=0, shrinkB=4) if far else None))
+            arrowprops=dict(arrowstyle="-", color="0.45", lw=0.6, shrinkA=0, shrinkB=marker_radius)
+            if dist > 10 else None))
+    if crowded:
+        ax.text(1.01, 1.0, "crowded labels\n" + "\n".join(crowded), transform=ax.transAxes, ha="left", va="top",
+                fontsize=fontsize, color="0.1", gid=gid + "-table",
+                bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.75", lw=0.5))
     return out
 
 
