@@ -14,3 +14,12 @@ __all__ = ["IdentificationResult", "UnbalanceMeasurement", "identify_bearings", 
            "max_real_part", "OptimisationResult", "optimise_diameters", "project_diameters", "shaft_mass_of",
            "separation_band", "separation_objective", "critical_speed", "eigenvalues_at", "threshold_speed",
            "track_critical_speed"]
+
+# industry checks: API 617 Level I stability screening, API 684 unbalance-response rules
+from .api617 import Level1Result, csr_boundary, level1_criteria, level1_screening, wachel_cross_coupling  # noqa: E402
+from .api684 import (API684Report, ClearanceCheck, api684_report, required_margin, standard_unbalance,  # noqa: E402
+                     standard_unbalances, unbalance_placement)
+
+__all__ += ["Level1Result", "csr_boundary", "level1_criteria", "level1_screening", "wachel_cross_coupling",
+            "API684Report", "ClearanceCheck", "api684_report", "required_margin", "standard_unbalance",
+            "standard_unbalances", "unbalance_placement"]

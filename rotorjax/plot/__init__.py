@@ -36,3 +36,8 @@ from .transient import (plot_bifurcation, plot_poincare, plot_spectrum, plot_tim
 
 __all__ += ["plot_time", "plot_transient_orbit", "plot_spectrum", "plot_waterfall", "plot_poincare",
             "plot_bifurcation"]
+
+# industry checks: the API 617 Level I chart
+from .api import plot_level1  # noqa: E402
+
+__all__ += ["plot_level1"]
