@@ -36,3 +36,43 @@ def test_identification_notebook():
     z = ns["z"]
     assert len(z) == 16
     assert np.sum(np.abs(z) > 2.0) <= 2 and np.all(np.abs(z) < 3.5)
+
+
+# ------------------------------------------------------------------ stored outputs, tutorial notebooks
+def test_every_notebook_is_stored_executed_without_errors():
+    """Readers see the outputs on the repository page: every code cell of every notebook has been run (in
+    order, by docs/execute_notebooks.py) and none stored an error."""
+    for path in sorted(NB.glob("*.ipynb")):
+        cells = [c for c in json.loads(path.read_text())["cells"] if c["cell_type"] == "code"]
+        counts = [c.get("execution_count") for c in cells]
+        assert all(isinstance(n, int) for n in counts), (path.name, counts)
+        assert counts == sorted(counts), path.name
+        assert not [o for c in cells for o in c.get("outputs", ()) if o.get("output_type") == "error"], path.name
+        assert any(o.get("output_type") in ("display_data", "execute_result") for c in cells
+                   for o in c.get("outputs", ())), path.name
+
+
+@pytest.mark.slow
+def test_getting_started_notebook():
+    ns = run_notebook("getting_started.ipynb")
+    crit = ns["crit_rpm"]
+    # the compressor's synchronous critical speeds include the ones its Bode plot shows (about 2,360 and 8,580 rpm)
+    assert any(abs(c - 2362) < 30 for c in crit) and any(abs(c - 8578) < 60 for c in crit), crit
+    assert ns["m"].table("Hz")
+
+
+@pytest.mark.slow
+def test_forced_response_notebook():
+    ns = run_notebook("forced_response.ipynb")
+    rep = ns["rep"]
+    assert rep.peaks and rep.clearances and "API 684" in rep.table()
+
+
+@pytest.mark.slow
+def test_transients_notebook():
+    ns = run_notebook("transients.ipynb")
+    assert ns["ru"].ok and ns["runs"][0.8].ok and ns["runs"][1.3].ok
+    spread = ns["spread"]
+    ws, th = np.asarray(ns["ws"]), ns["th"]
+    # once-per-revolution samples collapse to a point below the oil-whirl threshold and spread above it
+    assert np.all(spread[ws < 0.95 * th.speed] < 1e-7) and np.all(spread[ws > 1.1 * th.speed] > 1e-6), spread
