@@ -77,8 +77,10 @@ def test_api684_report_margins_and_close_clearance(sweep):
         assert req == (None if side == "inside" else required_margin(p.af, side))
     c3, c1 = rep.clearances
     pp = 2 * np.asarray(sweep.amplitude(3, "major"))
-    assert c3.response == pytest.approx(pp.max()) and c3.limit == pytest.approx(CLEARANCE_FRACTION * 1e-4)
-    assert c3.ok == (pp.max() <= 0.75e-4) and c1.ok
+    top = max([pp.max()] + [2 * p.amplitude for p in rj.peaks(sweep, 3)])     # refined peaks count too
+    assert c3.response == pytest.approx(top) and c3.response >= pp.max()
+    assert c3.limit == pytest.approx(CLEARANCE_FRACTION * 1e-4)
+    assert c3.ok == (top <= 0.75e-4) and c1.ok
     text = rep.table()
     assert "API 684" in text and "75%" in text
 

@@ -157,7 +157,8 @@ class ClearanceCheck:
     clearance : float
         Minimum design diametral running clearance [m].
     response : float
-        Largest peak-to-peak response over the speed range (``2 x`` major semi-axis) [m].
+        Largest peak-to-peak response over the speed range (``2 x`` major semi-axis, the larger of the
+        grid maximum and the refined peaks of :func:`rotorjax.peaks`) [m].
     speed : float
         Speed of that largest response [rad/s].
     limit : float
@@ -267,6 +268,10 @@ def api684_report(result, node, operating, clearances=None, dof="major"):
             raise ValueError(f"api684_report.clearances: node {n}: clearance must be positive [m], got {c!r}")
         pp = 2.0 * np.asarray(result.amplitude(int(n), "major"), dtype=float)
         i = int(np.nanargmax(pp))
-        checks.append(ClearanceCheck(node=int(n), clearance=c, response=float(pp[i]), speed=float(x[i]),
+        top, at = float(pp[i]), float(x[i])
+        for p in peaks(result, int(n), "major"):       # a sharp resonance peaks between grid points
+            if 2.0 * p.amplitude > top:
+                top, at = 2.0 * p.amplitude, p.speed
+        checks.append(ClearanceCheck(node=int(n), clearance=c, response=top, speed=at,
                                      limit=CLEARANCE_FRACTION * c))
     return API684Report(node=int(node), operating=(lo, hi), peaks=rows, clearances=checks)
