@@ -1,6 +1,6 @@
 """Write the three tutorial notebooks (getting started, forced response, transients) from the cells below.
 
-Run ``python docs/make_notebooks.py`` to regenerate them (unexecuted); ``docs/build.sh --execute`` runs
+Run ``python docs/make_notebooks.py [NAME.ipynb ...]`` to regenerate them (unexecuted); ``docs/build.sh --execute`` runs
 every notebook with nbclient and stores its outputs.
 """
 import pathlib
@@ -143,7 +143,12 @@ from rotorjax.signal import waterfall, spectrum, bifurcation
 {FIND_ROOT}
 rotor = load_model(ROOT / "examples" / "compressor.toml")
 """),
-    md("## Run-up through the first critical speed\nA linear run-up from 0 to 4000 rpm in 2 s with the API 684 unbalance."),
+    md("""
+## Run-up through the first critical speeds
+A linear run-up from 0 to 4000 rpm in 2 s with the API 684 unbalance. The 1X line passes the first
+critical speeds near 800 rpm; the lightly damped first mode (50 N s/m bearings, log dec 0.007) keeps
+ringing at its natural frequency (about 13 Hz) long after, the horizontal band of the waterfall.
+"""),
     code("""
 from rotorjax.design.api684 import standard_unbalances
 unb = standard_unbalances(rotor, float(to_rads(4000.0, "rpm")))
@@ -185,7 +190,8 @@ for a, fac in zip(axs[:2], (0.8, 1.3)):
     a.set_title(f"journal orbit at {fac} x threshold")
 r = runs[1.3]
 wk, ak = spectrum(np.asarray(r.displacement(2, "x"))[-2048:], t=np.asarray(r.t)[-2048:])
-plot_spectrum(wk, ak, ax=axs[2], speed=1.3 * th.speed)
+plot_spectrum(wk, ak, ax=axs[2], speed=1.3 * th.speed, wmax=2.5 * 1.3 * th.speed)
+axs[2].set_title("disk x spectrum at 1.3 x threshold: whirl near 0.5X")
 plt.show()
 """),
     md("""
@@ -204,6 +210,8 @@ ax = plot_bifurcation(bif["speeds"], bif["samples"], unit="rad/s", status=bif["s
 ax.axvline(th.speed, color="0.5", ls=":")
 plt.show()
 spread = np.ptp(np.asarray(bif["samples"])[:, :, 0], axis=1)
+for w, sp_ in zip(ws, spread):
+    print(f"{w:7.1f} rad/s ({w / th.speed:.1f} x threshold): spread of the samples {1e6 * sp_:8.3f} um")
 """),
 ]
 
@@ -214,7 +222,10 @@ def write(name, cells):
     nbf.write(nb, NB / name)
 
 
+NOTEBOOKS = {"getting_started.ipynb": GETTING_STARTED, "forced_response.ipynb": FORCED,
+             "transients.ipynb": TRANSIENT}
+
 if __name__ == "__main__":
-    write("getting_started.ipynb", GETTING_STARTED)
-    write("forced_response.ipynb", FORCED)
-    write("transients.ipynb", TRANSIENT)
+    import sys
+    for name in sys.argv[1:] or NOTEBOOKS:          # e.g. python docs/make_notebooks.py transients.ipynb
+        write(name, NOTEBOOKS[name])

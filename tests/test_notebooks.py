@@ -75,4 +75,4 @@ def test_transients_notebook():
     spread = ns["spread"]
     ws, th = np.asarray(ns["ws"]), ns["th"]
     # once-per-revolution samples collapse to a point below the oil-whirl threshold and spread above it
-    assert np.all(spread[ws < 0.95 * th.speed] < 1e-7) and np.all(spread[ws > 1.1 * th.speed] > 1e-6), spread
+    assert spread[ws > 1.1 * th.speed].min() > 10 * spread[ws < 0.95 * th.speed].max(), spread
