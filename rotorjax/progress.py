@@ -48,6 +48,7 @@ class _Handle:
         self.meter, self.total, self.desc = meter, int(total), desc
         self.n, self.info = 0, {}
         self.t0 = time.perf_counter()
+        self.first = None                     # (time, n) of the first report: compile time is not run time
         self._bar = meter._open(self)
         _BARS.append(self)
 
@@ -56,6 +57,8 @@ class _Handle:
         if total is not None:
             self.total = int(total)
         self.n = int(n)
+        if self.first is None:
+            self.first = (time.perf_counter(), self.n)
         self.info.update(info)
         self.meter._show(self)
 
@@ -164,14 +167,20 @@ class TextProgress(AbstractProgress):
     def _line(self, h):
         frac = min(1.0, h.n / h.total) if h.total > 0 else 1.0
         fill = int(round(frac * self.width))
-        el = time.perf_counter() - h.t0
+        now = time.perf_counter()
+        t1, n1 = h.first if h.first is not None else (now, h.n)
+        rate = (h.n - n1) / (now - t1) if now > t1 and h.n > n1 else None
+        eta = f" eta {(h.total - h.n) / rate:.1f}s" if rate and h.n < h.total else ""
         info = _info_text(h.info)
         head = f"{h.desc}: " if h.desc else ""
         return (f"\r{head}[{'#' * fill}{'.' * (self.width - fill)}] {100 * frac:5.1f}% {h.n}/{h.total} "
-                f"{el:.1f}s" + (f"  {info}" if info else ""))
+                f"{now - h.t0:.1f}s{eta}" + (f"  {info}" if info else ""))
 
     def _show(self, h):
-        sys.stderr.write(self._line(h))
+        line = self._line(h)
+        pad = max(0, getattr(h, "_width", 0) - len(line))      # blank out the rest of a longer previous line
+        h._width = len(line)
+        sys.stderr.write(line + " " * pad)
         sys.stderr.flush()
 
     def _close(self, h):
