@@ -76,3 +76,22 @@ def test_transients_notebook():
     ws, th = np.asarray(ns["ws"]), ns["th"]
     # once-per-revolution samples collapse to a point below the oil-whirl threshold and spread above it
     assert spread[ws > 1.1 * th.speed].min() > 10 * spread[ws < 0.95 * th.speed].max(), spread
+
+
+@pytest.mark.slow
+def test_docs_site_builds_strictly(tmp_path):
+    """docs/build.sh: mkdocs build --strict (warnings are errors) with the API reference and the notebooks."""
+    import os
+    import subprocess
+    import sys
+    pytest.importorskip("mkdocs")
+    pytest.importorskip("mkdocstrings")
+    pytest.importorskip("mkdocs_jupyter")
+    env = dict(os.environ, PYTHON=sys.executable, SITE_DIR=str(tmp_path / "site"), NO_MKDOCS_2_WARNING="1")
+    out = subprocess.run(["bash", str(NB.parent / "docs" / "build.sh")], env=env, capture_output=True, text=True,
+                         timeout=600)
+    assert out.returncode == 0, out.stderr[-3000:]
+    site = tmp_path / "site"
+    assert (site / "api" / "design" / "index.html").read_text().count("level1_screening") >= 1
+    assert (site / "notebooks" / "transients" / "index.html").read_text().count("<img") >= 3
+    assert "Jeffcott and overhung rotors" in (site / "validation" / "index.html").read_text()
