@@ -133,7 +133,8 @@ def test_api684_peak_amplification_factor_and_margin():
     assert p.af == pytest.approx(af, rel=1e-4)
     assert p.af == pytest.approx(1.0 / (2 * C_J / (2 * math.sqrt(K_J * M_J))), rel=0.01)    # ~ 1 / (2 zeta)
     assert p.margin == pytest.approx(100.0 * (Wp - op[1]) / op[1], rel=1e-5)
-    assert p.required == pytest.approx(17.0 * (1.0 - 1.0 / (p.af - 1.5)), rel=1e-12)
+    # above the operating range API 617 2.6.2.10 requires min(26, 10 + 17 (1 - 1/(AF - 1.5))) (was the below-range rule)
+    assert p.required == pytest.approx(min(26.0, 10.0 + 17.0 * (1.0 - 1.0 / (p.af - 1.5))), rel=1e-12)
     assert p.ok is True
     assert api684_required_margin(2.4) == 0.0 and api684_required_margin(11.5) == pytest.approx(15.3)
     # inside the operating range: negative margin, requirement not met

@@ -3,7 +3,8 @@
 The undamped Jeffcott rotor (massless Euler-Bernoulli shaft, pinned ends, disk at midspan) has its only
 lateral natural frequency at ``wn = sqrt(48 EI / (L^3 m))`` (closed form); an unbalance sweep whose grid
 contains ``wn`` is singular there.  The peak must be reported at ``wn`` with an infinite amplification
-factor, the API 684 required margin of an undamped mode (``17 (1 - 1/(AF - 1.5)) -> 17 %``) and the
+factor, the API 617 required margin of an undamped mode below the operating range (``min(16, 17 (1 - 1/(AF - 1.5)))
+-> 16 %``) and the
 separation margin from the operating range.
 """
 import math
@@ -34,9 +35,9 @@ def test_resonance_on_a_grid_point_is_reported_as_a_flagged_peak():
     assert p.singular and p.index == k
     assert abs(p.speed - WN) <= 1e-12 * WN
     assert p.amplitude == math.inf and p.af == math.inf
-    assert abs(p.required - 17.0) <= 1e-12
+    assert abs(p.required - 16.0) <= 1e-12      # API 617: min(16, 17 (1 - 1/(AF - 1.5))) at AF = inf
     assert abs(p.margin - 100.0 * (op[0] - WN) / op[0]) <= 1e-9
-    assert p.ok is True          # 23 % margin against 17 % required
+    assert p.ok is True          # 23 % margin against 16 % required
     # the same resonance half a grid step off the point: a finite, refined peak at the same speed
     off = speeds + 0.5 * (speeds[1] - speeds[0])
     q = peaks(unbalance_response(rotor, off, [Unbalance(node=1, amount=1e-4)]), 1, "x")

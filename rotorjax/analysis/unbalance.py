@@ -268,15 +268,22 @@ def unbalance_load(rotor, unbalances):
 
 
 # ------------------------------------------------------------------ API 684 peaks
-def api684_required_margin(af):
-    """Separation margin required by API 684 for an amplification factor.
+def api684_required_margin(af, side="below"):
+    """Separation margin [%] required for a mode of amplification factor ``af`` (API 617 8th ed. 2.6.2.10,
+    the rule API 684 section 2.8 applies).
 
-    ``SM_req = 17 (1 - 1 / (AF - 1.5))`` [%] for ``AF > 2.5``, 0 otherwise
-    (critically damped modes, API 684 section 2.8 / API 617).
+    ``min(16, 17 (1 - 1 / (AF - 1.5)))`` for a critical speed below the operating range,
+    ``min(26, 10 + 17 (1 - 1 / (AF - 1.5)))`` above it, 0 for ``AF < 2.5`` (critically damped modes).
+    An undamped mode (``AF = inf``) takes the limits, 16 % and 26 %; None when ``af`` is unknown.
     """
+    if side not in ("below", "above"):
+        raise ValueError(f"api684_required_margin.side: 'below' or 'above', got {side!r}")
     if af is None or math.isnan(af):
         return None
-    return 17.0 * (1.0 - 1.0 / (af - 1.5)) if af > 2.5 else 0.0
+    if af < 2.5:
+        return 0.0
+    base = 17.0 * (1.0 - 1.0 / (af - 1.5))
+    return min(16.0, base) if side == "below" else min(26.0, 10.0 + base)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -531,4 +538,5 @@ def _separation(nc, af, operating):
         margin = 100.0 * (nc - hi) / hi
     else:
         margin = -100.0 * min((nc - lo) / max(lo, 1e-300), (hi - nc) / max(hi, 1e-300))
-    return margin, api684_required_margin(af)
+    side = "above" if nc > 0.5 * (lo + hi) else "below"
+    return margin, api684_required_margin(af, side)

@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 from ..analysis.modal import modal
-from ..analysis.unbalance import Unbalance, peaks
+from ..analysis.unbalance import Unbalance, api684_required_margin, peaks
 from ..units import from_rads
 
 __all__ = ["standard_unbalance", "required_margin", "unbalance_placement", "standard_unbalances", "ClearanceCheck", "API684Report",
@@ -77,14 +77,9 @@ def required_margin(af, side="below"):
         0 for ``af < 2.5`` (critically damped); ``min(16, 17 (1 - 1/(AF - 1.5)))`` below,
         ``min(26, 10 + 17 (1 - 1/(AF - 1.5)))`` above; None when ``af`` is unknown.
     """
-    if side not in ("below", "above"):
-        raise ValueError(f"required_margin.side: 'below' or 'above', got {side!r}")
-    if af is None or not math.isfinite(af):
+    if af is not None and not math.isfinite(af):
         return None
-    if af < 2.5:
-        return 0.0
-    base = 17.0 * (1.0 - 1.0 / (af - 1.5))
-    return min(16.0, base) if side == "below" else min(26.0, 10.0 + base)
+    return api684_required_margin(af, side)
 
 
 def _node_translation(modal_result, rotor, j):
