@@ -20,6 +20,9 @@ SqueezeFilmDamper
     Short-bearing pi-film squeeze-film damper with optional centring spring (paper 004 eq. 14).
 BallBearing, intershaft_ball_bearing
     Ball bearing with clearance, Hertz contact and cage rotation; inter-shaft form (paper 004 eq. 13, 15).
+FiniteJournalBearing, bearing_equilibrium, bearing_coefficients
+    Finite-length fluid-film bearing: Reynolds equation by finite volumes, Swift-Stieber or JFO cavitation
+    (:mod:`rotorjax.forces.reynolds`), bores as data (:mod:`rotorjax.forces.film_geometry`).
 TiltingPadBearing
     n-pad tilting-pad bearing with position-dependent coefficients (thesis 002 eq. 28-39).
 LinearBearingForce, from_bearing, from_rotor_bearing
@@ -35,3 +38,12 @@ from .tilting_pad import TiltingPadBearing  # noqa: F401
 __all__ = ["ForceElement", "LinearBearingForce", "TabulatedBearingForce", "from_bearing", "from_rotor_bearing",
            "ShortJournalBearing", "short_film_force", "short_film_force_quadrature", "SqueezeFilmDamper", "BallBearing", "intershaft_ball_bearing",
            "TiltingPadBearing"]
+
+# finite-length fluid-film bearings (issue 15)
+from .film_geometry import (Pad, film_mesh, plain_pads, axial_groove_pads, lobed_pads,  # noqa: E402,F401
+                            partial_arc_pads)
+from .reynolds import solve_reynolds, film_outputs  # noqa: E402,F401
+from .finite_journal import FiniteJournalBearing, bearing_equilibrium, bearing_coefficients  # noqa: E402,F401
+
+__all__ += ["Pad", "film_mesh", "plain_pads", "axial_groove_pads", "lobed_pads", "partial_arc_pads",
+            "solve_reynolds", "film_outputs", "FiniteJournalBearing", "bearing_equilibrium", "bearing_coefficients"]
