@@ -1,0 +1,112 @@
+"""Finite-length bearings: coefficients over a speed grid vs ROSS 3.1 PlainJournal, and Newmark steps per second.
+
+Part 1: a two-axial-groove bearing (D = 0.1 m, L = 0.05 m, c = 100 um, mu = 0.02 Pa s, two 20-degree grooves
+at the horizontal split, 160-degree lands, load 2000 N along -y), Swift-Stieber cavitation. rotorjax:
+``bearing_coefficients`` (one jitted, vmapped call over all speeds; compile timed apart) on a 90 x 5 mesh
+(4-degree cells, 5 axial cells per half length); ROSS: ``PlainJournal(n_pads=2, pad_arc=160 deg,
+total_ex_film=40, total_ez_film=10, thermal_type=None)`` with a constant-viscosity lubricant (the same
+cells per land and per length). ROSS's time per speed is measured on ``--ross-speeds`` of the grid (it is
+minutes per speed on a loaded machine) and scaled to the grid.
+
+Part 2: the 40-element benchmark rotor (benchmarks/_common.py) on two plain finite bearings (24 x 3 mesh),
+gravity, constant speed: Newmark steps per second after compilation (``rj.transient`` with the film solved
+at every Newton iteration).
+
+    OPENBLAS_NUM_THREADS=1 python benchmarks/bearings.py [--quick]
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+sys.path.insert(0, os.path.dirname(__file__))
+jax.config.update("jax_enable_x64", True)
+
+import rotorjax as rj  # noqa: E402
+from rotorjax.analysis.static import static_equilibrium  # noqa: E402
+from rotorjax.analysis.transient import transient  # noqa: E402
+from rotorjax.forces import FiniteJournalBearing, axial_groove_pads, bearing_coefficients  # noqa: E402
+from _common import COMPILE, build_rotor, ross_python, run_ross_script  # noqa: E402
+
+D, L, C, MU, LOAD = 0.1, 0.05, 100e-6, 0.02, 2000.0
+
+
+def coefficients(n_speeds, ross_speeds):
+    speeds = np.linspace(100.0, 1000.0, n_speeds)
+    b = FiniteJournalBearing(0, radius=D / 2, length=L, clearance=C, viscosity=MU,
+                             pads=axial_groove_pads(2, math.radians(20.0)), n_theta=90, n_z=5)
+    load = jnp.array([0.0, -LOAD])
+    with COMPILE as ct:
+        out = bearing_coefficients(b, load, speeds)
+        jax.block_until_ready(out["K"])
+    reps = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        jax.block_until_ready(bearing_coefficients(b, load, speeds)["K"])
+        reps.append(time.perf_counter() - t0)
+    t_rj = float(np.median(reps))
+    print(f"rotorjax: {n_speeds} speeds in {t_rj:.3f} s ({t_rj / n_speeds * 1e3:.1f} ms/speed), compile {ct.total:.1f} s, "
+          f"all converged: {bool(np.all(np.asarray(out['result']) == 0))}")
+    exe = ross_python()
+    if exe is None:
+        print("ROSS: not available")
+        return
+    sel = np.unique(np.round(np.linspace(0, n_speeds - 1, ross_speeds)).astype(int))
+    cfg = dict(viscosity=MU, length=L, diameter=D, clearance=C, n_pads=2, pad_arc_deg=160.0,
+               speeds=speeds[sel].tolist(), load=LOAD, n_theta_pad=40, n_z=10)
+    res, why = run_ross_script(exe, os.path.join(os.path.dirname(__file__), "_ross_bearings.py"), cfg, 3600)
+    if res is None:
+        print("ROSS:", why)
+        return
+    t_ross = res["wall"] / len(sel)
+    print(f"ROSS PlainJournal: {len(sel)} speeds in {res['wall']:.1f} s ({t_ross:.1f} s/speed); per-speed ratio "
+          f"ROSS/rotorjax = {t_ross / (t_rj / n_speeds):.0f}x")
+    K, Cm = np.asarray(out["K"])[sel], np.asarray(out["C"])[sel]
+    for k, s in enumerate(sel):
+        kr = np.array([[res["kxx"][k], res["kxy"][k]], [res["kyx"][k], res["kyy"][k]]])
+        cr = np.array([[res["cxx"][k], res["cxy"][k]], [res["cyx"][k], res["cyy"][k]]])
+        print(f"  speed {speeds[s]:7.1f} rad/s: max |K - K_ross| / max|K_ross| = {np.abs(K[k] - kr).max() / np.abs(kr).max():.3%}, "
+              f"C: {np.abs(Cm[k] - cr).max() / np.abs(cr).max():.3%}")
+        print("    rotorjax K", np.array2string(K[k], precision=4), "ROSS K", np.array2string(kr, precision=4))
+        print("    rotorjax C", np.array2string(Cm[k], precision=4), "ROSS C", np.array2string(cr, precision=4))
+
+
+def transient_rate(n_steps):
+    rotor = build_rotor(40)
+    brg = [FiniteJournalBearing(n, radius=0.025, length=0.025, clearance=50e-6, viscosity=0.02, n_theta=24, n_z=3)
+           for n in (0, 40)]
+    w = 300.0
+    eq = static_equilibrium(rotor, brg, speed=w, gravity=9.81)
+    q0 = np.asarray(eq.q).copy()
+    q0[rotor.dof_index(20, "x")] += 1e-6
+    dt = 1e-4
+
+    def run(n):
+        r = transient(rotor, np.arange(n + 1) * dt, speed=w, elements=brg, gravity=9.81, q0=q0, probes=[(20, "x")])
+        jax.block_until_ready(r.q)
+        return r
+    with COMPILE as ct:
+        r = run(n_steps)
+    t0 = time.perf_counter()
+    r = run(n_steps)
+    t = time.perf_counter() - t0
+    print(f"transient: 40-element rotor on two finite bearings (24 x 3): {n_steps / t:.0f} Newmark steps/s "
+          f"({n_steps} steps in {t:.2f} s, compile {ct.total:.1f} s, status {r.status_name})")
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="2 ROSS speeds, 200 transient steps")
+    ap.add_argument("--speeds", type=int, default=20)
+    ap.add_argument("--ross-speeds", type=int, default=None)
+    a = ap.parse_args()
+    print("(measured on a shared machine; other sessions load it)")
+    coefficients(a.speeds, a.ross_speeds or (2 if a.quick else 5))
+    transient_rate(200 if a.quick else 2000)
