@@ -177,3 +177,15 @@ def test_jfo_slider_fronts_pressure_and_mass_balance_match_quadrature():
         else:
             cav_ss = np.flatnonzero(np.asarray(sol["swift_stieber"].cavitated[:, 0]))
             assert xc[cav_ss[-1]] < xfr - 0.05 * Lx
+
+
+def test_pressure_field_plot_draws_the_data():
+    """plot_film_pressure mirrors the half bearing, hatches the cavitated cells and draws the mid-plane profile."""
+    from rotorjax.plot import plot_film_pressure
+    th = (np.arange(12) + 0.5) * 2 * np.pi / 12
+    p = np.outer(np.maximum(np.sin(th), 0.0), [1.0, 0.5]) * 1e6
+    ax, ax2 = plot_film_pressure(th, p, 0.05, cavitated=p <= 0)
+    line = [ln for ln in ax2.get_lines() if ln.get_gid() == "midplane"][0]
+    np.testing.assert_allclose(line.get_ydata(), p[:, 0] * 1e-6)
+    with pytest.raises(ValueError, match="unit"):
+        plot_film_pressure(th, p, 0.05, unit="bar")

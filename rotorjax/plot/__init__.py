@@ -36,3 +36,8 @@ from .transient import (plot_bifurcation, plot_poincare, plot_spectrum, plot_tim
 
 __all__ += ["plot_time", "plot_transient_orbit", "plot_spectrum", "plot_waterfall", "plot_poincare",
             "plot_bifurcation"]
+
+# fluid-film bearings (issue 15): the pressure field of a finite-length bearing solution
+from .bearing import plot_film_pressure  # noqa: E402
+
+__all__ += ["plot_film_pressure"]
