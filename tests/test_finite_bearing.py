@@ -116,3 +116,23 @@ def test_constructor_checks_and_traced_fields():
         return b.force(jnp.array([0.3 * c, 0.0]), jnp.zeros(2), 500.0, 0.0)
 
     assert np.all(np.isfinite(np.asarray(f(1e-4))))
+
+
+@pytest.mark.slow
+def test_surrogate_matches_direct_solves():
+    """33 x 33 tabulated surrogate of a plain L/D = 0.5 bearing (mesh 24 x 3): at 50 random states (eps up to
+    0.8, whirl and squeeze velocities up to 0.3 c omega) the force is within 1.5 % of the largest direct-solve
+    force (measured 0.86 %; pointwise 3.2 % where the force is small). Slow: builds the table (1089 solves)."""
+    import jax
+    from rotorjax.forces import film_surrogate
+    b = FiniteJournalBearing(0, radius=0.05, length=0.05, clearance=1e-4, viscosity=0.01, n_theta=24, n_z=3)
+    s = film_surrogate(b, 33, 0.9)
+    rng = np.random.default_rng(1)
+    e, a = rng.uniform(0, 0.8, 50), rng.uniform(0, 2 * np.pi, 50)
+    d = np.stack([e * 1e-4 * np.cos(a), e * 1e-4 * np.sin(a)], 1)
+    v = rng.normal(size=(50, 2)) * 1e-4 * 600 * 0.3
+    Fd = np.asarray(jax.jit(jax.vmap(lambda d, v: b.force(d, v, 600.0, 0.0)))(d, v))
+    Fs = np.asarray(jax.jit(jax.vmap(lambda d, v: s.force(d, v, 600.0, 0.0)))(d, v))
+    assert np.linalg.norm(Fd - Fs, axis=1).max() < 0.015 * np.linalg.norm(Fd, axis=1).max()
+    with pytest.raises(ValueError, match="plain cylindrical"):
+        film_surrogate(b.replace(pads=axial_groove_pads(2)))

@@ -47,3 +47,6 @@ from .finite_journal import FiniteJournalBearing, bearing_equilibrium, bearing_c
 
 __all__ += ["Pad", "film_mesh", "plain_pads", "axial_groove_pads", "lobed_pads", "partial_arc_pads",
             "solve_reynolds", "film_outputs", "FiniteJournalBearing", "bearing_equilibrium", "bearing_coefficients"]
+from .film_surrogate import FilmSurrogateBearing, film_surrogate  # noqa: E402,F401
+
+__all__ += ["FilmSurrogateBearing", "film_surrogate"]
