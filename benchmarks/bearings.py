@@ -10,7 +10,8 @@ minutes per speed on a loaded machine) and scaled to the grid.
 
 Part 2: the 40-element benchmark rotor (benchmarks/_common.py) on two plain finite bearings (24 x 3 mesh),
 gravity, constant speed: Newmark steps per second after compilation (``rj.transient`` with the film solved
-at every Newton iteration).
+at every Newton iteration), then the same with the bearings replaced by their tabulated surrogates
+(:func:`rotorjax.forces.film_surrogate`, 33 x 33).
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bearings.py [--quick]
 """
@@ -32,7 +33,7 @@ jax.config.update("jax_enable_x64", True)
 import rotorjax as rj  # noqa: E402
 from rotorjax.analysis.static import static_equilibrium  # noqa: E402
 from rotorjax.analysis.transient import transient  # noqa: E402
-from rotorjax.forces import FiniteJournalBearing, axial_groove_pads, bearing_coefficients  # noqa: E402
+from rotorjax.forces import FiniteJournalBearing, axial_groove_pads, bearing_coefficients, film_surrogate  # noqa: E402
 from _common import COMPILE, build_rotor, ross_python, run_ross_script  # noqa: E402
 
 D, L, C, MU, LOAD = 0.1, 0.05, 100e-6, 0.02, 2000.0
@@ -78,10 +79,15 @@ def coefficients(n_speeds, ross_speeds):
         print("    rotorjax C", np.array2string(Cm[k], precision=4), "ROSS C", np.array2string(cr, precision=4))
 
 
-def transient_rate(n_steps):
+def transient_rate(n_steps, surrogate=False):
     rotor = build_rotor(40)
     brg = [FiniteJournalBearing(n, radius=0.025, length=0.025, clearance=50e-6, viscosity=0.02, n_theta=24, n_z=3)
            for n in (0, 40)]
+    if surrogate:
+        t0 = time.perf_counter()
+        s0 = film_surrogate(brg[0], 33, 0.9)
+        brg = [s0, s0.replace(node=40)]
+        print(f"surrogate table (33 x 33 direct solves, compile included): {time.perf_counter() - t0:.1f} s")
     w = 300.0
     eq = static_equilibrium(rotor, brg, speed=w, gravity=9.81)
     q0 = np.asarray(eq.q).copy()
@@ -97,7 +103,8 @@ def transient_rate(n_steps):
     t0 = time.perf_counter()
     r = run(n_steps)
     t = time.perf_counter() - t0
-    print(f"transient: 40-element rotor on two finite bearings (24 x 3): {n_steps / t:.0f} Newmark steps/s "
+    what = "surrogates of two finite bearings" if surrogate else "two finite bearings (24 x 3, direct solves)"
+    print(f"transient: 40-element rotor on {what}: {n_steps / t:.0f} Newmark steps/s "
           f"({n_steps} steps in {t:.2f} s, compile {ct.total:.1f} s, status {r.status_name})")
 
 
@@ -106,7 +113,11 @@ if __name__ == "__main__":
     ap.add_argument("--quick", action="store_true", help="2 ROSS speeds, 200 transient steps")
     ap.add_argument("--speeds", type=int, default=20)
     ap.add_argument("--ross-speeds", type=int, default=None)
+    ap.add_argument("--only", choices=("coefficients", "transient"), default=None)
     a = ap.parse_args()
     print("(measured on a shared machine; other sessions load it)")
-    coefficients(a.speeds, a.ross_speeds or (2 if a.quick else 5))
-    transient_rate(200 if a.quick else 2000)
+    if a.only != "transient":
+        coefficients(a.speeds, a.ross_speeds or (2 if a.quick else 5))
+    if a.only != "coefficients":
+        transient_rate(200 if a.quick else 2000)
+        transient_rate(2000 if a.quick else 20000, surrogate=True)
