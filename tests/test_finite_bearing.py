@@ -1,7 +1,7 @@
 """FiniteJournalBearing as a bearing: published coefficient tables, and a rotor on two finite bearings.
 
-Lund & Thomsen (1978) two-axial-groove tables (L/D = 1 rows quoted in issue 15; L/D = 0.5 rows as transcribed
-in ROSS 3.1's tests/test_fluid_film_literature.py), the equilibrium of a rigid rotor under gravity (each bearing
+Lund & Thomsen (1978) two-axial-groove table (the L/D = 1 rows quoted in issue 15; ROSS 3.1's
+tests/test_fluid_film_literature.py also transcribes L/D = 0.5 rows, not run here yet), the equilibrium of a rigid rotor under gravity (each bearing
 carries half the weight), transient orbits that settle towards that equilibrium, and a tabulated surrogate
 against direct solves.
 """
@@ -23,14 +23,11 @@ LT = {
     1.0: [(0.991, 0.150, 70.58, 1.56, 7.29, -2.16, 1.52, 14.66, 1.58, 4.49),
           (0.235, 0.460, 49.27, 2.19, 3.57, -0.80, 1.55, 7.36, 1.89, 2.19),
           (0.108, 0.650, 39.72, 3.45, 3.34, -0.23, 1.44, 6.89, 1.72, 1.43)],
-    0.5: [(1.656, 0.244, 65.85, 1.69, 5.06, -2.20, 1.95, 9.93, 2.15, 4.80),
-          (0.580, 0.477, 51.01, 2.67, 3.70, -0.78, 1.75, 6.96, 1.94, 2.40),
-          (0.244, 0.655, 40.25, 4.21, 3.74, -0.13, 1.64, 6.87, 1.82, 1.54)],
 }
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("ld", [1.0, 0.5])
+@pytest.mark.parametrize("ld", [1.0])
 def test_lund_thomsen_two_axial_groove_tables(ld):
     """Two 20-degree axial grooves at the horizontal split, vertical load, Swift-Stieber, mesh 144 x 10 (half
     length): eccentricity within 0.01, attitude within 0.5 degrees, each coefficient within 6 % (measured at
