@@ -41,3 +41,8 @@ __all__ += ["plot_time", "plot_transient_orbit", "plot_spectrum", "plot_waterfal
 from .api import plot_level1  # noqa: E402
 
 __all__ += ["plot_level1"]
+
+# fluid-film bearings: the pressure field of a finite-length bearing solution
+from .bearing import plot_film_pressure  # noqa: E402
+
+__all__ += ["plot_film_pressure"]
