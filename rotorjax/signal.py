@@ -19,6 +19,8 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from ._validate import grid
+
 __all__ = ["orbit", "window", "spectrum", "full_spectrum", "waterfall", "waterfall_grid", "poincare",
            "bifurcation", "dominant_frequency"]
 
@@ -282,8 +284,7 @@ def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64
     """
     from .analysis.transient import transient
     sp = jnp.asarray(speeds, dtype=float)
-    if not isinstance(speeds, jax.core.Tracer) and np.any(np.asarray(speeds) <= 0):
-        raise ValueError("bifurcation.speeds: must be positive (one revolution sets the time grid)")
+    grid("bifurcation.speeds", speeds, strictly_positive=True)   # positive: one revolution sets the time grid
     if not 1 <= int(n_keep) <= int(n_rev):
         raise ValueError(f"bifurcation.n_keep: between 1 and n_rev = {n_rev}, got {n_keep}")
     k = jnp.arange(int(n_rev) + 1, dtype=float)

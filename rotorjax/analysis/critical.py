@@ -25,7 +25,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
-from .._validate import positive
+from .._validate import grid, positive
 from .linear import linear_model, node_xy_index
 from .modal import modal_core, modal_quantities, whirl_of
 
@@ -350,6 +350,8 @@ def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=N
     """
     require_x64()
     from .campbell import campbell
+    if campbell_result is None:
+        grid("stability_threshold.speeds", speeds)
     res = campbell_result if campbell_result is not None else campbell(rotor, speeds, n_modes, basis=basis)
     lam = np.asarray(res.eigenvalues)
     # a mode counts as unstable when its damping ratio is below -_UNSTABLE_TOL (round-off of
@@ -444,7 +446,7 @@ def critical_speed_map(rotor, stiffness, n_modes=4, bearings=None):
     CriticalSpeedMap
     """
     require_x64()
-    positive("critical_speed_map.stiffness", np.asarray(stiffness, dtype=float))
+    grid("critical_speed_map.stiffness", stiffness, strictly_positive=True, unit="N/m")
     nb = len(rotor.bearings[0])
     bearings = tuple(range(nb)) if bearings is None else tuple(bearings)
     for i in bearings:

@@ -48,7 +48,8 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
-from .._validate import show
+from .._limits import check_memory
+from .._validate import grid, show
 from ..model.assembly import _bearing_blocks
 from ..model.rotor import DOF_NAMES
 from .linear import _port_matrix, node_xy_index, reduced_parts
@@ -63,17 +64,8 @@ _BATCH_BYTES = 10 * 2 ** 20   # ~10 MB of complex dynamic-stiffness matrices per
 
 # ------------------------------------------------------------------ validation
 def _grid(name, values):
-    """Validate a 1-D grid of speeds/frequencies: finite and non-negative."""
-    if isinstance(values, jax.core.Tracer):
-        return values
-    arr = np.atleast_1d(np.asarray(values, dtype=float))
-    if arr.ndim != 1 or arr.size == 0:
-        raise ValueError(f"{name}: must be a non-empty 1-D array, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: must be finite, got {show(values)}")
-    if np.any(arr < 0):
-        raise ValueError(f"{name}: must be non-negative, got min {float(arr.min())!r}")
-    return values
+    """Validate a 1-D grid of speeds/frequencies (one helper for all: :func:`rotorjax._validate.grid`)."""
+    return grid(name, values)
 
 
 def _scalar_speed(name, value):
@@ -591,6 +583,7 @@ def frequency_response(rotor, speed, frequencies, input_dof, output_dof, basis=N
 
 
 def _check_basis(what, rotor, basis):
+    check_memory(what, rotor.n_dof, "forced", None if basis is None else np.shape(basis)[-1])
     if basis is None:
         return rotor.n_dof
     if basis.ndim != 2 or basis.shape[0] != rotor.n_dof:

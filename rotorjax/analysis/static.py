@@ -451,8 +451,7 @@ def linearized_bearings(rotor, elements, speeds, gravity=None, loads=None, t=0.0
         Naming the first speed without equilibrium.
     """
     sp = np.atleast_1d(np.asarray(speeds, float))
-    if sp.size < 1 or np.any(np.diff(sp) <= 0):
-        raise ValueError(f"linearized_bearings.speeds: must be strictly increasing, got {sp.tolist()[:8]}")
+    speeds_array("linearized_bearings.speeds", speeds)
     tab = bearing_tables(rotor, elements, sp, gravity, loads, t)
     conv = np.asarray(tab["converged"])
     if not conv.all():
