@@ -13,6 +13,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._limits import check_memory
 from .._pytree import pytree_dataclass
 from ..model.assembly import _bearing_blocks, _index_maps, assemble_parts
 
@@ -102,6 +103,7 @@ def require_mass(rotor, basis=None):
     Does nothing when called under a JAX transformation (traced parameters).
     """
     from ..model.assembly import assemble
+    check_memory("modal analysis", rotor.n_dof, "modal", None if basis is None else np.shape(basis)[-1])
     if any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((rotor, basis))):
         return
     M = assemble(rotor, 0.0).M

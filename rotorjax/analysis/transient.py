@@ -46,7 +46,9 @@ from .._validate import finite, positive
 from ..model.assembly import _bearing_blocks
 from .linear import reduced_parts
 from .newmark import newmark_matrices, newmark_step
-from .rk4 import RK4_LIMIT, highest_frequency, rk4_step
+from .._limits import check_memory
+from .._results import RESULTS, ResultWarning
+from .rk4 import RK4_LIMIT, highest_frequency, linearised_eigenvalues, rk4_step, rk4_step_in_doubt
 from .speed import ConstantSpeed, LinearRamp, SpeedFunction, angle_increment, as_profile, coast_down, run_up
 from .static import (_Key, check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector,
                      length_scale, load_vector, port_matrix, transient_basis)
@@ -78,6 +80,9 @@ class TransientResult:
     q_final, v_final : (n_dof,) physical state at the end (continue a run from it)
     dt : float, integration step [s]
     probes : tuple of (node, dof) or None (static)
+    result : int, :data:`rotorjax.RESULTS` code: ``successful``, ``diverged``, ``clearance_exceeded``, or
+        ``inaccurate_step`` (finished, but the RK4 step is outside the stability region of a damped mode of
+        the linearised model: the numbers may be wrong; ``ok`` stays True, ``successful`` is False)
     """
 
     t: object
@@ -96,11 +101,19 @@ class TransientResult:
     probes: object = None
     method: str = "newmark"
     dof_labels: object = None
+    result: object = None
 
     @property
     def status_name(self):
-        """'ok', 'diverged' or 'clearance_exceeded'."""
+        """'ok', 'diverged', 'clearance_exceeded', or 'inaccurate_step' (finished, step in doubt)."""
+        if int(self.status) == 0 and self.result is not None and int(self.result) == RESULTS.inaccurate_step:
+            return "inaccurate_step"
         return STATUS[int(self.status)]
+
+    @property
+    def successful(self):
+        """True when the run finished without failure and without an accuracy warning (``result == 0``)."""
+        return self.ok and (self.result is None or int(self.result) == RESULTS.successful)
 
     @property
     def ok(self):
@@ -199,6 +212,13 @@ def _unbalance_force(pl, prof, t, th):
     r = pl["unb_ratio"]
     c = ((r * prof.speed(t)) ** 2 - 1j * r * prof.accel(t)) * jnp.exp(1j * r * th)
     return jnp.real(pl["Fu"] @ c)
+
+
+def _result_code(status, inaccurate):
+    """RESULTS code of a run from its status (0 ok, 1 diverged, 2 clearance) and the step check."""
+    ok = RESULTS.inaccurate_step if inaccurate else RESULTS.successful
+    return jnp.where(status == 1, RESULTS.diverged, jnp.where(status == 2, RESULTS.clearance_exceeded, ok)
+                     ).astype(jnp.int32)
 
 
 # ------------------------------------------------------------------------------------------------ scan
@@ -309,6 +329,7 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
         z, v, th = c["z"], c["v"], c["th"]
         dp, vp = U.T @ z, U.T @ v
         F = c["F"] if method == "newmark" else F_el(dp, vp, t, th)
+        F = jnp.where(jnp.isfinite(F), F, 0.0)      # outside the clearance at t0: no force defined, no NaN
         q = z if basis is None else basis @ z
         o = dict(t=t, speed=prof.speed(t), angle=th, F=F.reshape(ne, 2), d=dp.reshape(ne, 2))
         sel = (lambda a: a) if probe_idx is None else (lambda a: a[np.asarray(probe_idx, dtype=int)])  # noqa: E731
@@ -322,7 +343,7 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
     a0 = Minv @ (f_lin(t0, th0) - K0_ @ z0 - D0_ @ w0 + (U @ F0 if ne else 0.0))
     r0 = clearance_ratios(elements, U.T @ z0) if ne else jnp.zeros(1)
     bad0 = jnp.any(r0 >= 1.0)
-    carry = dict(z=z0, v=w0, a=a0, F=F0, dF=jnp.zeros_like(F0), dF1=jnp.zeros_like(F0), th=jnp.asarray(th0, float), i=jnp.zeros((), jnp.int64),
+    carry = dict(z=z0, v=w0, a=a0, F=jnp.where(jnp.isfinite(F0), F0, 0.0), dF=jnp.zeros_like(F0), dF1=jnp.zeros_like(F0), th=jnp.asarray(th0, float), i=jnp.zeros((), jnp.int64),
                  status=jnp.where(bad0, 2, 0).astype(jnp.int32), fail_t=jnp.where(bad0, t0, jnp.nan),
                  fail_el=jnp.where(bad0 & (ne > 0), jnp.argmax(r0), -1).astype(jnp.int64))
 
@@ -468,6 +489,14 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
             rotor.dof_index(u.node, "x")
         elif not 0 <= u.element < rotor.n_elements:
             raise ValueError(f"unbalance[{i}]: element {u.element} does not exist (0..{rotor.n_elements - 1})")
+    check_memory("transient", rotor.n_dof, "transient", None if basis is None else np.shape(basis)[-1])
+    if isinstance(speed, (int, float, np.ndarray, jnp.ndarray)) and not _tracing(speed):
+        finite("transient.speed", speed)
+        if np.any(np.asarray(speed, dtype=float) < 0):
+            raise ValueError(f"transient.speed: must be non-negative (as in modal), got {speed!r}")
+    if not _tracing(gravity, loads):
+        finite("transient.gravity", gravity_vector(gravity))
+        finite("transient.loads", load_vector(rotor, loads))
     prof = as_profile(speed)
     if not _tracing(beta, gamma):
         if not float(beta) > 0:
@@ -490,7 +519,9 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     for nm, x in (("q0", q0), ("v0", v0)):
         if x.shape != (rotor.n_dof,):
             raise ValueError(f"transient.{nm}: expected shape ({rotor.n_dof},) (the free DOFs), got {x.shape}")
+        finite(f"transient.{nm}", x)
     h = sp / k
+    inaccurate = False
     explicit = method == "rk4" or (not _tracing(beta, gamma) and 2 * float(beta) < float(gamma))
     if check_dt and explicit and not _tracing(rotor, elements, basis, q0, h, prof.speed(t0)):
         wmax = highest_frequency(rotor, elements, float(prof.speed(t0)), basis, q0, t0)
@@ -500,6 +531,16 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
                 f"transient.dt: dt = {h:.4g} s exceeds the {method} stability limit dt * w_max <= {limit:.3g} "
                 f"(highest natural frequency w_max = {wmax:.5g} rad/s, so dt <= {limit / wmax:.4g} s); use a "
                 "smaller dt, method='newmark' (average acceleration is unconditionally stable) or a reduced basis")
+        if method == "rk4":       # the damped spectrum too (film damping): see rotorjax.analysis.rk4
+            lam = linearised_eigenvalues(rotor, elements, float(prof.speed(t0)), basis, q0, v0, t0)
+            doubt, worst, dt_ok = rk4_step_in_doubt(lam, h)
+            if doubt:
+                inaccurate = True
+                import warnings
+                warnings.warn(f"transient: RK4 step dt = {h:.4g} s is outside the stability region of the "
+                              f"linearised mode lambda = {worst:.4g} 1/s (damping of the nonlinear elements "
+                              f"included); the result may be inaccurate (result code inaccurate_step); use "
+                              f"dt <= {dt_ok:.4g} s or method='newmark'", ResultWarning, stacklevel=2)
     U = port_matrix(rotor, elements)
     gvec = gravity_vector(gravity)
     md = jnp.inf if max_displacement is None else jnp.asarray(max_displacement, float)
@@ -517,4 +558,5 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     return TransientResult(t=obs["t"], q=obs["q"], v=obs.get("v"), forces=obs["F"], displacements=obs["d"],
                            speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
                            fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
-                           probes=probes, method=method, dof_labels=labels)
+                           probes=probes, method=method, dof_labels=labels,
+                           result=_result_code(fin["status"], inaccurate))

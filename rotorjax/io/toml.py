@@ -22,6 +22,7 @@ import tomllib
 
 import numpy as np
 
+from .._limits import check_memory
 from ..model import Bearing, Disk, Material, NodalElement, Rotor, ShaftElement, Support, magnetic_pull, point_mass
 from ..units import to_rads
 
@@ -117,6 +118,8 @@ def loads_model(text, source=None):
     """
     if not isinstance(text, str):
         raise ValueError(f"loads_model: expected TOML text as a str, got {type(text).__name__}")
+    if text.startswith("\ufeff"):          # a UTF-8 byte-order mark (Windows editors) is not TOML content
+        text = text[1:]
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
@@ -412,6 +415,7 @@ def _section(where, sec, material, ratios):
         n = _int(where, "n_elements", sec["n_elements"])
         if n < 1:
             raise ValueError(f"{where}.n_elements: must be at least 1, got {n}")
+        check_memory(f"{where}.n_elements = {n}", 4 * (n + 1), "model")     # before building n elements
         length = _num(where, "length", sec["length"])
         if not (math.isfinite(length) and length > 0):
             raise ValueError(f"{where}.length: must be positive and finite, got {length!r}")
