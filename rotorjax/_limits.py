@@ -95,6 +95,7 @@ def check_memory(where, n_dof, analysis="model", basis_size=None):
     else:
         how = ("pass a reduced basis (basis=rotorjax.reduction.modal_basis(rotor, n_basis)) so that the "
                "eigenproblem is small")
+    what = "its dense matrices" if analysis == "model" else f"{analysis} analysis"
     raise ModelTooLarge(f"{where}: a model with {int(n_dof)} DOFs needs about {format_bytes(need)} for "
-                        f"{analysis}, more than the memory limit {format_bytes(limit)} (80% of this machine's "
+                        f"{what}, more than the memory limit {format_bytes(limit)} (80% of this machine's "
                         f"memory, or ROTORJAX_MEMORY_LIMIT); {how}")

@@ -113,8 +113,37 @@ def _figure_of(obj):
     return get() if callable(get) else None
 
 
+def _output_path(path, opt="-o"):
+    """Check an output path before any computation; return the path that will be written.
+
+    The folder must exist and be writable; the extension must be a format matplotlib writes (a path
+    without an extension gets ``.png``, and that is the name reported).
+    """
+    path = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"{opt} {path}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"{opt} {path}: the folder {folder} is not writable")
+    if os.path.isdir(path):
+        raise ValueError(f"{opt} {path}: is a folder; give a file name such as {os.path.join(path, 'plot.png')}")
+    ext = os.path.splitext(path)[1].lower().lstrip(".")
+    if not ext:
+        return path + ".png"
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    formats = FigureCanvasAgg(Figure()).get_supported_filetypes()
+    if ext not in formats:
+        raise ValueError(f"{opt} {path}: unknown image format '.{ext}'; use one of "
+                         + ", ".join("." + f for f in sorted(formats)))
+    return path
+
+
 def _save_plot(make_plot, path):
-    """Call ``make_plot()`` under the Agg backend and write the figure to ``path``."""
+    """Call ``make_plot()`` under the Agg backend and write the figure to ``path`` (checked by
+    :func:`_output_path`); a failed or empty write is an error, not "wrote"."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -122,8 +151,14 @@ def _save_plot(make_plot, path):
     fig = _figure_of(out)
     if fig is None:
         fig = plt.gcf()
-    fig.savefig(path, dpi=150, bbox_inches="tight")
-    plt.close(fig)
+    try:
+        fig.savefig(path, dpi=150, bbox_inches="tight")
+    except OSError as e:
+        raise OSError(f"-o {path}: could not write the figure ({e.strerror or e})") from None
+    finally:
+        plt.close(fig)
+    if not os.path.isfile(path) or os.path.getsize(path) == 0:
+        raise OSError(f"-o {path}: the figure was not written (file missing or empty)")
     print(f"wrote {path}")
 
 
@@ -140,13 +175,14 @@ def _cmd_campbell(args):
     speeds = _nonnegative_speeds(parse_range(args.speeds, "--speeds"), "--speeds")
     harmonics = _parse_list(args.harmonics, "--harmonics")
     for h in harmonics:
-        if not h > 0:
-            raise ValueError(f"--harmonics: orders must be positive, got {h:g}")
+        if not (np.isfinite(h) and h > 0):
+            raise ValueError(f"--harmonics: orders must be positive and finite, got {h:g}")
+    output = _output_path(args.output) if args.output else None
     rotor = _load(args.model)
     res = campbell(rotor, to_rads(speeds, args.unit), n_modes=_modes(args.modes, rotor), harmonics=harmonics)
     print(res.table(unit=args.unit, freq_unit=args.freq_unit))
-    if args.output:
-        _save_plot(lambda: res.plot(harmonics=harmonics, unit=args.unit, freq_unit=args.freq_unit), args.output)
+    if output:
+        _save_plot(lambda: res.plot(harmonics=harmonics, unit=args.unit, freq_unit=args.freq_unit), output)
     return 0
 
 
@@ -201,6 +237,7 @@ def _cmd_ucs(args):
         except ValueError:
             raise ValueError(f"--bearings: expected comma-separated bearing indices (e.g. 0,1), "
                              f"got {args.bearings!r}") from None
+    output = _output_path(args.output) if args.output else None
     rotor = _load(args.model)
     if not rotor.bearings[0]:
         raise ValueError(f"{args.model}: the model has no bearings; a critical speed map varies bearing stiffness")
@@ -212,8 +249,8 @@ def _cmd_ucs(args):
     print(f"{'stiffness [N/m]':>16} " + " ".join(f"{'mode ' + str(j):>13}" for j in range(sp.shape[1])))
     for i, k in enumerate(np.asarray(res.stiffness)):
         print(f"{k:16.6g} " + " ".join(f"{sp[i, j]:12.6g}{tag.get(int(wh[i, j]), '?')}" for j in range(sp.shape[1])))
-    if args.output:
-        _save_plot(lambda: res.plot(unit=args.unit), args.output)
+    if output:
+        _save_plot(lambda: res.plot(unit=args.unit), output)
     return 0
 
 
@@ -332,6 +369,10 @@ def main(argv=None):
     except (ValueError, OSError) as e:
         msg = " ".join(str(e).split()) or type(e).__name__
         print(f"rotorjax: error: {msg}", file=sys.stderr)
+        return 2
+    except Exception as e:    # noqa: BLE001 -- the command's contract: one error line, status 2, no traceback
+        msg = " ".join(str(e).split())[:500] or "no message"
+        print(f"rotorjax: error: {type(e).__name__}: {msg}", file=sys.stderr)
         return 2
 
 
