@@ -137,3 +137,24 @@ def test_transient_inputs_checked_and_no_nan_after_clearance_at_start():
         res = rj.transient(r, t, speed=100.0, elements=jb, q0=q0, method=method, check_dt=False)
         assert res.status_name == "clearance_exceeded" and float(res.fail_time) == 0.0
         assert np.all(np.isfinite(np.asarray(res.forces))) and np.all(np.isfinite(np.asarray(res.q)))
+
+
+# ------------------------------------------------------------------ item 5: free-free synchronous critical speeds
+def test_free_free_synchronous_critical_speeds():
+    """No bearings: K is singular. Before: Cholesky of the singular K gave 4e-6 rad/s or inf. Now the rigid-body
+    null space is deflated; the values are the Campbell 1X crossings (measured on a 400-speed grid: brackets
+    [397.0, 401.9] backward, [597.4, 602.3] forward, [861.3, 866.2], [905.3, 910.2]) and singular points of
+    K - W^2 (M - iG)."""
+    steel = rj.Material(E=211e9, rho=7810, nu=0.3)
+    els = [rj.ShaftElement(L=0.25, outer_diameter=0.05, material=steel) for _ in range(6)]
+    disks = [rj.Disk.from_geometry(2, steel, 0.07, 0.28, 0.05), rj.Disk.from_geometry(4, steel, 0.07, 0.35, 0.05)]
+    ff = rj.Rotor(els, disks=disks)
+    sp, wh = (np.asarray(a) for a in rj.synchronous_critical_speeds(ff, 4))
+    for w, (lo, hi) in zip(sp, [(397.0, 401.9), (597.4, 602.3), (861.3, 866.2), (905.3, 910.2)]):
+        assert lo < w < hi
+    np.testing.assert_array_equal(wh[:2], [-1, 1])
+    s = rj.assemble(ff, 0.0)
+    K, B = np.asarray(s.K), np.asarray(s.M) - 1j * np.asarray(s.G)
+    for w in sp:
+        sv = np.linalg.svd(K - w ** 2 * B, compute_uv=False)
+        assert sv[-1] < 1e-9 * sv[0]

@@ -392,16 +392,38 @@ def synchronous_critical_speeds(rotor, n_modes=8):
     return _sync(s.M, s.G, 0.5 * (s.K + s.K.T), n_modes, *node_xy_index(rotor))
 
 
+_NULL_TOL = 1e-11     # stiffness eigenvalues below this fraction of the largest are rigid-body (free-free)
+
+
 def _sync(M, G, K, n_modes, ix, iy):
-    L = jnp.linalg.cholesky(K)
+    """Lowest synchronous critical speeds of ``(K - W^2 B) phi = 0``, ``B = M - i G`` (Hermitian pencil).
+
+    ``mu = 1/W^2`` are the eigenvalues of ``L^-1 B L^-H`` with ``K = L L^H``.  An unsupported (free-free)
+    rotor has a singular ``K``: its rigid-body null space ``Z`` (stiffness eigenvalues below ``_NULL_TOL``
+    of the largest) is deflated by ``K_p = K + beta B Z Z^H B``.  Every elastic mode satisfies
+    ``Z^H B phi = 0`` (premultiply ``K phi = W^2 B phi`` by ``Z^H``), so it is an eigenpair of
+    ``(K_p, B)`` unchanged, and ``K_p`` is positive definite; the ``dim Z`` replacement modes lie in
+    ``span Z`` and are dropped (``W = inf``), so rigid-body motion (``W = 0``) is not a critical speed.
+    """
+    kz, Q = jnp.linalg.eigh(K)
+    null = kz <= _NULL_TOL * jnp.max(jnp.abs(kz))
     B = M.astype(complex) - 1j * G
-    Li = jax.scipy.linalg.solve_triangular(L, jnp.eye(K.shape[0]), lower=True)
-    H = Li @ B @ Li.T
+    Zm = Q * null[None, :]                                   # null-space columns, the others zeroed
+    BZ = B @ Zm
+    beta = jnp.max(jnp.abs(kz)) / jnp.maximum(jnp.max(jnp.abs(B)) ** 2, 1e-300)
+    Kp = jnp.where(jnp.any(null), K + beta * (BZ @ jnp.conj(BZ.T)), K.astype(complex))
+    L = jnp.linalg.cholesky(Kp)
+    Li = jax.scipy.linalg.solve_triangular(L, jnp.eye(K.shape[0], dtype=L.dtype), lower=True)
+    H = Li @ B @ jnp.conj(Li.T)
     mu, Y = jnp.linalg.eigh(0.5 * (H + jnp.conj(H.T)))
-    mu, Y = mu[::-1], Y[:, ::-1]
+    phi = jnp.conj(Li.T) @ Y
+    # replacement modes of the deflated null space: Z^H B phi is not zero for them (0 for elastic modes)
+    rz = jnp.linalg.norm(jnp.conj(Zm.T) @ (B @ phi), axis=0) / jnp.maximum(jnp.linalg.norm(B @ phi, axis=0), 1e-300)
+    mu = jnp.where(rz > 1e-6, -jnp.inf, mu)
+    order = jnp.argsort(-mu)
+    mu, phi = mu[order], phi[:, order]
     pos = mu > 1e-300
     Om = jnp.where(pos, 1.0 / jnp.sqrt(jnp.where(pos, mu, 1.0)), jnp.inf)
-    phi = Li.T @ Y
     whirl, _ = whirl_of(phi, jnp.asarray(ix), jnp.asarray(iy))
     return Om[:n_modes], whirl[:n_modes]
 
