@@ -145,9 +145,16 @@ def _split_batch(args, dims):
     P, w = args
     dP, dw = dims
     n = P.shape[-1]
-    size = P.shape[dP] if dP is not None else w.shape[dw]
+    if dw is None:
+        # only the tangents are batched (jacfwd): the clusters are shared, and the eigenvalue solve runs only
+        # when a cluster exists (the predicate is not batched, so the cond stays a cond)
+        P = jnp.moveaxis(P, dP, 0)
+        deg = jnp.any(jnp.sum(_clusters(w), axis=1) > 1)
+        return jax.lax.cond(deg, lambda p: jax.vmap(_split_impl, in_axes=(0, None))(p, w),
+                            lambda p: jnp.zeros(p.shape[:2], dtype=p.dtype), P), 0
+    size = w.shape[dw]
     P = jnp.moveaxis(P, dP, 0) if dP is not None else jnp.broadcast_to(P, (size, n, n))
-    w = jnp.moveaxis(w, dw, 0) if dw is not None else jnp.broadcast_to(w, (size, n))
+    w = jnp.moveaxis(w, dw, 0)
     return jax.vmap(_split_impl)(P, w), 0
 
 
