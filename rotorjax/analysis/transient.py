@@ -36,6 +36,8 @@ are recorded.
 """
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import jax
 import jax.numpy as jnp
@@ -536,7 +538,6 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
             doubt, worst, dt_ok = rk4_step_in_doubt(lam, h)
             if doubt:
                 inaccurate = True
-                import warnings
                 warnings.warn(f"transient: RK4 step dt = {h:.4g} s is outside the stability region of the "
                               f"linearised mode lambda = {worst:.4g} 1/s (damping of the nonlinear elements "
                               f"included); the result may be inaccurate (result code inaccurate_step); use "
