@@ -1,7 +1,6 @@
 """CLI and TOML checks from the reliability audit (issue 12): each failed before its fix."""
 import pathlib
 
-import numpy as np
 import pytest
 
 import rotorjax as rj

@@ -17,7 +17,6 @@ Properties
 import numpy as np
 import pytest
 import jax
-import jax.numpy as jnp
 from hypothesis import HealthCheck, Phase, given, settings, strategies as st
 
 import rotorjax as rj
