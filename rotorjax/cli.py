@@ -285,7 +285,7 @@ def _parse_unbalances(items, rotor):
 def _cmd_unbalance(args):
     from .analysis import unbalance_response
     from .design.api684 import api684_report, standard_unbalances
-    from .units import from_rads, to_rads
+    from .units import to_rads
     speeds = _nonnegative_speeds(parse_range(args.speeds, "--speeds"), "--speeds")
     rotor = _load(args.model)
     w = np.asarray(to_rads(speeds, args.unit), dtype=float)
