@@ -1,6 +1,8 @@
 """rotorjax: a differentiable rotordynamics engine on JAX (float64 throughout)."""
-from . import _config  # noqa: F401  (enables float64)
-from . import design, io
+import importlib as _importlib
+
+from . import _config  # noqa: F401  (enables float64 and the persistent compilation cache)
+from . import io
 from .analysis import (BACKWARD, FORWARD, MIXED, CampbellResult, CriticalSpeed, CriticalSpeedMap, ModalResult,
                        ThresholdResult, campbell, critical_speed_map, critical_speeds, linear_model, modal,
                        stability_threshold, synchronous_critical_speeds)
@@ -25,7 +27,7 @@ __all__ += ["FRFResult", "ForcedResponse", "Peak", "Unbalance", "frequency_respo
             "unbalance_response"]
 
 # transient response, nonlinear bearing forces, static equilibrium and linearisation, signal processing
-from . import forces, signal  # noqa: E402
+from . import forces  # noqa: E402
 from .analysis.static import (Equilibrium, bearing_tables, linearize_element, linearized_bearings,  # noqa: E402
                               linearized_rotor, static_equilibrium)
 from .analysis.transient import (TransientResult, coast_down, highest_frequency, run_up, transient,  # noqa: E402
@@ -50,3 +52,20 @@ from .analysis.seismic import (RigidRotor, SeismicResult, bearing_response, mass
 
 __all__ += ["RigidRotor", "SeismicResult", "bearing_response", "mass_properties", "rigid_basis", "rigid_rotor",
             "rocking_from_translation", "seismic_response"]
+
+
+# ``rotorjax.design`` (optax, the optimisers and identification) and ``rotorjax.signal`` load on first use:
+# most programs never need them, and ``design`` alone is about a tenth of ``import rotorjax``.
+_LAZY = ("design", "signal")
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        mod = _importlib.import_module(f".{name}", __name__)
+        globals()[name] = mod
+        return mod
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

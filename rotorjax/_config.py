@@ -6,12 +6,18 @@ nearly repeated pairs) and float32 silently loses the answer.  Importing
 :mod:`rotorjax` therefore switches JAX's ``jax_enable_x64`` flag on.  If a user
 turns it off again afterwards, :func:`require_x64` (called by every analysis)
 refuses with a clear error instead of computing in float32.
+
+Compilation cache: importing :mod:`rotorjax` also turns on JAX's persistent
+compilation cache (:func:`enable_compilation_cache`), so that compiled XLA
+programs (most of the time of a first call) are reused by the next process.
 """
 from __future__ import annotations
 
+import os
+
 import jax
 
-__all__ = ["require_x64"]
+__all__ = ["require_x64", "enable_compilation_cache", "cache_dir"]
 
 jax.config.update("jax_enable_x64", True)
 
@@ -22,3 +28,52 @@ def require_x64():
         raise RuntimeError(
             "rotorjax needs float64: jax_enable_x64 was switched off after importing "
             "rotorjax. Call jax.config.update('jax_enable_x64', True).")
+
+
+# ------------------------------------------------------------------------------------- compilation cache
+#: programs that took less than this to compile are not written to the cache (JAX's default is 1 s; the
+#: campbell / critical-speed / transient programs of a small rotor compile in 0.2-2 s, and reading an entry
+#: back costs a few milliseconds)
+CACHE_MIN_COMPILE_SECS = 0.2
+
+
+def cache_dir():
+    """The folder of rotorjax's persistent XLA cache, or None when it is turned off.
+
+    ``$ROTORJAX_CACHE_DIR`` when set (empty: off), otherwise ``rotorjax/xla`` in the user's cache folder
+    (``$XDG_CACHE_HOME``, default ``~/.cache``).
+    """
+    path = os.environ.get("ROTORJAX_CACHE_DIR")
+    if path is None:
+        base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+        path = os.path.join(base, "rotorjax", "xla")
+    return path or None
+
+
+def enable_compilation_cache():
+    """Turn on JAX's persistent compilation cache in :func:`cache_dir` (called when rotorjax is imported).
+
+    Leaves JAX alone when the user chose a cache folder (``jax_compilation_cache_dir`` or
+    ``$JAX_COMPILATION_CACHE_DIR``), when ``ROTORJAX_CACHE_DIR`` is empty, or when the folder cannot be
+    created. Several processes may share the folder: entries are keyed by a hash of the program, compile
+    options and JAX/XLA versions, written once, and an entry that cannot be read (e.g. one being written by
+    another process) is recompiled with a warning, never used. Returns the folder in use, or None.
+    """
+    current = jax.config.jax_compilation_cache_dir
+    if current:
+        return current
+    path = cache_dir()
+    if path is None:
+        return None
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError:
+        return None
+    jax.config.update("jax_compilation_cache_dir", path)
+    if "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS" not in os.environ \
+            and jax.config.jax_persistent_cache_min_compile_time_secs == 1.0:      # JAX's default: not the user's
+        jax.config.update("jax_persistent_cache_min_compile_time_secs", CACHE_MIN_COMPILE_SECS)
+    return path
+
+
+enable_compilation_cache()

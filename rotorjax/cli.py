@@ -18,7 +18,6 @@ The same entry point runs as ``python -m rotorjax.cli ...``.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 
 import numpy as np
@@ -290,22 +289,6 @@ def build_parser():
     return p
 
 
-def _enable_compilation_cache():
-    """Keep compiled XLA programs on disk between runs of the command (most of a run's time is
-    compilation). ``ROTORJAX_CACHE_DIR`` sets the folder, ``ROTORJAX_CACHE_DIR=`` (empty) turns it off;
-    default ``~/.cache/rotorjax/xla``."""
-    import jax
-    path = os.environ.get("ROTORJAX_CACHE_DIR", os.path.join(os.path.expanduser("~"), ".cache", "rotorjax", "xla"))
-    if not path or jax.config.jax_compilation_cache_dir:
-        return
-    try:
-        os.makedirs(path, exist_ok=True)
-    except OSError:
-        return
-    jax.config.update("jax_compilation_cache_dir", path)
-    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.2)
-
-
 def main(argv=None):
     """Run the ``rotorjax`` command line.
 
@@ -321,8 +304,7 @@ def main(argv=None):
         file, invalid model or range), with a one-line message on standard
         error.
     """
-    parser = build_parser()
-    _enable_compilation_cache()
+    parser = build_parser()         # the compilation cache is on from `import rotorjax` (rotorjax._config)
     try:
         args = parser.parse_args(argv)
     except SystemExit as e:          # argparse: --help, --version, usage errors

@@ -12,14 +12,8 @@ import jax  # noqa: E402
 
 jax.config.update("jax_enable_x64", True)
 
-# compiled XLA programs are kept on disk between test runs (and shared with the CLI): compilation is most of
-# the suite's time. ROTORJAX_CACHE_DIR= (empty) turns it off.
-_cache = os.environ.get("ROTORJAX_CACHE_DIR", os.path.join(os.path.expanduser("~"), ".cache", "rotorjax", "xla"))
-if _cache:
-    os.makedirs(_cache, exist_ok=True)
-    jax.config.update("jax_compilation_cache_dir", _cache)
-    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.2)
-
+# compiled XLA programs are kept on disk between test runs (and shared with the CLI): `import rotorjax` turns
+# the persistent cache on (rotorjax._config.enable_compilation_cache); ROTORJAX_CACHE_DIR= (empty) turns it off.
 import rotorjax  # noqa: E402,F401
 
 

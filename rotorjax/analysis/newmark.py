@@ -100,61 +100,61 @@ def newton_ports(g, base, S, guess, atol, rtol, maxiter, ratio=None):
 
     def newton(f, x0):
         # simplified Newton (Hairer & Wanner, Solving ODEs II, 1996, section IV.8): the Jacobian is formed
-        # once per step at the predictor and its inverse reused, so an iteration costs one force evaluation;
-        # stop when the error estimate theta/(1 - theta) |dx|, theta = |dx_k| / |dx_k-1| the observed
-        # contraction (ibid. eq. 8.10), or |dx| on the first iteration, is below atol + rtol |x|
+        # once per step at the predictor and its inverse reused; stop when the error estimate
+        # theta/(1 - theta) |dx|, theta = |dx_k| / |dx_k-1| the observed contraction (ibid. eq. 8.10), or |dx|
+        # on the first iteration, is below atol + rtol |x|. Where the frozen Jacobian stops contracting (a
+        # journal near its clearance), full Newton restarts from the guess. Both phases run in ONE while loop
+        # that evaluates the forces with their Jacobian blocks once per iteration (phase 0: simplified, 1:
+        # full, 2: done): the force code appears once in the compiled program instead of three times.
         def tol(x):
             return atol + rtol * jnp.max(jnp.abs(x))
 
         def jac(blocks):
             return eye - jnp.einsum("pej,ejk->pek", Sb, blocks).reshape(p, p)
 
-        g0, blocks = _block_jacobian(g, x0)
-        Jinv = small_solve(jac(blocks), eye)
-
-        def update(it, x, gx, ndx0, Jinv, frozen=True):
-            dx = Jinv @ (x - base - S @ gx)
-            ndx = jnp.max(jnp.abs(dx))
-            theta = ndx / jnp.where(ndx0 > 0, ndx0, 1.0)
-            err = jnp.where((it > 0) & (theta < 1.0), theta / (1.0 - theta) * ndx, ndx)
-            if frozen:
-                err = jnp.where((it > 0) & (theta >= 1.0), jnp.inf, err)     # not contracting: give up
-            return it + 1, x - dx, ndx, err
-
-        def cond(c):
-            it, x, ndx, err = c
+        def cond_simplified(it, x, ndx, err):
             return (it < maxiter) & (err > tol(x)) & jnp.isfinite(ndx) & ~jnp.isposinf(err)
 
-        def cond_full(c):
-            it, x, ndx, err = c
+        def cond_full(it, x, ndx, err):
             return (it < maxiter) & (err > tol(x)) & jnp.isfinite(ndx)
 
+        def line_search(x, x1):
+            # halve the update until every journal stays inside its clearance (at most 12 halvings)
+            def halve(_, lam):
+                return jnp.where(jnp.max(ratio(x + lam * (x1 - x))) >= 1.0, 0.5 * lam, lam)
+            return jax.lax.fori_loop(0, 12, halve, jnp.ones(()))
+
         def body(c):
-            it, x, ndx, _ = c
-            return update(it, x, g(x), ndx, Jinv)
-
-        c = jax.lax.while_loop(cond, body, update(jnp.zeros((), int), x0, g0, jnp.zeros((), x0.dtype), Jinv))
-
-        # fallback where the frozen Jacobian stops contracting (a journal near its clearance): full Newton from
-        # the guess; under vmap this loop costs only while some member of the batch still needs it
-        def body_full(c):
-            it, x, ndx, _ = c
-            gx, bl = _block_jacobian(g, x)
-            it, x1, ndx, err = update(it, x, gx, ndx, small_solve(jac(bl), eye), frozen=False)
+            phase, it, x, ndx, _, Jinv = c
+            full = phase == 1
+            gx, blocks = _block_jacobian(g, x)
+            Jx = small_solve(jac(blocks), eye)
+            Jinv = jnp.where(full | (it == 0), Jx, Jinv)     # simplified: the inverse at the guess (it == 0)
+            dx = Jinv @ (x - base - S @ gx)
+            ndx1 = jnp.max(jnp.abs(dx))
+            theta = ndx1 / jnp.where(ndx > 0, ndx, 1.0)
+            err = jnp.where((it > 0) & (theta < 1.0), theta / (1.0 - theta) * ndx1, ndx1)
+            err = jnp.where(~full & (it > 0) & (theta >= 1.0), jnp.inf, err)     # not contracting: give up
+            x1 = x - dx
             if ratio is not None:
-                lam = jnp.ones(())
-                for _ in range(12):
-                    out = jnp.max(ratio(x + lam * (x1 - x))) >= 1.0
-                    lam = jnp.where(out, 0.5 * lam, lam)
+                lam = jnp.where(full, line_search(x, x1), 1.0)
                 x1 = x + lam * (x1 - x)
-                err = jnp.where(lam < 1.0, jnp.maximum(err, tol(x) * 2.0), err)     # a cut step is no convergence
-            return it, x1, ndx, err
+                err = jnp.where(lam < 1.0, jnp.maximum(err, tol(x) * 2.0), err)  # a cut step is no convergence
+            it1 = it + 1
+            # the simplified phase ends: converged -> done; otherwise full Newton from the guess
+            end0 = ~full & ~cond_simplified(it1, x1, ndx1, err)
+            restart = end0 & ~(err <= tol(x1))
+            phase1 = jnp.where(end0, jnp.where(restart, 1, 2), phase)
+            return (phase1, jnp.where(restart, 0, it1), jnp.where(restart, x0, x1),
+                    jnp.where(restart, 0.0, ndx1).astype(x0.dtype), jnp.where(restart, jnp.inf, err), Jinv)
 
-        ok1 = c[3] <= tol(c[1])
-        start = jax.tree_util.tree_map(lambda a, b: jnp.where(ok1, a, b), c,
-                                       (jnp.zeros((), int), x0, jnp.zeros((), x0.dtype), jnp.asarray(jnp.inf)))
-        c = jax.lax.while_loop(cond_full, body_full, start)
-        _, x, _, err = c
+        def cond(c):
+            phase, it, x, ndx, err, _ = c
+            return (phase == 0) | ((phase == 1) & cond_full(it, x, ndx, err))
+
+        c = jax.lax.while_loop(cond, body, (jnp.zeros((), int), jnp.zeros((), int), x0, jnp.zeros((), x0.dtype),
+                                            jnp.asarray(jnp.inf, x0.dtype), jnp.zeros((p, p), x0.dtype)))
+        _, _, x, _, err, _ = c
         ok = (err <= tol(x)) & jnp.all(jnp.isfinite(x))
         return x, ok.astype(float)          # float aux: custom_root's JVP rule rejects bool aux tangents
 

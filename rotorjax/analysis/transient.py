@@ -202,9 +202,13 @@ def _unbalance_force(pl, prof, t, th):
 
 
 # ------------------------------------------------------------------------------------------------ scan
+# XLA:CPU's MLIR fusion emitters compile the many small elementwise fusions of the force elements and their
+# Newton iterations several times slower than the classic emitters (measured: first transient call of the
+# 40-element SFD benchmark rotor 2.2x less compile time); the run time of these small kernels is the same.
+_COMPILE = {"xla_cpu_use_fusion_emitters": False}
 _plant_jit = jax.jit(lambda rotor, unbalance, gvec, loads, basis, U_key, base=None: _plant(
                          rotor, unbalance, gvec, loads, basis, U_key.a, base),
-                     static_argnames=("U_key",))
+                     static_argnames=("U_key",), compiler_options=_COMPILE)
 
 
 def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_out, beta, gamma, newton_tol,
@@ -344,7 +348,8 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
 
 
 _impl_jit = jax.jit(_impl, static_argnames=("method", "k", "n_out", "probe_idx", "store_velocity", "checkpoint",
-                                            "newton_maxiter", "force_fn", "base_coef"))
+                                            "newton_maxiter", "force_fn", "base_coef"),
+                    compiler_options=_COMPILE)
 
 
 # ------------------------------------------------------------------------------------------------ API
