@@ -17,7 +17,8 @@ import os
 
 import jax
 
-__all__ = ["require_x64", "enable_compilation_cache", "cache_dir"]
+__all__ = ["require_x64", "enable_compilation_cache", "cache_dir", "CPU_COMPILE_OPTIONS", "fast_compile_jit",
+           "use_fast_cpu_compile"]
 
 jax.config.update("jax_enable_x64", True)
 
@@ -77,3 +78,54 @@ def enable_compilation_cache():
 
 
 enable_compilation_cache()
+
+
+# ------------------------------------------------------------------------------------- XLA:CPU compile speed
+#: XLA:CPU's MLIR fusion emitters compile the many small elementwise fusions of rotorjax's programs (force
+#: elements, Newton iterations, mode tracking) several times slower than the classic emitters, with no gain in
+#: run time for kernels this small. Measured on the 2-core machine (loaded, interleaved runs): first transient of
+#: the 40-element SFD benchmark rotor 55 -> 28 s, the README main job 109 -> 67 s and 83 -> 50 s.
+CPU_COMPILE_OPTIONS = {"xla_cpu_use_fusion_emitters": False}
+_FLAG = "--xla_cpu_use_fusion_emitters=false"
+
+
+def fast_compile_jit(fun, **jit_kwargs):
+    """``jax.jit(fun, **jit_kwargs)`` compiled with :data:`CPU_COMPILE_OPTIONS` when called at top level.
+
+    JAX accepts ``compiler_options`` on top-level calls only: a call with traced arguments (inside a user's
+    ``jit``, ``grad`` or ``vmap``) or staged into an outer ``jit`` goes to the plain ``jax.jit`` (the outer
+    program's options apply).
+    """
+    top = jax.jit(fun, compiler_options=CPU_COMPILE_OPTIONS, **jit_kwargs)
+    nested = jax.jit(fun, **jit_kwargs)
+
+    def call(*args, **kwargs):
+        if any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((args, kwargs))):
+            return nested(*args, **kwargs)
+        try:
+            return top(*args, **kwargs)
+        except ValueError as e:
+            if "compiler_options" not in str(e):
+                raise
+            return nested(*args, **kwargs)
+
+    call.__wrapped__ = fun
+    call.__doc__ = fun.__doc__
+    call._cache_size = lambda: top._cache_size() + nested._cache_size()      # compiled programs (tests)
+    return call
+
+
+def use_fast_cpu_compile():
+    """Set :data:`CPU_COMPILE_OPTIONS` for the whole process through ``$XLA_FLAGS`` (unless it names the flag).
+
+    For programs that own their process (the ``rotorjax`` command, the test suite): XLA reads ``XLA_FLAGS``
+    once, when its first backend starts, so this must run before the first computation; returns False (and
+    changes nothing) when a backend is already running.
+    """
+    from jax._src import xla_bridge
+    if xla_bridge._backends:
+        return False
+    flags = os.environ.get("XLA_FLAGS", "")
+    if "xla_cpu_use_fusion_emitters" not in flags:
+        os.environ["XLA_FLAGS"] = (flags + " " + _FLAG).strip()
+    return True

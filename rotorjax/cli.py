@@ -304,6 +304,8 @@ def main(argv=None):
         file, invalid model or range), with a one-line message on standard
         error.
     """
+    from ._config import use_fast_cpu_compile
+    use_fast_cpu_compile()          # XLA:CPU classic emitters for the whole process (this command owns it)
     parser = build_parser()         # the compilation cache is on from `import rotorjax` (rotorjax._config)
     try:
         args = parser.parse_args(argv)

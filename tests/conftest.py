@@ -7,6 +7,10 @@ import pytest
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
+# XLA:CPU's classic fusion emitters: the suite is mostly compilation, and they compile rotorjax's many small
+# fusions about 2x faster (rotorjax._config.CPU_COMPILE_OPTIONS); set before JAX starts its backend
+if "xla_cpu_use_fusion_emitters" not in os.environ.get("XLA_FLAGS", ""):
+    os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " --xla_cpu_use_fusion_emitters=false").strip()
 
 import jax  # noqa: E402
 

@@ -191,6 +191,22 @@ def test_modal_reduction_accuracy_with_nonlinear_sfds():
     assert np.max(np.abs(Fr - Ff)) < 1e-3 * np.abs(Ff).max()
 
 
+def test_new_numbers_reuse_the_compiled_run():
+    """Only numbers change (speed, unbalance amount and phase, SFD viscosity, start angle): the reduced SFD run
+    of the test above is reused, nothing is compiled again, and the response does change."""
+    from rotorjax.analysis import transient as tr
+    first = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=[Unbalance(UNB_NODE, 2e-3)], basis=SFD_BASIS,
+                      **SFD_KW)
+    n_plant, n_run = tr._plant_jit._cache_size(), tr._impl_jit._cache_size()
+    el = [e.replace(viscosity=0.02) for e in SFDS]
+    kw = dict(SFD_KW, speed=350.0)
+    again = transient(SFD_ROTOR, SFD_T, elements=el, unbalance=[Unbalance(UNB_NODE, 3e-3, 0.5)], basis=SFD_BASIS,
+                      angle0=0.1, **kw)
+    assert (tr._plant_jit._cache_size(), tr._impl_jit._cache_size()) == (n_plant, n_run)
+    assert first.ok and again.ok
+    assert np.max(np.abs(np.asarray(again.q) - np.asarray(first.q))) > 0.1 * np.max(np.abs(np.asarray(first.q)))
+
+
 @pytest.mark.slow
 def test_gradient_through_transient_matches_central_differences():
     """d(mean orbit radius^2 at the disk)/d(SFD viscosity) through 10 000 Newmark steps with Newton

@@ -40,7 +40,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
+from .._config import fast_compile_jit, require_x64
 from .._pytree import pytree_dataclass
 from .._validate import finite, positive
 from ..model.assembly import _bearing_blocks
@@ -202,13 +202,11 @@ def _unbalance_force(pl, prof, t, th):
 
 
 # ------------------------------------------------------------------------------------------------ scan
-# XLA:CPU's MLIR fusion emitters compile the many small elementwise fusions of the force elements and their
-# Newton iterations several times slower than the classic emitters (measured: first transient call of the
-# 40-element SFD benchmark rotor 2.2x less compile time); the run time of these small kernels is the same.
-_COMPILE = {"xla_cpu_use_fusion_emitters": False}
-_plant_jit = jax.jit(lambda rotor, unbalance, gvec, loads, basis, U_key, base=None: _plant(
+# compiled with XLA:CPU's classic fusion emitters (rotorjax._config.fast_compile_jit): first transient call of the
+# 40-element SFD benchmark rotor 2x less compile time
+_plant_jit = fast_compile_jit(lambda rotor, unbalance, gvec, loads, basis, U_key, base=None: _plant(
                          rotor, unbalance, gvec, loads, basis, U_key.a, base),
-                     static_argnames=("U_key",), compiler_options=_COMPILE)
+                            static_argnames=("U_key",))
 
 
 def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_out, beta, gamma, newton_tol,
@@ -347,9 +345,8 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
     return obs, dict(status=carry["status"], fail_t=carry["fail_t"], fail_el=carry["fail_el"], q=qf, v=vf, h=h)
 
 
-_impl_jit = jax.jit(_impl, static_argnames=("method", "k", "n_out", "probe_idx", "store_velocity", "checkpoint",
-                                            "newton_maxiter", "force_fn", "base_coef"),
-                    compiler_options=_COMPILE)
+_impl_jit = fast_compile_jit(_impl, static_argnames=("method", "k", "n_out", "probe_idx", "store_velocity", "checkpoint",
+                                                     "newton_maxiter", "force_fn", "base_coef"))
 
 
 # ------------------------------------------------------------------------------------------------ API
