@@ -21,6 +21,7 @@ The same entry point runs as ``python -m rotorjax.cli ...``.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 import numpy as np
