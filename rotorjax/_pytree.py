@@ -1,11 +1,14 @@
-"""Frozen dataclasses registered as JAX pytrees.
+"""Frozen dataclasses registered as JAX pytrees, with static fields marked on the field.
 
-Fields listed in ``static`` become metadata (hashable, part of the treedef:
-changing them recompiles); every other field is a traced leaf.
+A field declared with :func:`static_field` (``node: int = static_field()``) is static metadata
+(hashable, part of the treedef: changing it recompiles); every other field is a traced leaf.
+Marking the field itself (as ``equinox.field(static=True)`` and ``jax_md.dataclasses.static_field()``
+do) means a misspelt name cannot silently turn a static field into a traced leaf.  The older
+``pytree_dataclass(static=("node",))`` spelling is still accepted, but every name in it must be a
+field of the class (a misspelling raises ``TypeError`` at import).
 
-Unflattening bypasses ``__init__``/``__post_init__``: validation runs once, when a
-user builds the object, never on the placeholders and tracers JAX passes around
-inside transformations.
+Unflattening bypasses ``__init__``/``__post_init__``: validation runs once, when a user builds the
+object, never on the placeholders JAX passes around inside transformations.
 """
 from __future__ import annotations
 
@@ -13,23 +16,42 @@ import dataclasses
 
 import jax
 
-__all__ = ["pytree_dataclass"]
+__all__ = ["pytree_dataclass", "static_field"]
+
+_STATIC = "rotorjax_static"
 
 
-def pytree_dataclass(static=()):
+def static_field(default=dataclasses.MISSING, **kwargs):
+    """A dataclass field that is static pytree metadata (topology, flags, names)."""
+    metadata = dict(kwargs.pop("metadata", None) or {})
+    metadata[_STATIC] = True
+    if default is not dataclasses.MISSING:
+        kwargs["default"] = default
+    return dataclasses.field(metadata=metadata, **kwargs)
+
+
+def pytree_dataclass(cls=None, *, static=()):
     """Class decorator: a frozen dataclass that is also a pytree.
+
+    Use bare (``@pytree_dataclass``) or called (``@pytree_dataclass()``); mark static fields with
+    :func:`static_field`.
 
     Parameters
     ----------
-    static : tuple of str
-        Names of fields that are static metadata (topology, flags).
+    static : tuple of str, optional
+        Further names of static fields (legacy spelling); each must be a field of the class.
     """
 
     def wrap(cls):
         cls = dataclasses.dataclass(frozen=True)(cls)
-        names = [f.name for f in dataclasses.fields(cls)]
-        data = tuple(n for n in names if n not in static)
-        meta = tuple(n for n in names if n in static)
+        fields = dataclasses.fields(cls)
+        names = [f.name for f in fields]
+        unknown = sorted(set(static) - set(names))
+        if unknown:
+            raise TypeError(f"pytree_dataclass({cls.__name__}): static names {unknown} are not fields")
+        is_static = {f.name: bool(f.metadata.get(_STATIC)) or f.name in static for f in fields}
+        data = tuple(n for n in names if not is_static[n])
+        meta = tuple(n for n in names if is_static[n])
 
         def flatten_with_keys(x):
             children = tuple((jax.tree_util.GetAttrKey(n), getattr(x, n)) for n in data)
@@ -58,6 +80,10 @@ def pytree_dataclass(static=()):
             return obj
 
         cls.replace = replace
+        cls._static_fields = meta
+        cls._data_fields = data
         return cls
 
+    if cls is not None:
+        return wrap(cls)
     return wrap

@@ -1,18 +1,49 @@
-"""Build-time validation helpers: clear ``ValueError`` naming field and value."""
+"""Validation of user values: a clear ``ValueError`` naming the field and the value.
+
+The rule for traced values (one rule, implemented once, by :func:`check`)
+-------------------------------------------------------------------------
+Constructors run under ``jit``, ``grad``, ``jacfwd``, ``vmap`` and ``lax.scan``, where numbers are
+tracers.  Every check therefore splits into what is *static* and what is a *value*:
+
+* **Types, shapes, dtypes and structure are always checked at build time**, traced or not: a bool,
+  string, complex or ``None`` where a real number is expected, a table of the wrong length, a node that
+  is not a non-negative integer.  These are properties of the trace, never of the numbers.
+* **Value conditions** (finite, positive, ordered, within a range) are written once as an array
+  predicate and given to :func:`check`.  With concrete values it raises ``ValueError`` at once, naming
+  the field and the value.  With traced values it inserts a run-time check (:func:`error_if`, a
+  ``jax.debug.callback``) that raises the same ``ValueError`` text when the compiled program runs on a
+  bad value: under ``jit`` JAX re-raises it as a ``JaxRuntimeError`` whose message contains the
+  ``ValueError`` line.  Nothing is skipped, and no check inspects tracers by hand.
+* Derived values (e.g. ``Material.G`` from ``E`` and ``nu``) are computed with ``jax.numpy`` so they
+  stay differentiable.
+
+All numbers are stored as float64 (``real``); with JAX's x64 mode off, building a model is refused
+(``rotorjax._config.require_x64``) rather than keeping float32 leaves.
+"""
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
+import jax
+import jax.numpy as jnp
 
-__all__ = ["finite", "positive", "nonnegative", "check_array"]
+__all__ = ["is_traced", "real", "check", "error_if", "finite", "positive", "nonnegative", "check_array",
+           "integer", "show", "speeds_array"]
 
 
-def _is_tracer(x):
-    import jax
-    return isinstance(x, jax.core.Tracer)
+def is_traced(x):
+    """True if any leaf of ``x`` is a JAX tracer (inside jit/grad/vmap/scan)."""
+    return any(isinstance(v, jax.core.Tracer) for v in jax.tree_util.tree_leaves(x))
+
+
+_is_tracer = is_traced  # old private name, still used by a few modules
 
 
 def show(value):
     """A short, plain rendering of a user value for error messages (``nan``, ``[1.0, 2.0]``)."""
+    if is_traced(value):
+        return "a traced value"
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -24,45 +55,151 @@ def show(value):
     return repr(arr.tolist())
 
 
-def finite(name, value):
-    """Check that ``value`` (scalar or array) is finite; return it unchanged."""
-    if _is_tracer(value):
+def real(name, value, ndim=None):
+    """``value`` as float64 (numpy for concrete values, jax for tracers); refuses non-real types.
+
+    Parameters
+    ----------
+    name : str
+        Field name for the message, e.g. ``'Bearing.kxx'``.
+    value : number, array or tracer
+    ndim : int or tuple of int, optional
+        Allowed numbers of dimensions (static check).
+
+    Raises
+    ------
+    ValueError
+        For bools, strings, complex numbers, ``None`` and other non-numeric values, and wrong ``ndim``.
+    """
+    if is_traced(value):
+        dt = jnp.result_type(value)
+        if dt == jnp.bool_:
+            raise ValueError(f"{name}: must be a real number, got a traced bool")
+        if jnp.issubdtype(dt, jnp.complexfloating):
+            raise ValueError(f"{name}: must be real, got a traced complex value")
+        out = jnp.asarray(value, dtype=jnp.float64)
+    else:
+        if value is None or isinstance(value, (str, bytes, bool, np.bool_)):
+            raise ValueError(f"{name}: must be a real number, got {value!r}")
+        if isinstance(value, numbers.Complex) and not isinstance(value, numbers.Real):
+            raise ValueError(f"{name}: must be real, got the complex value {value!r}")
+        try:
+            arr = np.asarray(value)
+        except Exception:  # ragged sequences and foreign objects  # noqa: BLE001
+            raise ValueError(f"{name}: must be a real number or array, got {value!r}") from None
+        if arr.dtype == np.bool_:
+            raise ValueError(f"{name}: must be real numbers, got booleans {value!r}")
+        if np.issubdtype(arr.dtype, np.complexfloating):
+            raise ValueError(f"{name}: must be real, got complex values {show(arr.real)} + i {show(arr.imag)}")
+        if not (np.issubdtype(arr.dtype, np.floating) or np.issubdtype(arr.dtype, np.integer)):
+            raise ValueError(f"{name}: must be a real number or array, got {value!r}")
+        out = arr.astype(np.float64)
+    if ndim is not None:
+        allowed = (ndim,) if isinstance(ndim, int) else tuple(ndim)
+        if np.ndim(out) not in allowed:
+            raise ValueError(f"{name}: expected {' or '.join(f'{d}-D' for d in allowed)} values, "
+                             f"got shape {np.shape(out)}")
+    return out
+
+
+def error_if(bad, text, value=None):
+    """Run-time check for traced values: raise ``ValueError(text)`` when any of ``bad`` is True.
+
+    ``bad`` is a traced boolean array; the check is a ``jax.debug.callback`` so it runs inside the
+    compiled program (and once per element under ``vmap``).
+    """
+    def cb(b, v):
+        b = np.asarray(b)
+        if np.any(b):
+            raise ValueError(f"{text}, got {show(v)}")
+
+    jax.debug.callback(cb, bad, bad if value is None else value)
+
+
+def check(name, value, ok, requirement):
+    """The one value check: ``ok(xp, v)`` must hold for every entry of ``v``, else ``ValueError``.
+
+    Parameters
+    ----------
+    name : str
+        Field name, e.g. ``'Bearing.cxx'``.
+    value : array or tuple of arrays
+        Given to ``ok`` (a tuple is unpacked into ``ok(xp, *value)``).
+    ok : callable
+        ``ok(xp, *values) -> bool array``, written with ``xp`` (``numpy`` for concrete values,
+        ``jax.numpy`` for tracers).
+    requirement : str
+        The message, e.g. ``'must be positive'``.
+
+    Concrete values raise ``ValueError(f"{name}: {requirement}, got {value}")`` now; traced values get
+    the same check at run time (:func:`error_if`).
+    """
+    vals = value if isinstance(value, tuple) else (value,)
+    shown = vals[0]
+    if is_traced(vals):
+        good = ok(jnp, *[jnp.asarray(v) for v in vals])
+        error_if(jnp.logical_not(jnp.all(good)), f"{name}: {requirement}", shown)
         return value
-    arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: must be finite, got {show(value)}")
+    with np.errstate(invalid="ignore"):
+        good = ok(np, *[np.asarray(v) for v in vals])
+    if not np.all(good):
+        raise ValueError(f"{name}: {requirement}, got {show(shown)}")
     return value
+
+
+def finite(name, value):
+    """Check that ``value`` (scalar or array) is real and finite; return it as float64."""
+    v = real(name, value)
+    check(name, v, lambda xp, x: xp.isfinite(x), "must be finite")
+    return v
 
 
 def positive(name, value):
-    """Check ``value > 0`` and finite."""
-    finite(name, value)
-    if not _is_tracer(value) and not np.all(np.asarray(value, dtype=float) > 0):
-        raise ValueError(f"{name}: must be positive, got {show(value)}")
-    return value
+    """Check ``value > 0`` and finite; return it as float64."""
+    v = finite(name, value)
+    check(name, v, lambda xp, x: x > 0, "must be positive")
+    return v
 
 
 def nonnegative(name, value):
-    """Check ``value >= 0`` and finite."""
-    finite(name, value)
-    if not _is_tracer(value) and not np.all(np.asarray(value, dtype=float) >= 0):
-        raise ValueError(f"{name}: must be non-negative, got {show(value)}")
-    return value
+    """Check ``value >= 0`` and finite; return it as float64."""
+    v = finite(name, value)
+    check(name, v, lambda xp, x: x >= 0, "must be non-negative")
+    return v
 
 
 def check_array(name, value, shape=None):
-    """Check an array is finite and (optionally) of a given shape."""
-    finite(name, value)
-    if shape is not None and not _is_tracer(value):
-        s = np.shape(value)
-        if s != tuple(shape):
-            raise ValueError(f"{name}: expected shape {tuple(shape)}, got {s}")
-    return value
+    """Check an array is real, finite and (optionally) of a given shape; return it as float64."""
+    v = finite(name, value)
+    if shape is not None and np.shape(v) != tuple(shape):
+        raise ValueError(f"{name}: expected shape {tuple(shape)}, got {np.shape(v)}")
+    return v
+
+
+def integer(name, value, minimum=0, optional=False):
+    """A static (Python) integer ``>= minimum``: node numbers, counts, indices (structure is static).
+
+    Refuses bools, non-integral numbers (``0.5``), strings and tracers with a ``ValueError``.
+    """
+    if value is None and optional:
+        return None
+    if is_traced(value):
+        raise ValueError(f"{name}: must be a static Python integer (structure is never traced), got a tracer")
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, numbers.Real)):
+        raise ValueError(f"{name}: must be a non-negative integer, got {value!r}")
+    if isinstance(value, numbers.Real) and not isinstance(value, numbers.Integral):
+        if not (np.isfinite(value) and float(value).is_integer()):
+            raise ValueError(f"{name}: must be a non-negative integer, got {value!r}")
+    v = int(value)
+    if v < minimum:
+        what = "a non-negative integer" if minimum == 0 else f"an integer >= {minimum}"
+        raise ValueError(f"{name}: must be {what}, got {value!r}")
+    return v
 
 
 def speeds_array(name, speeds):
     """Validate a speed grid: finite, non-negative, 1-D."""
-    if _is_tracer(speeds):
+    if is_traced(speeds):
         return speeds
     arr = np.atleast_1d(np.asarray(speeds, dtype=float))
     if arr.ndim != 1:

@@ -202,7 +202,7 @@ def _cmd_ucs(args):
             raise ValueError(f"--bearings: expected comma-separated bearing indices (e.g. 0,1), "
                              f"got {args.bearings!r}") from None
     rotor = _load(args.model)
-    if not rotor.bearings[0]:
+    if not rotor.n_bearings:
         raise ValueError(f"{args.model}: the model has no bearings; a critical speed map varies bearing stiffness")
     res = critical_speed_map(rotor, ks, n_modes=args.modes, bearings=bearings)
     sp = np.asarray(from_rads(np.asarray(res.speeds), args.unit))

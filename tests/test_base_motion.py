@@ -178,7 +178,7 @@ def test_overload_static_offset_equals_inertial_deflection():
     q_eq = np.asarray(static_equilibrium(R6, gravity=(-a[0], -a[1])).q)
     assert np.max(np.abs(q - q_eq)) < 1e-8 * np.max(np.abs(q_ref))
     reaction = np.zeros(2)
-    for b, node in zip(R6.bearings[0], (0, 6)):
+    for b, node in zip([R6.bearings.row(i) for i in range(R6.n_bearings)], (0, 6)):
         ix, iy = R6.dof_index(node, "x"), R6.dof_index(node, "y")
         reaction -= np.array([[b["kxx"], b["kxy"]], [b["kyx"], b["kyy"]]]) @ q[[ix, iy]]
     assert np.allclose(reaction, float(R6.mass) * a[:2], rtol=1e-10)

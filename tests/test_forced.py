@@ -273,7 +273,7 @@ def test_gradients_match_central_differences():
         rotor = ROTOR.with_bearing(0, cxx=c).with_shaft(outer_diameter=d)
         return unbalance_response(rotor, jnp.asarray([W]), (UNB[0].replace(amount=a), UNB[1])).major[0, probe]
 
-    c0, d0, a0 = ROTOR.bearings[0][0]["cxx"], ROTOR.shaft.outer_diameter, UNB[0].amount
+    c0, d0, a0 = ROTOR.bearings.row(0)["cxx"], ROTOR.shaft.outer_diameter, UNB[0].amount
     gc, gd, ga = jax.grad(amp, argnums=(0, 1, 2))(c0, d0, a0)
     for i in range(3):
         h = 1e-4 * float(c0[i])

@@ -42,13 +42,13 @@ def rotor():
 
 
 def start_50_percent_off(rotor):
-    return {(b, c): 1.5 * float(rotor.bearings[0][b][c]) for b in (0, 1) for c in COEFFS}
+    return {(b, c): 1.5 * float(rotor.bearings.row(b)[c]) for b in (0, 1) for c in COEFFS}
 
 
 def test_noise_free_recovery_from_a_start_50_percent_off(rotor):
     res = identify_bearings(rotor, measure(rotor), bearings=(0, 1), start=start_50_percent_off(rotor))
     for (b, c), v in res.coefficients.items():
-        truth = float(rotor.bearings[0][b][c])
+        truth = float(rotor.bearings.row(b)[c])
         tol = 1e-3 if c in ("kxx", "kyy", "cxx", "cyy") else 1e-2       # the 0.1 % / 1 %
         assert abs(v - truth) <= tol * abs(truth), (b, c, v, truth)
     assert res.residual_rms < 1e-12 * np.max(np.abs(measure(rotor)[0].values))
@@ -57,7 +57,7 @@ def test_noise_free_recovery_from_a_start_50_percent_off(rotor):
 def test_two_percent_noise_errors_within_reported_uncertainty(rotor):
     res = identify_bearings(rotor, measure(rotor, noise=0.02, seed=1), bearings=(0, 1),
                             start=start_50_percent_off(rotor))
-    z = np.array([(res.coefficients[k] - float(rotor.bearings[0][k[0]][k[1]])) / res.std[k] for k in res.names])
+    z = np.array([(res.coefficients[k] - float(rotor.bearings.row(k[0])[k[1]])) / res.std[k] for k in res.names])
     # with the known noise level the normalised errors are N(0, 1): at most 2 of 16 beyond 2 sigma
     # (expected 0.7), none beyond 3.5 sigma, and their spread is consistent with unit variance
     assert np.sum(np.abs(z) > 2.0) <= 2 and np.all(np.abs(z) < 3.5)

@@ -60,11 +60,11 @@ def measurements(q_list, sigma=None):
 
 
 def start_50_percent_off(rotor):
-    return {(b, c): 1.5 * float(rotor.bearings[0][b][c]) for b in (0, 1) for c in COEFFS}
+    return {(b, c): 1.5 * float(rotor.bearings.row(b)[c]) for b in (0, 1) for c in COEFFS}
 
 
 def truth(rotor, key):
-    return float(rotor.bearings[0][key[0]][key[1]])
+    return float(rotor.bearings.row(key[0])[key[1]])
 
 
 def test_noise_free_recovery_from_a_start_50_percent_off(rotor, clean):

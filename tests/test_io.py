@@ -82,13 +82,13 @@ def test_tabulated_example_matches_python_and_converts_rpm():
     assert rotor.n_nodes == 6 and rotor.n_dof == 6 * 4 + 2       # + the pedestal's x, y
     assert rotor.topology.n_supports == 1
     # the rpm table is stored in rad/s
-    stored = np.asarray(rotor.bearings[0][0]["speeds"])
+    stored = np.asarray(rotor.bearings.row(0)["speeds"])
     np.testing.assert_allclose(stored, [251.32741228718345, 628.3185307179587, 1005.3096491487338], rtol=1e-15)
     # interpolation at a tabulated speed and halfway between two
-    K, C = bearing_coefficients(rotor.bearings[0][0], 6000.0 * RPM)
+    K, C = bearing_coefficients(rotor.bearings.row(0), 6000.0 * RPM)
     np.testing.assert_allclose(np.asarray(K), [[6.0e6, 8.0e5], [-1.2e6, 8.0e6]], rtol=1e-12)
     np.testing.assert_allclose(np.asarray(C), [[4.8e3, 2.4e2], [2.4e2, 6.0e3]], rtol=1e-12)
-    K, _ = bearing_coefficients(rotor.bearings[0][0], 4200.0 * RPM)
+    K, _ = bearing_coefficients(rotor.bearings.row(0), 4200.0 * RPM)
     assert float(K[0, 0]) == pytest.approx(5.0e6, rel=1e-12)
     assert_same_rotor(rotor, ref, speeds=(0.0, 3000 * RPM, 7800 * RPM, 12000 * RPM))
 
@@ -113,12 +113,12 @@ speeds = [10.0, 20.0]
 kxx = [1e6, 2e6]
 """
     r = loads_model(text)
-    np.testing.assert_allclose(np.asarray(r.bearings[0][0]["speeds"]), np.array([10.0, 20.0]) * factor, rtol=1e-15)
+    np.testing.assert_allclose(np.asarray(r.bearings.row(0)["speeds"]), np.array([10.0, 20.0]) * factor, rtol=1e-15)
 
 
 def test_default_speed_unit_is_rad_per_s():
     r = loads_model(MINIMAL + "[[bearings]]\nnode = 0\nspeeds = [1.0, 2.0]\nkxx = [1e6, 2e6]\n")
-    np.testing.assert_array_equal(np.asarray(r.bearings[0][0]["speeds"]), [1.0, 2.0])
+    np.testing.assert_array_equal(np.asarray(r.bearings.row(0)["speeds"]), [1.0, 2.0])
 
 
 def _doc_block(marker, lang):

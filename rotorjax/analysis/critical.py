@@ -445,7 +445,7 @@ def critical_speed_map(rotor, stiffness, n_modes=4, bearings=None):
     """
     require_x64()
     positive("critical_speed_map.stiffness", np.asarray(stiffness, dtype=float))
-    nb = len(rotor.bearings[0])
+    nb = rotor.n_bearings
     bearings = tuple(range(nb)) if bearings is None else tuple(bearings)
     for i in bearings:
         if not 0 <= i < nb:

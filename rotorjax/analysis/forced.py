@@ -268,7 +268,7 @@ def _unbalance_impl(rotor, speeds, unbalances, basis, batch, tol):
     f0, ratio = unbalance_load(rotor, unbalances)
     freqs = ratio * speeds
     B = (f0 if basis is None else basis.T @ f0)[:, None]
-    X, rc, Kb, Cb = _sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    X, rc, Kb, Cb = _sweep(parts, rotor.bearings, speeds, freqs, B, batch)
     return _finish(rotor, parts, speeds, freqs, X, rc, Kb, Cb, freqs**2, basis, tol)
 
 
@@ -276,7 +276,7 @@ def _harmonic_impl(rotor, speed, freqs, F, basis, batch, tol):
     parts = _parts(rotor, basis)
     speeds = jnp.full_like(freqs, speed)
     B = (F if basis is None else basis.T @ F)[:, None]
-    X, rc, Kb, Cb = _sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    X, rc, Kb, Cb = _sweep(parts, rotor.bearings, speeds, freqs, B, batch)
     return _finish(rotor, parts, speeds, freqs, X, rc, Kb, Cb, jnp.ones_like(freqs), basis, tol)
 
 
@@ -286,7 +286,7 @@ def _frf_impl(rotor, speed, freqs, inp, out, basis, batch, tol):
     n = rotor.n_dof
     E = jnp.zeros((n, len(inp))).at[np.asarray(inp), np.arange(len(inp))].set(1.0)
     B = (E if basis is None else basis.T @ E).astype(complex)
-    X, rc, _, _ = _sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    X, rc, _, _ = _sweep(parts, rotor.bearings, speeds, freqs, B, batch)
     H = X[:, np.asarray(out), :] if basis is None else jnp.einsum("oi,pij->poj", basis[np.asarray(out)], X)
     sing = (rc < tol) | ~jnp.all(jnp.isfinite(H), axis=(1, 2))
     H = jnp.where(sing[:, None, None], jnp.nan, H)

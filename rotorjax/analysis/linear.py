@@ -92,7 +92,7 @@ def linear_model(rotor, basis=None):
     m = M.shape[0]
     stacked = solve(jnp.concatenate([K, Kc1, C, G, P.T], axis=1))
     MiK, MiKc1, MiC, MiG, MiP = jnp.split(stacked, np.cumsum([m, m, m, m]), axis=1)
-    return LinearModel(MiK=MiK, MiKc1=MiKc1, MiC=MiC, MiG=MiG, MiP=MiP, P=P, bearings=rotor.bearings[0],
+    return LinearModel(MiK=MiK, MiKc1=MiKc1, MiC=MiC, MiG=MiG, MiP=MiP, P=P, bearings=rotor.bearings,
                        T=T, n_full=rotor.n_dof)
 
 

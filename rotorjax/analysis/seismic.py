@@ -243,18 +243,17 @@ def bearing_response(rotor, result, bearings=None, clearance=None, offset=None):
     if result.v is None:
         raise ValueError("bearing_response.result: no velocities stored; run the transient with store_velocity=True")
     q, v = np.asarray(result.q), np.asarray(result.v)
-    brg = rotor.bearings[0]
     U, V, F = [], [], []
     for i in idx:
         cj, cs = _columns(rotor, result, i)
         u, ud = q[:, cj], v[:, cj]
         if cs is not None:
             u, ud = u - q[:, cs], ud - v[:, cs]
-        K, C = jax.vmap(lambda W, b=brg[i]: bearing_coefficients(b, W))(jnp.asarray(result.speed))
+        K, C = jax.vmap(lambda W, b=rotor.bearing(i): bearing_coefficients(b, W))(jnp.asarray(result.speed))
         F.append(-(np.einsum("tij,tj->ti", np.asarray(K), u) + np.einsum("tij,tj->ti", np.asarray(C), ud)))
         U.append(u)
         V.append(ud)
-    names = tuple(rotor.names[1][i] or f"bearing {i}" for i in idx)
+    names = tuple(rotor.names.bearings[i] or f"bearing {i}" for i in idx)
     return SeismicResult(t=np.asarray(result.t), displacement=np.stack(U, 1), velocity=np.stack(V, 1),
                          reaction=np.stack(F, 1), clearance=clearance, offset=offset, bearings=idx, names=names,
                          transient=result)

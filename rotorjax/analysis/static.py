@@ -470,29 +470,9 @@ def linearized_bearings(rotor, elements, speeds, gravity=None, loads=None, t=0.0
 
 
 def with_bearings(rotor, bearings):
-    """Copy of ``rotor`` with extra (ground or inter-shaft) bearings appended.
-
-    The core :class:`~rotorjax.Rotor` has no public way to add bearings to a
-    built model; this extends its static topology and bearing tuple the way
-    ``Rotor.build`` lays them out (bearings without ``support``).
-    """
-    from ..model.rotor import _bearing_leaves
-    topo = rotor.topology
-    brg, supp = rotor.bearings
-    nodes = list(topo.bearing_nodes)
-    leaves = list(brg)
-    for b in bearings:
-        if b.support is not None:
-            raise ValueError("with_bearings: bearings with a Support cannot be appended to a built rotor")
-        for f in (b.node, b.node2):
-            if f is not None and not 0 <= f < topo.n_nodes:
-                raise ValueError(f"with_bearings: node {f} does not exist (nodes 0..{topo.n_nodes - 1})")
-        nodes.append((b.node, -1 if b.node2 is None else b.node2, -1))
-        leaves.append(_bearing_leaves(b))
-    names = rotor.names if rotor.names else ((), ())
-    new_topo = topo.replace(bearing_nodes=tuple(nodes))
-    return rotor.replace(bearings=(tuple(leaves), supp), topology=new_topo,
-                         names=(names[0], tuple(names[1]) + tuple(b.name for b in bearings)))
+    """Copy of ``rotor`` with extra bearings appended (:func:`rotorjax.model.add_bearings`)."""
+    from ..model.edit import add_bearings
+    return add_bearings(rotor, bearings)
 
 
 def linearized_rotor(rotor, elements, speeds, gravity=None, loads=None, t=0.0):

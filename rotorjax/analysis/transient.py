@@ -508,7 +508,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     if base is not None and len(base) > 3:
         base, base_coef = tuple(base[:5]), base[5]
     pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, _Key(U), base)
-    obs, fin = _impl_jit(pl, rotor.bearings[0], bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),
+    obs, fin = _impl_jit(pl, rotor.bearings, bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),
                          jnp.asarray(t0, float), jnp.asarray(sp, float),
                          jnp.asarray(beta, float), jnp.asarray(gamma, float), jnp.asarray(newton_tol, float), md,
                          method=method, k=int(k), n_out=int(n_out), probe_idx=probe_idx,

@@ -41,7 +41,7 @@ import jax
 import jax.numpy as jnp
 
 from .._pytree import pytree_dataclass
-from .._validate import finite, nonnegative
+from .._validate import finite, integer, is_traced, nonnegative
 from ..model.shaft import _W as _GW
 from ..model.shaft import _XI as _GXI
 from ..model.shaft import _shape, shear_coefficient
@@ -104,25 +104,18 @@ class Unbalance:
             raise ValueError("Unbalance: give exactly one of node= (point unbalance) or element= "
                              "(distributed unbalance)")
         for f in ("node", "element"):
-            v = getattr(self, f)
-            if v is not None and (not isinstance(v, (int, np.integer)) or v < 0):
-                raise ValueError(f"Unbalance.{f}: must be a non-negative integer, got {v!r}")
+            object.__setattr__(self, f, integer(f"Unbalance.{f}", getattr(self, f), optional=True))
         shape = () if self.node is not None else (2,)
         for f in ("amount", "phase"):
-            v = getattr(self, f)
-            if not _is_tracer(v):
-                finite(f"Unbalance.{f}", v)
-                a = np.asarray(v, dtype=float)
-                if self.element is not None and a.ndim == 0:
-                    a = np.full(2, float(a))
-                if a.shape != shape:
-                    what = "a scalar" if not shape else "a scalar or a pair (left, right)"
-                    raise ValueError(f"Unbalance.{f}: must be {what}, got shape {a.shape}")
-                if f == "amount":
-                    nonnegative("Unbalance.amount", a)
-                object.__setattr__(self, f, jnp.asarray(a))
-            elif self.element is not None and jnp.ndim(v) == 0:
-                object.__setattr__(self, f, jnp.stack([v, v]))
+            a = finite(f"Unbalance.{f}", getattr(self, f))
+            if self.element is not None and a.ndim == 0:
+                a = jnp.stack([a, a]) if is_traced(a) else np.full(2, float(a))
+            if a.shape != shape:
+                what = "a scalar" if not shape else "a scalar or a pair (left, right)"
+                raise ValueError(f"Unbalance.{f}: must be {what}, got shape {a.shape}")
+            if f == "amount":
+                nonnegative("Unbalance.amount", a)
+            object.__setattr__(self, f, jnp.asarray(a))
 
     @classmethod
     def at_disk(cls, rotor, disk, amount, phase=0.0):

@@ -131,7 +131,7 @@ def _probe_index(rotor, probes):
 
 def check_bearings(rotor, bearings, coefficients, where):
     """Validate the bearings and coefficient names to fit; returns the ``(bearing, name)`` tuple."""
-    nb = len(rotor.bearings[0])
+    nb = rotor.n_bearings
     for b in bearings:
         if not 0 <= b < nb:
             raise ValueError(f"{where}.bearings: bearing {b} does not exist (rotor has {nb})")
@@ -151,15 +151,16 @@ def scaled_start(rotor, names, start, where):
     start = dict(start or {})
     x0, ref = [], []
     for b, c in names:
-        v = float(start.get((b, c), np.asarray(rotor.bearings[0][b][c])))
-        if rotor.bearings[0][b]["speeds"] is not None or np.ndim(rotor.bearings[0][b][c]):
+        brg = rotor.bearing(b)
+        v = float(start.get((b, c), np.asarray(getattr(brg, c))))
+        if brg.speeds is not None or np.ndim(getattr(brg, c)):
             raise ValueError(f"{where}: bearing {b} is tabulated; identify constant coefficients")
         if c in _DIRECT and v <= 0:
             raise ValueError(f"{where}.start: direct coefficient {c} of bearing {b} must start "
                              f"positive, got {v}")
         # scale of the coefficient: its own size, or that of the bearing's direct terms for a zero cross term
         kind = c[0]
-        scale = abs(v) if v != 0 else max(abs(float(start.get((b, kind + 'xx'), rotor.bearings[0][b][kind + 'xx']))), 1.0)
+        scale = abs(v) if v != 0 else max(abs(float(start.get((b, kind + 'xx'), getattr(brg, kind + 'xx')))), 1.0)
         ref.append(scale)
         x0.append(np.log(v / scale) if c in _DIRECT else v / scale)
     direct = np.asarray([c in _DIRECT for _, c in names])

@@ -23,6 +23,8 @@ import jax
 import jax.numpy as jnp
 
 from .._validate import finite, positive
+from ..model.edit import add_nodal
+from ..model.nodal import NodalElement
 from ..model.rotor import Rotor
 from .sensitivity import eigenvalues_at
 
@@ -100,13 +102,8 @@ def add_leakage(rotor, nodes, weights=None):
     w = (1.0,) * len(nodes) if weights is None else tuple(float(x) for x in weights)
     if len(w) != len(nodes):
         raise ValueError(f"add_leakage.weights: expected {len(nodes)} values, got {len(w)}")
-    topo = rotor.topology
-    n0 = len(topo.nodal_nodes)
-    z = jnp.zeros((len(nodes), 4, 4))
-    new_topo = topo.replace(nodal_nodes=topo.nodal_nodes + nodes)
-    r2 = rotor.replace(topology=new_topo, nodal_K=jnp.concatenate([rotor.nodal_K, z]),
-                       nodal_C=jnp.concatenate([rotor.nodal_C, z]), nodal_M=jnp.concatenate([rotor.nodal_M, z]))
-    return LeakageModel(rotor=r2, slots=tuple(range(n0, n0 + len(nodes))), weights=w)
+    r2, slots = add_nodal(rotor, [NodalElement(n) for n in nodes])
+    return LeakageModel(rotor=r2, slots=slots, weights=w)
 
 
 def leakage_rotor(model, q):

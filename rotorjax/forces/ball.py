@@ -41,7 +41,7 @@ import jax
 import jax.numpy as jnp
 
 from .._pytree import pytree_dataclass
-from .._validate import nonnegative, positive
+from .._validate import check, nonnegative, positive, show
 from .linear import ForceElement, check_node_fields, shaft_ratio
 
 __all__ = ["BallBearing", "intershaft_ball_bearing"]
@@ -99,16 +99,12 @@ class BallBearing(ForceElement):
         if isinstance(self.n_balls, bool) or int(self.n_balls) != self.n_balls or self.n_balls < 1:
             raise ValueError(f"BallBearing.n_balls: must be a positive integer, got {self.n_balls!r}")
         object.__setattr__(self, "n_balls", int(self.n_balls))
-        positive("BallBearing.contact_stiffness", self.contact_stiffness)
-        nonnegative("BallBearing.clearance", self.clearance)
-        positive("BallBearing.inner_radius", self.inner_radius)
-        positive("BallBearing.outer_radius", self.outer_radius)
-        if float(self.outer_radius) <= float(self.inner_radius):
-            raise ValueError(f"BallBearing.outer_radius: must exceed inner_radius ({self.inner_radius!r}), "
-                             f"got {self.outer_radius!r}")
-        positive("BallBearing.exponent", self.exponent)
-        nonnegative("BallBearing.damping", self.damping)
-        positive("BallBearing.smoothing", self.smoothing)
+        for f, rule in (("contact_stiffness", positive), ("clearance", nonnegative), ("inner_radius", positive),
+                        ("outer_radius", positive), ("exponent", positive), ("damping", nonnegative),
+                        ("smoothing", positive)):
+            object.__setattr__(self, f, rule(f"BallBearing.{f}", getattr(self, f)))
+        check("BallBearing.outer_radius", (self.outer_radius, self.inner_radius), lambda xp, ro, ri: ro > ri,
+              f"must exceed inner_radius ({show(self.inner_radius)})")
 
     def cage_ratio(self):
         """Cage speed per unit reference speed (eq. 13e)."""

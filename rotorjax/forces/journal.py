@@ -236,7 +236,7 @@ class ShortJournalBearing(ForceElement):
     def __post_init__(self):
         check_node_fields("ShortJournalBearing", self.node, self.node2)
         for f in ("radius", "length", "clearance", "viscosity"):
-            positive(f"ShortJournalBearing.{f}", getattr(self, f))
+            object.__setattr__(self, f, positive(f"ShortJournalBearing.{f}", getattr(self, f)))
 
     def omega_bar(self, speed):
         """Mean surface speed ``(omega_journal + omega_bush) / 2`` [rad/s] at reference speed ``speed``."""

@@ -46,7 +46,7 @@ import jax.numpy as jnp
 
 from .._pytree import pytree_dataclass
 from .._validate import finite
-from ..model.bearing import Bearing, bearing_coefficients
+from ..model.bearing import Bearing, bearing_coefficients, stack_bearings
 
 __all__ = ["ForceElement", "LinearBearingForce", "from_bearing", "from_rotor_bearing", "check_node_fields",
            "shaft_ratio"]
@@ -112,12 +112,11 @@ class ForceElement:
 
 
 def _mat2(name, value):
-    a = np.asarray(value, dtype=float)
+    a = finite(name, value)
     if a.ndim == 0:
-        a = a * np.eye(2)
+        a = a * jnp.eye(2)
     if a.shape != (2, 2):
         raise ValueError(f"{name}: expected a scalar or a 2x2 matrix, got shape {a.shape}")
-    finite(name, a)
     return jnp.asarray(a)
 
 
@@ -163,7 +162,7 @@ class TabulatedBearingForce(ForceElement):
     """
 
     node: int
-    coefficients: object      # dict kxx..cyy (+ speeds or None), the same dict a Rotor holds
+    coefficients: object      # a one-bearing BearingParams (the layout a Rotor holds)
     node2: int = None
     name: str = ""
 
@@ -193,8 +192,7 @@ def from_bearing(bearing):
         raise ValueError(f"from_bearing: expected a rotorjax.Bearing, got {type(bearing).__name__}")
     if bearing.support is not None:
         raise ValueError("from_bearing: bearings on a Support act on the support's DOFs; keep them in the Rotor")
-    from ..model.rotor import _bearing_leaves
-    return TabulatedBearingForce(node=int(bearing.node), coefficients=_bearing_leaves(bearing),
+    return TabulatedBearingForce(node=int(bearing.node), coefficients=stack_bearings([bearing]),
                                  node2=None if bearing.node2 is None else int(bearing.node2), name=bearing.name)
 
 
@@ -204,11 +202,12 @@ def from_rotor_bearing(rotor, i):
     Use it to move a linear bearing out of the linear model and into the list
     of force elements (remove it from the rotor to avoid counting it twice).
     """
-    brg, _ = rotor.bearings
-    if not 0 <= i < len(brg):
-        raise ValueError(f"from_rotor_bearing: bearing index {i} out of range (the rotor has {len(brg)})")
+    nb = rotor.n_bearings
+    if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= i < nb:
+        raise ValueError(f"from_rotor_bearing: bearing index {i!r} out of range (the rotor has {nb})")
     node, node2, s = rotor.topology.bearing_nodes[i]
     if s >= 0:
         raise ValueError("from_rotor_bearing: bearings on a Support act on the support's DOFs; keep them in the Rotor")
-    return TabulatedBearingForce(node=int(node), coefficients=dict(brg[i]), node2=None if node2 < 0 else int(node2),
-                                 name=rotor.names[1][i] if rotor.names else "")
+    return TabulatedBearingForce(node=int(node), coefficients=stack_bearings([rotor.bearings.row(i)]),
+                                 node2=None if node2 < 0 else int(node2),
+                                 name=rotor.names.bearings[i] if rotor.names.bearings else "")

@@ -69,9 +69,9 @@ class SqueezeFilmDamper(ForceElement):
     def __post_init__(self):
         check_node_fields("SqueezeFilmDamper", self.node, self.node2)
         for f in ("radius", "length", "clearance", "viscosity"):
-            positive(f"SqueezeFilmDamper.{f}", getattr(self, f))
-        nonnegative("SqueezeFilmDamper.centring_stiffness", self.centring_stiffness)
-        nonnegative("SqueezeFilmDamper.cage_damping", self.cage_damping)
+            object.__setattr__(self, f, positive(f"SqueezeFilmDamper.{f}", getattr(self, f)))
+        for f in ("centring_stiffness", "cage_damping"):
+            object.__setattr__(self, f, nonnegative(f"SqueezeFilmDamper.{f}", getattr(self, f)))
 
     def force(self, d, v, speed, t, angle=None):
         """Film + centring-spring force on the damper journal [N]."""

@@ -47,7 +47,7 @@ import numpy as np
 import jax.numpy as jnp
 
 from .._pytree import pytree_dataclass
-from .._validate import finite, positive
+from .._validate import check, finite, positive
 from .linear import ForceElement, check_node_fields
 
 __all__ = ["TiltingPadBearing"]
@@ -56,14 +56,13 @@ _UNITS = {"rad/s": 1.0, "rpm": 60.0 / (2.0 * math.pi), "hz": 1.0 / (2.0 * math.p
 
 
 def _poly_table(name, value):
-    a = np.asarray(value, dtype=float)
+    a = finite(name, value)
     if a.ndim == 0:
-        a = a * np.eye(2)
+        a = a * jnp.eye(2)
     if a.ndim == 2:
         a = a[:, :, None, None]
     if a.ndim != 4 or a.shape[:2] != (2, 2):
         raise ValueError(f"{name}: expected a 2x2 matrix or a (2, 2, p, q) polynomial table, got shape {a.shape}")
-    finite(name, a)
     return jnp.asarray(a)
 
 
@@ -126,9 +125,10 @@ class TiltingPadBearing(ForceElement):
         for f in ("k_max", "k_min", "c_max", "c_min"):
             object.__setattr__(self, f, _poly_table(f"TiltingPadBearing.{f}", getattr(self, f)))
         for f in ("speed_norm", "eps_norm"):
-            v = np.asarray(getattr(self, f), dtype=float)
-            if v.shape != (2,) or not v[1] > 0:
+            v = finite(f"TiltingPadBearing.{f}", getattr(self, f))
+            if v.shape != (2,):
                 raise ValueError(f"TiltingPadBearing.{f}: expected (mean, std) with std > 0, got {getattr(self, f)!r}")
+            check(f"TiltingPadBearing.{f}", v, lambda xp, x: x[1] > 0, "expected (mean, std) with std > 0")
             object.__setattr__(self, f, jnp.asarray(v))
         if self.speed_unit.lower() not in _UNITS:
             raise ValueError(f"TiltingPadBearing.speed_unit: use one of {sorted(_UNITS)}, got {self.speed_unit!r}")

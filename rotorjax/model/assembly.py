@@ -18,15 +18,16 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._config import require_x64
 from .._pytree import pytree_dataclass
-from .bearing import bearing_coefficients
+from .bearing import bearing_blocks
 from .disk import disk_matrices
 from .shaft import shaft_element_matrices
 
 __all__ = ["System", "assemble", "assemble_parts"]
 
 
-@pytree_dataclass(static=())
+@pytree_dataclass
 class System:
     """Assembled system matrices on the free DOFs at one speed.
 
@@ -89,20 +90,44 @@ def _scatter(n, dofs, blocks):
     return jnp.zeros((n, n)).at[r[mask], c[mask]].add(blocks[mask])
 
 
+_PORTS = np.array([[1.0, -1.0], [-1.0, 1.0]])   # journal minus other side (ground, node2 or support)
+
+
+def _port_blocks(A):
+    """(n_b, 2, 2) bearing matrices to (n_b, 4, 4) blocks on [journal x, y, other x, y]."""
+    return jnp.kron(jnp.asarray(_PORTS), A)
+
+
 def _bearing_blocks(bearings, speed):
-    """(n_b, 4, 4) stiffness and damping blocks on [journal x, y, other x, y]."""
-    if not bearings:
+    """(n_b, 4, 4) stiffness and damping blocks on [journal x, y, other x, y] (one vmapped kernel)."""
+    if not len(bearings):
         z = jnp.zeros((0, 4, 4))
         return z, z
-    KC = [bearing_coefficients(b, speed) for b in bearings]
-    Kb = jnp.stack([k for k, _ in KC])
-    Cb = jnp.stack([c for _, c in KC])
-    P = jnp.array([[1.0, -1.0], [-1.0, 1.0]])
-    return jnp.kron(P, Kb), jnp.kron(P, Cb)
+    K, C, _ = bearing_blocks(bearings, speed)
+    return _port_blocks(K), _port_blocks(C)
 
 
-def assemble_parts(rotor):
+def _bearing_mass_blocks(bearings, speed):
+    """(n_b, 4, 4) bearing mass (fluid-inertia) blocks on the bearing ports."""
+    if not len(bearings):
+        return jnp.zeros((0, 4, 4))
+    return _port_blocks(bearing_blocks(bearings, speed)[2])
+
+
+def _bearing_ports(idx):
+    return np.concatenate([idx["bj"], idx["bo"]], axis=1)
+
+
+def assemble_parts(rotor, speed=None):
     """Speed-independent parts of the model on all DOFs (before removing fixed ones).
+
+    Parameters
+    ----------
+    rotor : Rotor
+    speed : float, optional
+        Speed [rad/s] at which tabulated bearing mass coefficients are evaluated. Without it, a rotor
+        with tabulated (speed-dependent) bearing masses is refused: its mass matrix has no
+        speed-independent part.
 
     Returns
     -------
@@ -139,22 +164,26 @@ def assemble_parts(rotor):
         M = M + _scatter(n, idx["ndofs"], rotor.nodal_M)
         K = K + _scatter(n, idx["ndofs"], rotor.nodal_K)
         C = C + _scatter(n, idx["ndofs"], rotor.nodal_C)
-    supports = rotor.bearings[1]
-    if supports:
-        sm = jnp.stack([jnp.diag(jnp.stack([sp.m, sp.m])) for sp in supports])
-        sk = jnp.stack([jnp.diag(jnp.stack([sp.kxx, sp.kyy])) for sp in supports])
-        sc = jnp.stack([jnp.diag(jnp.stack([sp.cxx, sp.cyy])) for sp in supports])
-        M = M + _scatter(n, idx["sdofs"], sm)
-        K = K + _scatter(n, idx["sdofs"], sk)
-        C = C + _scatter(n, idx["sdofs"], sc)
+    sp = rotor.supports
+    if topo.n_supports:
+        diag = jax.vmap(lambda a, b: jnp.diag(jnp.stack([a, b])))
+        M = M + _scatter(n, idx["sdofs"], diag(sp.m, sp.m))
+        K = K + _scatter(n, idx["sdofs"], diag(sp.kxx, sp.kyy))
+        C = C + _scatter(n, idx["sdofs"], diag(sp.cxx, sp.cyy))
+    if len(rotor.bearings):
+        if speed is None and rotor.bearings.mass_varies:
+            raise ValueError("assemble_parts: the rotor has tabulated (speed-dependent) bearing mass coefficients "
+                             "(Bearing.mxx ... myy); this analysis needs a speed-independent mass matrix. Use "
+                             "constant mass coefficients, or an analysis built on assemble(rotor, speed).")
+        M = M + _scatter(n, _bearing_ports(idx), _bearing_mass_blocks(rotor.bearings, 0.0 if speed is None else speed))
     return dict(M=M, K0=K, C0=C, G=G, Kc1=Kc1, Kh=Kh)
 
 
 def bearing_matrices(rotor, speed):
     """Bearing stiffness and damping on all DOFs at ``speed`` (n_all x n_all each)."""
     idx = _index_maps(rotor.topology)
-    Kb, Cb = _bearing_blocks(rotor.bearings[0], speed)
-    ports = np.concatenate([idx["bj"], idx["bo"]], axis=1)
+    Kb, Cb = _bearing_blocks(rotor.bearings, speed)
+    ports = _bearing_ports(idx)
     n = idx["n_all"]
     return _scatter(n, ports, Kb), _scatter(n, ports, Cb)
 
@@ -164,7 +193,7 @@ def _free(A, free):
 
 
 def _assemble(rotor, speed):
-    p = assemble_parts(rotor)
+    p = assemble_parts(rotor, speed)
     Kb, Cb = bearing_matrices(rotor, speed)
     free = _index_maps(rotor.topology)["free"]
     K = p["K0"] + Kb + speed * p["Kc1"] + p["Kh"]
@@ -192,6 +221,12 @@ def assemble(rotor, speed=0.0):
     Notes
     -----
     Compiled with ``jax.jit`` (one compilation per topology); traceable inside
-    other transformations.
+    other transformations. Bearing mass coefficients (tabulated ones too) enter ``M`` at ``speed``.
+
+    Raises
+    ------
+    RuntimeError
+        If JAX's float64 mode is off.
     """
-    return _assemble_jit(rotor, jnp.asarray(speed, dtype=float))
+    require_x64()
+    return _assemble_jit(rotor, jnp.asarray(speed, dtype=jnp.float64))

@@ -5,8 +5,8 @@ import math
 
 import jax.numpy as jnp
 
-from .._pytree import pytree_dataclass
-from .._validate import positive, nonnegative
+from .._pytree import pytree_dataclass, static_field
+from .._validate import show, check, integer, nonnegative, positive
 from .material import Material
 
 __all__ = ["Disk", "disk_matrices"]
@@ -24,7 +24,7 @@ def disk_matrices(m, Id, Ip):
     return M, G
 
 
-@pytree_dataclass(static=("node", "name"))
+@pytree_dataclass
 class Disk:
     """Rigid disk at a node.
 
@@ -41,18 +41,17 @@ class Disk:
     name : str, optional
     """
 
-    node: int
-    m: object
-    Id: object
-    Ip: object
-    name: str = ""
+    node: int = static_field()
+    m: object = None
+    Id: object = None
+    Ip: object = None
+    name: str = static_field("")
 
     def __post_init__(self):
-        if int(self.node) != self.node or self.node < 0:
-            raise ValueError(f"Disk.node: must be a non-negative integer, got {self.node!r}")
-        positive("Disk.m", self.m)
-        nonnegative("Disk.Id", self.Id)
-        nonnegative("Disk.Ip", self.Ip)
+        object.__setattr__(self, "node", integer("Disk.node", self.node))
+        object.__setattr__(self, "m", positive("Disk.m", self.m))
+        object.__setattr__(self, "Id", nonnegative("Disk.Id", self.Id))
+        object.__setattr__(self, "Ip", nonnegative("Disk.Ip", self.Ip))
 
     @classmethod
     def from_geometry(cls, node, material, width, outer_diameter, inner_diameter=0.0, name=""):
@@ -72,12 +71,11 @@ class Disk:
         """
         if not isinstance(material, Material):
             raise ValueError(f"Disk.material: expected a Material, got {material!r}")
-        positive("Disk.width", width)
-        positive("Disk.outer_diameter", outer_diameter)
-        nonnegative("Disk.inner_diameter", inner_diameter)
-        if float(inner_diameter) >= float(outer_diameter):
-            raise ValueError(f"Disk.inner_diameter: must be below outer_diameter ({outer_diameter!r}), "
-                             f"got {inner_diameter!r}")
+        width = positive("Disk.width", width)
+        outer_diameter = positive("Disk.outer_diameter", outer_diameter)
+        inner_diameter = nonnegative("Disk.inner_diameter", inner_diameter)
+        check("Disk.inner_diameter", (inner_diameter, outer_diameter), lambda xp, di, do: di < do,
+              f"must be below outer_diameter ({show(outer_diameter)})")
         R2, r2 = (outer_diameter / 2) ** 2, (inner_diameter / 2) ** 2
         m = material.rho * math.pi * width * (R2 - r2)
         Ip = 0.5 * m * (R2 + r2)

@@ -1,15 +1,15 @@
 """Isotropic linear-elastic material."""
 from __future__ import annotations
 
-from .._pytree import pytree_dataclass
-from .._validate import positive, finite
+from .._pytree import pytree_dataclass, static_field
+from .._validate import check, finite, is_traced, positive, real, show
 
 __all__ = ["Material"]
 
 _DEFAULT_NU = 0.3
 
 
-@pytree_dataclass(static=("name",))
+@pytree_dataclass
 class Material:
     """Isotropic material.
 
@@ -30,38 +30,38 @@ class Material:
 
     Notes
     -----
-    All numeric fields are traced pytree leaves: ``jax.grad`` works through
-    ``E``, ``G`` and ``rho``.
+    All numeric fields are traced pytree leaves (float64): ``jax.grad`` works through
+    ``E``, ``G`` and ``rho``, and a Material can be built inside ``jit``/``grad``/``vmap``
+    (value checks on traced numbers run at run time, see :mod:`rotorjax._validate`).
     """
 
     E: object
     rho: object
     G: object = None
     nu: object = None
-    name: str = "material"
+    name: str = static_field("material")
 
     def __post_init__(self):
-        positive("Material.E", self.E)
-        positive("Material.rho", self.rho)
+        E = positive("Material.E", self.E)
+        rho = positive("Material.rho", self.rho)
         nu, G = self.nu, self.G
+        in_range = lambda xp, v: (v > -1.0) & (v < 0.5)  # noqa: E731
         if nu is not None:
-            finite("Material.nu", nu)
-            if not (-1.0 < float(nu) < 0.5):
-                raise ValueError(f"Material.nu: Poisson ratio must lie in (-1, 0.5), got {nu!r}")
+            nu = finite("Material.nu", nu)
+            check("Material.nu", nu, in_range, "Poisson ratio must lie in (-1, 0.5)")
         if G is not None:
-            positive("Material.G", G)
+            G = positive("Material.G", G)
         if G is None:
             nu = _DEFAULT_NU if nu is None else nu
-            G = self.E / (2.0 * (1.0 + nu))
+            G = E / (2.0 * (1.0 + nu))
         elif nu is None:
-            nu = self.E / (2.0 * G) - 1.0
-            if not (-1.0 < float(nu) < 0.5):
-                raise ValueError(
-                    f"Material.G: G={G!r} with E={self.E!r} implies Poisson ratio {float(nu):.4g} outside (-1, 0.5)")
+            nu = E / (2.0 * G) - 1.0
+            nu_s = "" if is_traced(nu) else f" {float(nu):.4g}"
+            check("Material.G", nu, in_range, f"G={show(G)} with E={show(E)} implies Poisson ratio{nu_s} outside (-1, 0.5)")
         else:
-            G_nu = self.E / (2.0 * (1.0 + nu))
-            if abs(float(G) - float(G_nu)) > 1e-3 * float(G_nu):
-                raise ValueError(
-                    f"Material.G: G={G!r} disagrees with E={self.E!r}, nu={nu!r} (which give G={float(G_nu):.6g})")
-        object.__setattr__(self, "G", G)
-        object.__setattr__(self, "nu", nu)
+            G_nu = E / (2.0 * (1.0 + nu))
+            check("Material.G", (G, G_nu), lambda xp, g, g_nu: xp.abs(g - g_nu) <= 1e-3 * g_nu,
+                  f"G={show(G)} disagrees with E={show(E)}, nu={show(nu)} (which give G={show(G_nu)}; "
+                  f"they must agree to 0.1 %)")
+        for f, v in (("E", E), ("rho", rho), ("G", G), ("nu", nu)):
+            object.__setattr__(self, f, real(f"Material.{f}", v))

@@ -4,13 +4,13 @@ from __future__ import annotations
 import numpy as np
 import jax.numpy as jnp
 
-from .._pytree import pytree_dataclass
-from .._validate import check_array, positive, nonnegative, finite
+from .._pytree import pytree_dataclass, static_field
+from .._validate import check, check_array, finite, integer, nonnegative, positive
 
 __all__ = ["NodalElement", "point_mass", "magnetic_pull"]
 
 
-@pytree_dataclass(static=("node", "name"))
+@pytree_dataclass
 class NodalElement:
     """A 4x4 stiffness/damping/mass element between a node's DOFs (x, y, alpha, beta) and ground.
 
@@ -23,27 +23,26 @@ class NodalElement:
     name : str, optional
     """
 
-    node: int
+    node: int = static_field()
     K: object = None
     C: object = None
     M: object = None
-    name: str = ""
+    name: str = static_field("")
 
     def __post_init__(self):
-        if int(self.node) != self.node or self.node < 0:
-            raise ValueError(f"NodalElement.node: must be a non-negative integer, got {self.node!r}")
+        object.__setattr__(self, "node", integer("NodalElement.node", self.node))
         for f in ("K", "C", "M"):
             v = getattr(self, f)
             v = np.zeros((4, 4)) if v is None else v
-            check_array(f"NodalElement.{f}", v, (4, 4))
-            object.__setattr__(self, f, jnp.asarray(v, dtype=float))
-        if not np.allclose(np.asarray(self.M), np.asarray(self.M).T):
-            raise ValueError("NodalElement.M: must be symmetric")
+            v = check_array(f"NodalElement.{f}", v, (4, 4))
+            object.__setattr__(self, f, jnp.asarray(v, dtype=jnp.float64))
+        check("NodalElement.M", self.M, lambda xp, m: xp.abs(m - m.T) <= 1e-8 * (1.0 + xp.abs(m)),
+              "must be symmetric")
 
 
 def point_mass(node, m, name=""):
     """A point mass ``m`` [kg] at ``node`` (translations only)."""
-    positive("point_mass.m", m)
+    m = positive("point_mass.m", m)
     return NodalElement(node=node, M=jnp.diag(jnp.array([1.0, 1.0, 0.0, 0.0])) * m, name=name)
 
 
@@ -65,9 +64,9 @@ def magnetic_pull(node, k_m, offset, rim_length, name="magnetic pull"):
     rim_length : float
         Rotor rim length h [m].
     """
-    finite("magnetic_pull.k_m", k_m)
-    finite("magnetic_pull.offset", offset)
-    positive("magnetic_pull.rim_length", rim_length)
+    k_m = finite("magnetic_pull.k_m", k_m)
+    offset = finite("magnetic_pull.offset", offset)
+    rim_length = positive("magnetic_pull.rim_length", rim_length)
     h, l = rim_length, offset
     gam = ((h / 2 + l) ** 3 + (h / 2 - l) ** 3) / (3.0 * h)
     K = k_m * jnp.array([[1.0, 0, 0, l], [0, 1.0, -l, 0], [0, -l, gam, 0], [l, 0, 0, gam]])
@@ -79,7 +78,8 @@ def magnetic_stiffness(S_s, r_s, h, p, air_gap, mu0=4e-7 * np.pi):
 
     The attraction is destabilising, so use ``-magnetic_stiffness(...)`` as ``k_m``.
     """
-    positive("magnetic_stiffness.air_gap", air_gap)
-    positive("magnetic_stiffness.p", p)
-    nonnegative("magnetic_stiffness.S_s", S_s)
+    air_gap = positive("magnetic_stiffness.air_gap", air_gap)
+    p = positive("magnetic_stiffness.p", p)
+    S_s = nonnegative("magnetic_stiffness.S_s", S_s)
+    r_s, h = finite("magnetic_stiffness.r_s", r_s), finite("magnetic_stiffness.h", h)
     return mu0 * S_s**2 * r_s**3 * h * np.pi / (2.0 * p**2 * air_gap**2)

@@ -9,24 +9,28 @@ recompiles; changing numbers does not.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
+from typing import NamedTuple
 
 import numpy as np
 import jax.numpy as jnp
 
-from .._pytree import pytree_dataclass
-from .._validate import finite
-from .bearing import Bearing
+from .._config import require_x64
+from .._pytree import pytree_dataclass, static_field
+from .._validate import check, finite, integer, is_traced, real
+from .bearing import (COEFFICIENTS, Bearing, BearingParams, SupportParams, _pad_table, stack_bearings,
+                      stack_supports, warn_duplicates)
 from .disk import Disk
 from .nodal import NodalElement
 from .shaft import ShaftElement
 
-__all__ = ["Rotor", "ShaftParams", "DiskParams", "Topology", "DOF_NAMES"]
+__all__ = ["Rotor", "ShaftParams", "DiskParams", "Topology", "Names", "DOF_NAMES", "node_positions"]
 
 DOF_NAMES = ("x", "y", "alpha", "beta")
 
 
-@pytree_dataclass(static=())
+@pytree_dataclass
 class ShaftParams:
     """Shaft-element parameters stacked over elements (each field shape ``(n_elements,)``)."""
 
@@ -47,7 +51,7 @@ class ShaftParams:
     inertia: object
 
 
-@pytree_dataclass(static=())
+@pytree_dataclass
 class DiskParams:
     """Disk parameters stacked over disks (shape ``(n_disks,)``)."""
 
@@ -56,15 +60,20 @@ class DiskParams:
     Ip: object
 
 
-@pytree_dataclass(static=())
+@pytree_dataclass
 class Topology:
-    """Hashable static topology of a rotor (never traced)."""
+    """Hashable static topology of a rotor (never traced).
+
+    ``node_position`` is the build-time axial layout, kept only for drawing: it takes no part in
+    equality or hashing (rotors that differ only in lengths share every compiled program) and is
+    ``None`` for rotors built under a transformation; :attr:`Rotor.nodes_pos` follows the traced
+    element lengths.
+    """
 
     n_nodes: int
     element_nodes: tuple      # (n_el,) left node of each element
     element_shaft: tuple      # (n_el,) shaft index of each element
     node_shaft: tuple         # (n_nodes,) shaft index of each node
-    node_position: tuple      # (n_nodes,) axial coordinate [m] at build time (for plots)
     disk_nodes: tuple
     bearing_nodes: tuple      # (node, node2 or -1, support index or -1)
     nodal_nodes: tuple
@@ -72,9 +81,39 @@ class Topology:
     fixed: tuple              # global DOF indices removed from the model
     n_dof_all: int            # 4 n_nodes + 2 n_supports
     free: tuple               # retained global DOF indices
+    node_position: tuple = dataclasses.field(default=None, compare=False)
 
 
-@pytree_dataclass(static=("topology", "names"))
+class Names(NamedTuple):
+    """Labels of a rotor's disks and bearings (static)."""
+
+    disks: tuple = ()
+    bearings: tuple = ()
+
+
+def node_positions(topology, L):
+    """Axial node positions [m] from the element lengths ``L`` (traceable): a cumulative sum per shaft.
+
+    Each shaft starts at 0. Returns an ``(n_nodes,)`` array.
+    """
+    left = np.asarray(topology.element_nodes, dtype=int)
+    esh = np.asarray(topology.element_shaft, dtype=int)
+    nsh = np.asarray(topology.node_shaft, dtype=int)
+    k = np.arange(topology.n_nodes)
+    A = (nsh[:, None] == esh[None, :]) & (left[None, :] < k[:, None])      # (n_nodes, n_el)
+    return jnp.asarray(A, dtype=jnp.float64) @ jnp.asarray(L, dtype=jnp.float64)
+
+
+def _stack(vals):
+    """Stack scalars (concrete or traced) into a float64 array (n,)."""
+    if not vals:
+        return jnp.zeros((0,))
+    if is_traced(vals):
+        return jnp.stack([jnp.asarray(v, dtype=jnp.float64) for v in vals])
+    return jnp.asarray(np.asarray([np.asarray(v, dtype=np.float64) for v in vals]))
+
+
+@pytree_dataclass
 class Rotor:
     """A rotor-bearing model.
 
@@ -85,183 +124,71 @@ class Rotor:
         explicit ``n`` follow the previous element of their shaft.
     disks : sequence of Disk
     bearings : sequence of Bearing
+        Two bearings on one journal (same node and other side) are allowed, and add, with a warning.
     nodal : sequence of NodalElement
         Point masses, 4x4 springs, magnetic pull.
     fixed : sequence of (node, dof)
-        DOFs removed from the model (rigid constraints), ``dof`` one of
+        DOFs removed from the model (rigid constraints), ``node`` an integer, ``dof`` one of
         ``'x', 'y', 'alpha', 'beta'``.
     speed_ratios : sequence of float, optional
         Speed of each shaft divided by the reference speed (negative for
         counter-rotation, zero refused; default 1 for every shaft). Gyroscopic
         and internal damping terms of a shaft and its disks are scaled by its speed.
 
+    Attributes
+    ----------
+    shaft : ShaftParams
+        Element parameters stacked over elements, each ``(n_elements,)``.
+    disks : DiskParams
+        Disk parameters, each ``(n_disks,)``.
+    bearings : BearingParams
+        The 12 coefficients of every bearing, each ``(n_bearings, n_table)``, with their speeds.
+    supports : SupportParams
+        Pedestal parameters, each ``(n_supports,)``.
+    nodal_K, nodal_C, nodal_M : (n_nodal, 4, 4) arrays
+    speed_ratios : (n_shafts,) array
+    topology : Topology (static)
+    names : Names (static)
+        ``names.disks`` and ``names.bearings``.
+
     Raises
     ------
     ValueError
         For invalid parts, among them a bearing with ``node2`` whose two nodes
         lie on the same shaft (an inter-shaft bearing must join two shafts).
+    RuntimeError
+        If JAX's float64 mode is off (``rotorjax._config.require_x64``).
 
     Notes
     -----
-    Construct from the public constructors; inside transformed functions, change
-    numbers with :meth:`with_shaft`, :meth:`with_disks`, :meth:`with_bearing`
-    (these skip validation so they accept tracers).
+    The constructor is traceable: every number may be a tracer (build the rotor inside
+    ``jit``/``grad``/``vmap``); structure (node numbers, counts, flags, table lengths) is static
+    and changing it recompiles. Value checks on traced numbers run at run time
+    (:mod:`rotorjax._validate`). :meth:`with_shaft`, :meth:`with_disks` and :meth:`with_bearing`
+    change numbers of a built rotor.
     """
 
     shaft: ShaftParams
     disks: DiskParams
-    bearings: tuple
+    bearings: BearingParams
+    supports: SupportParams
     nodal_K: object
     nodal_C: object
     nodal_M: object
     speed_ratios: object
-    topology: Topology
-    names: tuple = ()
+    topology: Topology = static_field()
+    names: Names = static_field(Names())
 
-    # ------------------------------------------------------------------ build
+    def __init__(self, elements, disks=(), bearings=(), nodal=(), fixed=(), speed_ratios=None):
+        require_x64()
+        fields = _build(list(elements), list(disks), list(bearings), list(nodal), list(fixed), speed_ratios)
+        for k, v in fields.items():
+            object.__setattr__(self, k, v)
+
     @classmethod
     def build(cls, elements, disks=(), bearings=(), nodal=(), fixed=(), speed_ratios=None):
-        """Validate the parts and build the model (same as calling :class:`Rotor` with them)."""
-        elements, disks, bearings, nodal = list(elements), list(disks), list(bearings), list(nodal)
-        if not elements:
-            raise ValueError("Rotor.elements: a rotor needs at least one shaft element")
-        for i, e in enumerate(elements):
-            if not isinstance(e, ShaftElement):
-                raise ValueError(f"Rotor.elements[{i}]: expected a ShaftElement, got {type(e).__name__}")
-        # --- node numbering, shaft by shaft
-        n_shafts = max(e.shaft for e in elements) + 1
-        used = set(e.shaft for e in elements)
-        if used != set(range(n_shafts)):
-            raise ValueError(f"Rotor.elements: shaft indices must be 0..{n_shafts - 1} without gaps, got {sorted(used)}")
-        left, nxt, next_free = [], {}, 0
-        for i, e in enumerate(elements):
-            if e.n is not None:
-                n = int(e.n)
-            elif e.shaft in nxt:
-                n = nxt[e.shaft]
-            else:
-                n = next_free if e.shaft == 0 or not left else max(max(left) + 2, next_free)
-            left.append(n)
-            nxt[e.shaft] = n + 1
-            next_free = max(next_free, n + 2)
-        for sh in range(n_shafts):
-            ln = sorted(n for n, e in zip(left, elements) if e.shaft == sh)
-            if len(set(ln)) != len(ln):
-                raise ValueError(f"Rotor.elements: two elements of shaft {sh} start at the same node")
-            gaps = [b for a, b in zip(ln, ln[1:]) if b != a + 1]
-            if gaps:
-                raise ValueError(f"Rotor.elements: shaft {sh} is not one connected chain of elements "
-                                 f"(no element ends at node {gaps[0]}); give it another shaft index")
-        n_nodes = max(left) + 2
-        node_shaft = [-1] * n_nodes
-        pos = [None] * n_nodes
-        for i, (e, n) in enumerate(zip(elements, left)):
-            for k in (n, n + 1):
-                if node_shaft[k] not in (-1, e.shaft):
-                    raise ValueError(f"Rotor.elements[{i}]: node {k} already belongs to shaft {node_shaft[k]}")
-                node_shaft[k] = e.shaft
-            if pos[n] is None:
-                pos[n] = 0.0
-            pos[n + 1] = pos[n] + float(e.L)
-        for k in range(n_nodes):
-            if node_shaft[k] == -1:
-                raise ValueError(f"Rotor.elements: node {k} is not connected to any element")
-        # --- speed ratios
-        if speed_ratios is None:
-            speed_ratios = [1.0] * n_shafts
-        speed_ratios = np.asarray(speed_ratios, dtype=float).reshape(-1)
-        if speed_ratios.size != n_shafts:
-            raise ValueError(f"Rotor.speed_ratios: expected {n_shafts} values (one per shaft), got {speed_ratios.size}")
-        finite("Rotor.speed_ratios", speed_ratios)
-        if np.any(speed_ratios == 0):
-            bad = int(np.flatnonzero(speed_ratios == 0)[0])
-            raise ValueError(f"Rotor.speed_ratios: a speed ratio of zero is not allowed (shaft {bad} would not "
-                             f"turn), got {speed_ratios.tolist()}")
-
-        def check_node(what, node):
-            if node is None or not (0 <= node < n_nodes):
-                raise ValueError(f"{what}: node {node!r} does not exist (the model has nodes 0..{n_nodes - 1})")
-
-        for i, d in enumerate(disks):
-            if not isinstance(d, Disk):
-                raise ValueError(f"Rotor.disks[{i}]: expected a Disk, got {type(d).__name__}")
-            check_node(f"Rotor.disks[{i}]", d.node)
-        supports, bnodes = [], []
-        for i, b in enumerate(bearings):
-            if not isinstance(b, Bearing):
-                raise ValueError(f"Rotor.bearings[{i}]: expected a Bearing, got {type(b).__name__}")
-            check_node(f"Rotor.bearings[{i}]", b.node)
-            if b.node2 is not None:
-                check_node(f"Rotor.bearings[{i}].node2", b.node2)
-                if node_shaft[b.node] == node_shaft[b.node2]:
-                    label = f" ({b.name!r})" if b.name else ""
-                    raise ValueError(
-                        f"Rotor.bearings[{i}]{label}: an inter-shaft bearing must join two shafts, but node "
-                        f"{b.node} and node2 {b.node2} both belong to shaft {node_shaft[b.node]}")
-            s = -1
-            if b.support is not None:
-                s = len(supports)
-                supports.append(b.support)
-            bnodes.append((b.node, -1 if b.node2 is None else b.node2, s))
-        for i, ne in enumerate(nodal):
-            if not isinstance(ne, NodalElement):
-                raise ValueError(f"Rotor.nodal[{i}]: expected a NodalElement, got {type(ne).__name__}")
-            check_node(f"Rotor.nodal[{i}]", ne.node)
-        fixed_idx = []
-        for f in fixed:
-            try:
-                node, dof = f
-            except (TypeError, ValueError):
-                raise ValueError(f"Rotor.fixed: entries must be (node, dof) pairs, got {f!r}") from None
-            check_node("Rotor.fixed", node)
-            if dof not in DOF_NAMES:
-                raise ValueError(f"Rotor.fixed: unknown DOF {dof!r}; use one of {DOF_NAMES}")
-            fixed_idx.append(4 * node + DOF_NAMES.index(dof))
-        n_all = 4 * n_nodes + 2 * len(supports)
-        free = tuple(i for i in range(n_all) if i not in set(fixed_idx))
-
-        topo = Topology(
-            n_nodes=n_nodes, element_nodes=tuple(left), element_shaft=tuple(e.shaft for e in elements),
-            node_shaft=tuple(node_shaft), node_position=tuple(pos), disk_nodes=tuple(d.node for d in disks),
-            bearing_nodes=tuple(bnodes), nodal_nodes=tuple(n.node for n in nodal), n_supports=len(supports),
-            fixed=tuple(sorted(set(fixed_idx))), n_dof_all=n_all, free=free)
-
-        def stack(vals):
-            return jnp.asarray(np.asarray([float(v) for v in vals]), dtype=float) if vals else jnp.zeros((0,))
-
-        shaft = ShaftParams(
-            L=stack([e.L for e in elements]), outer_diameter=stack([e.outer_diameter for e in elements]),
-            inner_diameter=stack([e.inner_diameter for e in elements]),
-            E=stack([e.material.E for e in elements]), G=stack([e.material.G for e in elements]),
-            rho=stack([e.material.rho for e in elements]), added_mass=stack([e.added_mass for e in elements]),
-            axial_force=stack([e.axial_force for e in elements]), torque=stack([e.torque for e in elements]),
-            eta_v=stack([e.eta_v for e in elements]), eta_h=stack([e.eta_h for e in elements]),
-            shear=stack([float(e.shear) for e in elements]),
-            rotary_inertia=stack([float(e.rotary_inertia) for e in elements]),
-            gyroscopic=stack([float(e.gyroscopic) for e in elements]),
-            inertia=stack([float(e.inertia) for e in elements]))
-        dp = DiskParams(m=stack([d.m for d in disks]), Id=stack([d.Id for d in disks]),
-                        Ip=stack([d.Ip for d in disks]))
-        brg = tuple(_bearing_leaves(b) for b in bearings)
-        supp = tuple(supports)
-        z4 = jnp.zeros((0, 4, 4))
-        nK = jnp.stack([n.K for n in nodal]) if nodal else z4
-        nC = jnp.stack([n.C for n in nodal]) if nodal else z4
-        nM = jnp.stack([n.M for n in nodal]) if nodal else z4
-        obj = object.__new__(cls)
-        for k, v in dict(shaft=shaft, disks=dp, bearings=(brg, supp), nodal_K=nK, nodal_C=nC, nodal_M=nM,
-                         speed_ratios=jnp.asarray(speed_ratios), topology=topo,
-                         names=(tuple(d.name for d in disks), tuple(b.name for b in bearings))).items():
-            object.__setattr__(obj, k, v)
-        return obj
-
-    def __new__(cls, elements=None, disks=(), bearings=(), nodal=(), fixed=(), speed_ratios=None, **kw):
-        if kw or elements is None:
-            raise TypeError("Rotor(elements, disks=(), bearings=(), nodal=(), fixed=(), speed_ratios=None)")
-        return cls.build(elements, disks, bearings, nodal, fixed, speed_ratios)
-
-    def __init__(self, *args, **kwargs):  # construction happens in __new__/build
-        pass
+        """Same as ``Rotor(elements, disks, bearings, nodal, fixed, speed_ratios)``."""
+        return cls(elements, disks, bearings, nodal, fixed, speed_ratios)
 
     # ------------------------------------------------------------- properties
     @property
@@ -285,9 +212,14 @@ class Rotor:
         return int(max(self.topology.element_shaft)) + 1
 
     @property
+    def n_bearings(self):
+        """Number of bearings."""
+        return len(self.topology.bearing_nodes)
+
+    @property
     def nodes_pos(self):
-        """Axial position [m] of each node (from the build-time lengths)."""
-        return np.asarray(self.topology.node_position)
+        """Axial position [m] of each node, ``(n_nodes,)``, from the (traced) element lengths; each shaft starts at 0."""
+        return node_positions(self.topology, self.shaft.L)
 
     def dof_index(self, node, dof):
         """Index of ``(node, dof)`` in the assembled (free-DOF) vectors.
@@ -330,31 +262,214 @@ class Rotor:
     # ---------------------------------------------------- traced replacements
     def with_shaft(self, **changes):
         """Copy with shaft-element parameter arrays replaced (e.g. ``outer_diameter=d``)."""
-        return self.replace(shaft=self.shaft.replace(**changes))
+        r = self.replace(shaft=self.shaft.replace(**changes))
+        if "L" in changes:
+            pos = None if is_traced(changes["L"]) else tuple(np.asarray(r.nodes_pos).tolist())
+            r = r.replace(topology=dataclasses.replace(self.topology, node_position=pos))
+        return r
 
     def with_disks(self, **changes):
         """Copy with disk parameter arrays (``m``, ``Id``, ``Ip``) replaced."""
         return self.replace(disks=self.disks.replace(**changes))
 
+    def bearing(self, i):
+        """Bearing ``i`` as a :class:`Bearing` (its current, possibly traced, numbers; no support)."""
+        i = self._bearing_index("bearing", i)
+        node, node2, _ = self.topology.bearing_nodes[i]
+        row = self.bearings.row(i)
+        b = object.__new__(Bearing)
+        vals = dict(row, node=node, node2=None if node2 < 0 else node2, support=None,
+                    name=self.names.bearings[i] if self.names.bearings else "")
+        for f in dataclasses.fields(Bearing):
+            object.__setattr__(b, f.name, vals[f.name])
+        return b
+
+    def _bearing_index(self, where, i):
+        nb = self.n_bearings
+        i = integer(f"{where}.i", i)
+        if not i < nb:
+            raise ValueError(f"{where}: bearing {i} does not exist (the rotor has {nb} bearing(s), 0..{nb - 1})")
+        return i
+
     def with_bearing(self, i, **changes):
-        """Copy with coefficients of bearing ``i`` replaced (e.g. ``kxx=k``)."""
-        brg, supp = self.bearings
-        b = dict(brg[i])
-        for k, v in changes.items():
-            if k not in b:
-                raise ValueError(f"with_bearing: unknown bearing field {k!r}")
-            b[k] = v
-        brg = brg[:i] + (b,) + brg[i + 1:]
-        return self.replace(bearings=(brg, supp))
+        """Copy with numbers of bearing ``i`` replaced (e.g. ``kxx=k``), validated like :class:`Bearing`.
+
+        Any of the 12 coefficients, ``speeds`` (a new table, or ``None`` for constant coefficients) and
+        ``interpolation`` may change; the nodes, support and name are topology.
+        """
+        i = self._bearing_index("with_bearing", i)
+        allowed = set(COEFFICIENTS) | {"speeds", "interpolation"}
+        for k in changes:
+            if k not in allowed:
+                raise ValueError(f"with_bearing: unknown or structural bearing field {k!r}; "
+                                 f"change one of {sorted(allowed)}")
+        if set(changes) <= set(COEFFICIENTS):
+            fast = self._with_bearing_values(i, changes)
+            if fast is not None:
+                return fast
+        b = self.bearing(i)
+        vals = {f.name: getattr(b, f.name) for f in dataclasses.fields(Bearing)}
+        if "speeds" in changes and changes["speeds"] is None:
+            vals.update({f: v[0] for f, v in vals.items() if f in COEFFICIENTS and np.ndim(v) == 1})
+        for f in [f for f in COEFFICIENTS if f not in changes and np.ndim(vals[f]) == 1]:
+            if "speeds" in changes and changes["speeds"] is not None and \
+                    np.shape(changes["speeds"]) != np.shape(vals[f]):
+                raise ValueError(f"with_bearing: new speeds have {np.shape(changes['speeds'])[0]} values but "
+                                 f"the table of {f} has {np.shape(vals[f])[0]}; give {f} as well")
+        vals.update(changes)
+        nb = Bearing(**vals)        # validates (concrete now, traced at run time)
+        rows = [self.bearings.row(j) for j in range(self.n_bearings)]
+        rows[i] = {**{f: getattr(nb, f) for f in COEFFICIENTS}, "speeds": nb.speeds,
+                   "interpolation": nb.interpolation}
+        return self.replace(bearings=stack_bearings(rows))
+
+    def _with_bearing_values(self, i, changes):
+        """Coefficient values of bearing ``i`` set in place (same layout), validated as :class:`Bearing` does.
+
+        Returns None when a change alters the layout (a new table), for the general path.
+        """
+        bp = self.bearings
+        n, T = bp.count[i], bp.n_table
+        ch = {}
+        for f, v in changes.items():
+            v = finite(f"Bearing.{f}", real(f"Bearing.{f}", v, ndim=(0, 1)))
+            if v.ndim == 1:
+                if n == 1:
+                    raise ValueError(f"Bearing.{f}: a table of {v.shape[0]} values needs Bearing.speeds")
+                if v.shape[0] != n:
+                    raise ValueError(f"Bearing.{f}: table has {v.shape[0]} values but speeds has {n}")
+                if f[0] == "m" and not bp.mass_table[i]:
+                    return None
+            if f in ("cxx", "cyy"):
+                check(f"Bearing.{f}", v, lambda xp, c: c >= 0, "direct damping must be non-negative")
+            ch[f] = getattr(bp, f).at[i].set(_pad_table(v, n, T))
+        return self.replace(bearings=bp.replace(**ch))
 
     def with_speed_ratios(self, ratios):
         """Copy with the shafts' speed ratios replaced."""
         return self.replace(speed_ratios=jnp.asarray(ratios, dtype=float))
 
 
-def _bearing_leaves(b):
-    """A bearing's numbers as a dict of arrays (a pytree of traced leaves)."""
-    d = {f: jnp.asarray(np.asarray(getattr(b, f), dtype=float)) for f in
-         ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")}
-    d["speeds"] = None if b.speeds is None else jnp.asarray(np.asarray(b.speeds, dtype=float))
-    return d
+def _build(elements, disks, bearings, nodal, fixed, speed_ratios):
+    """Validate the parts and lay out the model (the body of ``Rotor.__init__``)."""
+    if not elements:
+        raise ValueError("Rotor.elements: a rotor needs at least one shaft element")
+    for i, e in enumerate(elements):
+        if not isinstance(e, ShaftElement):
+            raise ValueError(f"Rotor.elements[{i}]: expected a ShaftElement, got {type(e).__name__}")
+    # --- node numbering, shaft by shaft
+    n_shafts = max(e.shaft for e in elements) + 1
+    used = set(e.shaft for e in elements)
+    if used != set(range(n_shafts)):
+        raise ValueError(f"Rotor.elements: shaft indices must be 0..{n_shafts - 1} without gaps, got {sorted(used)}")
+    left, nxt, next_free = [], {}, 0
+    for i, e in enumerate(elements):
+        if e.n is not None:
+            n = int(e.n)
+        elif e.shaft in nxt:
+            n = nxt[e.shaft]
+        else:
+            n = next_free if e.shaft == 0 or not left else max(max(left) + 2, next_free)
+        left.append(n)
+        nxt[e.shaft] = n + 1
+        next_free = max(next_free, n + 2)
+    for sh in range(n_shafts):
+        ln = sorted(n for n, e in zip(left, elements) if e.shaft == sh)
+        if len(set(ln)) != len(ln):
+            raise ValueError(f"Rotor.elements: two elements of shaft {sh} start at the same node")
+        gaps = [b for a, b in zip(ln, ln[1:]) if b != a + 1]
+        if gaps:
+            raise ValueError(f"Rotor.elements: shaft {sh} is not one connected chain of elements "
+                             f"(no element ends at node {gaps[0]}); give it another shaft index")
+    n_nodes = max(left) + 2
+    node_shaft = [-1] * n_nodes
+    for i, (e, n) in enumerate(zip(elements, left)):
+        for k in (n, n + 1):
+            if node_shaft[k] not in (-1, e.shaft):
+                raise ValueError(f"Rotor.elements[{i}]: node {k} already belongs to shaft {node_shaft[k]}")
+            node_shaft[k] = e.shaft
+    for k in range(n_nodes):
+        if node_shaft[k] == -1:
+            raise ValueError(f"Rotor.elements: node {k} is not connected to any element")
+    # --- speed ratios
+    if speed_ratios is None:
+        speed_ratios = np.ones(n_shafts)
+    speed_ratios = finite("Rotor.speed_ratios", real("Rotor.speed_ratios", speed_ratios, ndim=(0, 1)))
+    speed_ratios = speed_ratios.reshape(-1)
+    if speed_ratios.shape[0] != n_shafts:
+        raise ValueError(f"Rotor.speed_ratios: expected {n_shafts} values (one per shaft), got {speed_ratios.shape[0]}")
+    check("Rotor.speed_ratios", speed_ratios, lambda xp, r: r != 0,
+          "a speed ratio of zero is not allowed (that shaft would not turn)")
+
+    def check_node(what, node):
+        if node is None or isinstance(node, (bool, np.bool_)) or not isinstance(node, (int, np.integer)) \
+                or not (0 <= node < n_nodes):
+            raise ValueError(f"{what}: node {node!r} does not exist (the model has nodes 0..{n_nodes - 1})")
+
+    for i, d in enumerate(disks):
+        if not isinstance(d, Disk):
+            raise ValueError(f"Rotor.disks[{i}]: expected a Disk, got {type(d).__name__}")
+        check_node(f"Rotor.disks[{i}]", d.node)
+    supports, bnodes = [], []
+    for i, b in enumerate(bearings):
+        if not isinstance(b, Bearing):
+            raise ValueError(f"Rotor.bearings[{i}]: expected a Bearing, got {type(b).__name__}")
+        check_node(f"Rotor.bearings[{i}]", b.node)
+        if b.node2 is not None:
+            check_node(f"Rotor.bearings[{i}].node2", b.node2)
+            if node_shaft[b.node] == node_shaft[b.node2]:
+                label = f" ({b.name!r})" if b.name else ""
+                raise ValueError(
+                    f"Rotor.bearings[{i}]{label}: an inter-shaft bearing must join two shafts, but node "
+                    f"{b.node} and node2 {b.node2} both belong to shaft {node_shaft[b.node]}")
+        s = -1
+        if b.support is not None:
+            s = len(supports)
+            supports.append(b.support)
+        bnodes.append((b.node, -1 if b.node2 is None else b.node2, s))
+    warn_duplicates(bearings)
+    for i, ne in enumerate(nodal):
+        if not isinstance(ne, NodalElement):
+            raise ValueError(f"Rotor.nodal[{i}]: expected a NodalElement, got {type(ne).__name__}")
+        check_node(f"Rotor.nodal[{i}]", ne.node)
+    fixed_idx = []
+    for f in fixed:
+        try:
+            node, dof = f
+        except (TypeError, ValueError):
+            raise ValueError(f"Rotor.fixed: entries must be (node, dof) pairs, got {f!r}") from None
+        node = integer("Rotor.fixed node", node)
+        check_node("Rotor.fixed", node)
+        if dof not in DOF_NAMES:
+            raise ValueError(f"Rotor.fixed: unknown DOF {dof!r}; use one of {DOF_NAMES}")
+        fixed_idx.append(4 * node + DOF_NAMES.index(dof))
+    n_all = 4 * n_nodes + 2 * len(supports)
+    free = tuple(i for i in range(n_all) if i not in set(fixed_idx))
+
+    topo = Topology(
+        n_nodes=n_nodes, element_nodes=tuple(left), element_shaft=tuple(e.shaft for e in elements),
+        node_shaft=tuple(node_shaft), disk_nodes=tuple(d.node for d in disks),
+        bearing_nodes=tuple(bnodes), nodal_nodes=tuple(n.node for n in nodal), n_supports=len(supports),
+        fixed=tuple(sorted(set(fixed_idx))), n_dof_all=n_all, free=free)
+    shaft = ShaftParams(
+        L=_stack([e.L for e in elements]), outer_diameter=_stack([e.outer_diameter for e in elements]),
+        inner_diameter=_stack([e.inner_diameter for e in elements]),
+        E=_stack([e.material.E for e in elements]), G=_stack([e.material.G for e in elements]),
+        rho=_stack([e.material.rho for e in elements]), added_mass=_stack([e.added_mass for e in elements]),
+        axial_force=_stack([e.axial_force for e in elements]), torque=_stack([e.torque for e in elements]),
+        eta_v=_stack([e.eta_v for e in elements]), eta_h=_stack([e.eta_h for e in elements]),
+        shear=_stack([float(e.shear) for e in elements]),
+        rotary_inertia=_stack([float(e.rotary_inertia) for e in elements]),
+        gyroscopic=_stack([float(e.gyroscopic) for e in elements]),
+        inertia=_stack([float(e.inertia) for e in elements]))
+    if not is_traced(shaft.L):
+        topo = dataclasses.replace(topo, node_position=tuple(np.asarray(node_positions(topo, shaft.L)).tolist()))
+    dp = DiskParams(m=_stack([d.m for d in disks]), Id=_stack([d.Id for d in disks]),
+                    Ip=_stack([d.Ip for d in disks]))
+    z4 = jnp.zeros((0, 4, 4))
+    nK = jnp.stack([jnp.asarray(n.K, jnp.float64) for n in nodal]) if nodal else z4
+    nC = jnp.stack([jnp.asarray(n.C, jnp.float64) for n in nodal]) if nodal else z4
+    nM = jnp.stack([jnp.asarray(n.M, jnp.float64) for n in nodal]) if nodal else z4
+    return dict(shaft=shaft, disks=dp, bearings=stack_bearings(bearings), supports=stack_supports(supports),
+                nodal_K=nK, nodal_C=nC, nodal_M=nM, speed_ratios=jnp.asarray(speed_ratios, dtype=jnp.float64),
+                topology=topo, names=Names(tuple(d.name for d in disks), tuple(b.name for b in bearings)))

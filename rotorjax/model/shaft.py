@@ -21,8 +21,8 @@ import math
 import jax.numpy as jnp
 import numpy as np
 
-from .._pytree import pytree_dataclass
-from .._validate import positive, nonnegative, finite
+from .._pytree import pytree_dataclass, static_field
+from .._validate import show, check, finite, integer, nonnegative, positive
 from .material import Material
 
 __all__ = ["ShaftElement", "shaft_element_matrices", "shear_coefficient"]
@@ -175,7 +175,7 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
     return {"M": M, "G": Gy, "K": Kbs + Kp + Kt, "Kbs": Kbs, "Kskew": Kskew}
 
 
-@pytree_dataclass(static=("n", "shaft", "shear", "rotary_inertia", "gyroscopic", "inertia"))
+@pytree_dataclass
 class ShaftElement:
     """A 2-node Timoshenko shaft element of uniform (possibly hollow) section.
 
@@ -215,12 +215,12 @@ class ShaftElement:
     outer_diameter: object
     inner_diameter: object = 0.0
     material: Material = None
-    n: int = None
-    shaft: int = 0
-    shear: bool = True
-    rotary_inertia: bool = True
-    gyroscopic: bool = True
-    inertia: bool = True
+    n: int = static_field(None)
+    shaft: int = static_field(0)
+    shear: bool = static_field(True)
+    rotary_inertia: bool = static_field(True)
+    gyroscopic: bool = static_field(True)
+    inertia: bool = static_field(True)
     added_mass: object = 0.0
     axial_force: object = 0.0
     torque: object = 0.0
@@ -228,24 +228,26 @@ class ShaftElement:
     eta_h: object = 0.0
 
     def __post_init__(self):
-        positive("ShaftElement.L", self.L)
-        positive("ShaftElement.outer_diameter", self.outer_diameter)
-        nonnegative("ShaftElement.inner_diameter", self.inner_diameter)
-        if float(self.inner_diameter) >= float(self.outer_diameter):
-            raise ValueError(
-                f"ShaftElement.inner_diameter: must be below outer_diameter "
-                f"({self.outer_diameter!r}), got {self.inner_diameter!r}")
+        set_ = lambda f, v: object.__setattr__(self, f, v)  # noqa: E731
+        set_("L", positive("ShaftElement.L", self.L))
+        set_("outer_diameter", positive("ShaftElement.outer_diameter", self.outer_diameter))
+        set_("inner_diameter", nonnegative("ShaftElement.inner_diameter", self.inner_diameter))
+        check("ShaftElement.inner_diameter", (self.inner_diameter, self.outer_diameter),
+              lambda xp, di, do: di < do, f"must be below outer_diameter ({show(self.outer_diameter)})")
         if not isinstance(self.material, Material):
             raise ValueError(f"ShaftElement.material: expected a Material, got {self.material!r}")
-        nonnegative("ShaftElement.added_mass", self.added_mass)
-        finite("ShaftElement.axial_force", self.axial_force)
-        finite("ShaftElement.torque", self.torque)
-        nonnegative("ShaftElement.eta_v", self.eta_v)
-        nonnegative("ShaftElement.eta_h", self.eta_h)
-        if self.n is not None and (int(self.n) != self.n or self.n < 0):
-            raise ValueError(f"ShaftElement.n: must be a non-negative integer, got {self.n!r}")
-        if int(self.shaft) != self.shaft or self.shaft < 0:
-            raise ValueError(f"ShaftElement.shaft: must be a non-negative integer, got {self.shaft!r}")
+        set_("added_mass", nonnegative("ShaftElement.added_mass", self.added_mass))
+        set_("axial_force", finite("ShaftElement.axial_force", self.axial_force))
+        set_("torque", finite("ShaftElement.torque", self.torque))
+        set_("eta_v", nonnegative("ShaftElement.eta_v", self.eta_v))
+        set_("eta_h", nonnegative("ShaftElement.eta_h", self.eta_h))
+        set_("n", integer("ShaftElement.n", self.n, optional=True))
+        set_("shaft", integer("ShaftElement.shaft", self.shaft))
+        for f in ("shear", "rotary_inertia", "gyroscopic", "inertia"):
+            v = getattr(self, f)
+            if not isinstance(v, (bool, np.bool_)) and v not in (0, 1):
+                raise ValueError(f"ShaftElement.{f}: must be True or False (a static flag), got {v!r}")
+            set_(f, bool(v))
 
     def matrices(self):
         """Element matrices of :func:`shaft_element_matrices` for this element."""
