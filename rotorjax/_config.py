@@ -18,7 +18,7 @@ jax.config.update("jax_enable_x64", True)
 
 def require_x64():
     """Raise ``RuntimeError`` if JAX's 64-bit mode has been switched off."""
-    if not jax.config.jax_enable_x64:
+    if not jax.config.read("jax_enable_x64"):
         raise RuntimeError(
             "rotorjax needs float64: jax_enable_x64 was switched off after importing "
             "rotorjax. Call jax.config.update('jax_enable_x64', True).")

@@ -13,15 +13,28 @@ object, never on the placeholders JAX passes around inside transformations.
 from __future__ import annotations
 
 import dataclasses
+from typing import Any, dataclass_transform
 
 import jax
 
-__all__ = ["pytree_dataclass", "static_field"]
+__all__ = ["pytree_dataclass", "static_field", "Leaf", "PyTree"]
+
+#: annotation of a traced numeric field: a float, a numpy array or a ``jax.Array`` (its shape is
+#: documented on the field); converted to float64 at build time
+Leaf = Any
 
 _STATIC = "rotorjax_static"
 
 
-def static_field(default=dataclasses.MISSING, **kwargs):
+class PyTree:
+    """Optional base of :func:`pytree_dataclass` classes: declares :meth:`replace` for type checkers."""
+
+    def replace(self, **changes: Any) -> Any:
+        """Return a copy with some fields changed, bypassing validation (set by the decorator)."""
+        raise NotImplementedError
+
+
+def static_field(default: Any = dataclasses.MISSING, **kwargs: Any) -> Any:
     """A dataclass field that is static pytree metadata (topology, flags, names)."""
     metadata = dict(kwargs.pop("metadata", None) or {})
     metadata[_STATIC] = True
@@ -30,7 +43,8 @@ def static_field(default=dataclasses.MISSING, **kwargs):
     return dataclasses.field(metadata=metadata, **kwargs)
 
 
-def pytree_dataclass(cls=None, *, static=()):
+@dataclass_transform(frozen_default=True, field_specifiers=(dataclasses.field, static_field))
+def pytree_dataclass(cls: Any = None, *, static: tuple = ()) -> Any:
     """Class decorator: a frozen dataclass that is also a pytree.
 
     Use bare (``@pytree_dataclass``) or called (``@pytree_dataclass()``); mark static fields with

@@ -105,7 +105,7 @@ def worst(codes):
 
 
 def _concrete(x):
-    return not isinstance(x, jax.core.Tracer)
+    return not isinstance(x, jax.core.Tracer)  # type: ignore[attr-defined]
 
 
 def check_result(code, where, when=None, throw=True):
@@ -151,6 +151,8 @@ def check_result(code, where, when=None, throw=True):
 
 class HasResult:
     """Mixin for result objects with a ``result`` field (an int32 code, or an array of codes)."""
+
+    result: object
 
     @property
     def successful(self):

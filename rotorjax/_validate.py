@@ -22,11 +22,14 @@ All numbers are stored as float64 (``real``); with JAX's x64 mode off, building 
 """
 from __future__ import annotations
 
+import math
 import numbers
+from typing import Any
 
 import numpy as np
 import jax
 import jax.numpy as jnp
+from jax.core import Tracer  # type: ignore[attr-defined]
 
 __all__ = ["is_traced", "real", "check", "error_if", "finite", "positive", "nonnegative", "check_array",
            "integer", "show", "speeds_array"]
@@ -34,7 +37,7 @@ __all__ = ["is_traced", "real", "check", "error_if", "finite", "positive", "nonn
 
 def is_traced(x):
     """True if any leaf of ``x`` is a JAX tracer (inside jit/grad/vmap/scan)."""
-    return any(isinstance(v, jax.core.Tracer) for v in jax.tree_util.tree_leaves(x))
+    return any(isinstance(v, Tracer) for v in jax.tree_util.tree_leaves(x))
 
 
 _is_tracer = is_traced  # old private name, still used by a few modules
@@ -90,7 +93,7 @@ def real(name, value, ndim=None):
         if arr.dtype == np.bool_:
             raise ValueError(f"{name}: must be real numbers, got booleans {value!r}")
         if np.issubdtype(arr.dtype, np.complexfloating):
-            raise ValueError(f"{name}: must be real, got complex values {show(arr.real)} + i {show(arr.imag)}")
+            raise ValueError(f"{name}: must be real, got complex values {show(np.real(arr))} + i {show(np.imag(arr))}")
         if not (np.issubdtype(arr.dtype, np.floating) or np.issubdtype(arr.dtype, np.integer)):
             raise ValueError(f"{name}: must be a real number or array, got {value!r}")
         out = arr.astype(np.float64)
@@ -176,7 +179,7 @@ def check_array(name, value, shape=None):
     return v
 
 
-def integer(name, value, minimum=0, optional=False):
+def integer(name: str, value: Any, minimum: int = 0, optional: bool = False) -> Any:
     """A static (Python) integer ``>= minimum``: node numbers, counts, indices (structure is static).
 
     Refuses bools, non-integral numbers (``0.5``), strings and tracers with a ``ValueError``.
@@ -188,9 +191,9 @@ def integer(name, value, minimum=0, optional=False):
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, numbers.Real)):
         raise ValueError(f"{name}: must be a non-negative integer, got {value!r}")
     if isinstance(value, numbers.Real) and not isinstance(value, numbers.Integral):
-        if not (np.isfinite(value) and float(value).is_integer()):
+        if not (math.isfinite(float(value)) and float(value).is_integer()):
             raise ValueError(f"{name}: must be a non-negative integer, got {value!r}")
-    v = int(value)
+    v = int(float(value)) if not isinstance(value, numbers.Integral) else int(value)  # type: ignore[arg-type]
     if v < minimum:
         what = "a non-negative integer" if minimum == 0 else f"an integer >= {minimum}"
         raise ValueError(f"{name}: must be {what}, got {value!r}")

@@ -205,7 +205,8 @@ def test_bearing_mass_coefficients_enter_the_mass_matrix():
     expect[ix(0, "x"), ix(0, "x")], expect[ix(0, "y"), ix(0, "y")] = 2.0, 3.0
     expect[ix(0, "x"), ix(0, "y")] = expect[ix(0, "y"), ix(0, "x")] = 0.5
     for a, b, s in ((1, 1, 1.0), (5, 5, 1.0), (1, 5, -1.0), (5, 1, -1.0)):   # journal minus other side
-        expect[ix(a, "x"), ix(b, "x")] += 7.0 * s
+        for d in ("x", "y"):                                                  # myy defaults to mxx
+            expect[ix(a, d), ix(b, d)] += 7.0 * s
     np.testing.assert_allclose(dM, expect, atol=1e-12)
     # tabulated mass: assemble evaluates it at the speed; speed-independent analyses refuse it
     tab = rj.Rotor(els, bearings=[rj.Bearing(0, kxx=1e7, mxx=np.array([1.0, 3.0]), speeds=np.array([0.0, 100.0])),

@@ -251,6 +251,13 @@ def test_failure_is_recorded_and_the_state_frozen():
     bad = transient(r, np.linspace(0.0, 4.0, 11), speed=200.0, q0=1e-3 * T[:, 0], basis=T, substeps=10,
                     method="rk4", check_dt=False)
     assert bad.status_name == "diverged" and np.all(np.isfinite(np.asarray(bad.q)))
+    # the shared result codes (rotorjax._results) and throw=True
+    from rotorjax._results import RESULTS, ResultError
+    assert int(ok.result) == RESULTS.successful and ok.successful
+    assert int(res.result) == RESULTS.clearance_exceeded and int(bad.result) == RESULTS.diverged
+    with pytest.raises(ResultError, match=r"transient: a nonlinear element reached its clearance .*clearance_exceeded"
+                                          r".*; t = .* s, element [01]"):
+        transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=unb, method="rk4", throw=True, **SFD_KW)
 
 
 # ------------------------------------------------------------------------------------------ bad input

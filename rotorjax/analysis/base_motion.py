@@ -78,6 +78,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
+from .._results import RESULTS, ResultError, message
 from .._validate import check_array, finite, positive, show, speeds_array
 from ..model.assembly import _index_maps, assemble, assemble_parts
 from ..model.rotor import Rotor
@@ -303,6 +304,7 @@ def base_motion_matrices(rotor, omega, omega_dot=_Z3, speed=0.0, origin=0.0):
     and acceleration ``omega_dot`` [rad/s^2] (3-vectors in base axes), spin ``speed`` relative to the base
     [rad/s] (``K_B`` holds ``Ip Omega wz``), ``origin`` the axial coordinate [m] of the base reference point
     (as ``rotor.nodes_pos``, per shaft)."""
+    require_x64()
     _check(rotor, None, "base_motion_matrices")
     C, K0, K1 = _mats_jit(rotor, _vec3("base_motion_matrices.omega", omega),
                           _vec3("base_motion_matrices.omega_dot", omega_dot), jnp.asarray(origin, float))
@@ -313,6 +315,7 @@ def base_motion_load(rotor, accel, omega=_Z3, omega_dot=_Z3, speed=0.0, origin=0
     """Load ``f_B`` [N, N m] of a moving base on the free DOFs: inertia ``-Mt a``, centrifugal and
     angular-acceleration loads of the axial positions, gyroscopic moments ``Ip Omega w`` (module docstring).
     Arguments as :func:`base_motion_matrices`, plus ``accel`` (3,) [m/s^2] of the base reference point."""
+    require_x64()
     _check(rotor, None, "base_motion_load")
     return _added_jit(rotor, _vec3("base_motion_load.accel", accel), _vec3("base_motion_load.omega", omega),
                       _vec3("base_motion_load.omega_dot", omega_dot), jnp.asarray(speed, float),
@@ -409,6 +412,7 @@ def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, d
     given as Python numbers are static (validated by :func:`rotorjax.transient`); the explicit-step ``check_dt``
     is made here, outside the trace.
     """
+    require_x64()
     _check(rotor, motion, "base_transient")
     if omega_ref is not None:
         if not _tracing(omega_ref) and np.shape(omega_ref) != (2, 3):
@@ -454,6 +458,7 @@ def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, d
 # ------------------------------------------------------------------------------------------------ manoeuvres
 def manoeuvre_system(rotor, motion, speed=0.0, origin=0.0):
     """Linear system of a constant manoeuvre: ``(System(M, C + C_B, G, K + K_B, speed), f_B)``."""
+    require_x64()
     _check(rotor, motion, "manoeuvre_system", constant=True)
     s = assemble(rotor, speed)
     C, K, f = _added_jit(rotor, motion.accel, motion.omega, motion.omega_dot, jnp.asarray(speed, float),
@@ -461,11 +466,25 @@ def manoeuvre_system(rotor, motion, speed=0.0, origin=0.0):
     return s.replace(C=s.C + C, K=s.K + K), f
 
 
-def manoeuvre_static(rotor, motion, speed=0.0, gravity=None, loads=None, origin=0.0):
+def manoeuvre_static(rotor, motion, speed=0.0, gravity=None, loads=None, origin=0.0, throw=True):
     """Static offset [m, rad] of a linear rotor in a constant manoeuvre, ``(K + K_B) q = f_B + f_g + f_c``
-    (``gravity`` in base axes and ``loads`` as for :func:`rotorjax.transient`). Differentiable."""
+    (``gravity`` in base axes and ``loads`` as for :func:`rotorjax.transient`). Differentiable.
+
+    With ``throw=True`` (outside jit) a singular ``K + K_B`` (an unsupported rotor: no static
+    stiffness in some direction) raises :class:`rotorjax.ResultError` (code ``singular``) instead of
+    returning NaN or round-off."""
+    require_x64()
     s, f = manoeuvre_system(rotor, motion, speed, origin)
-    return jnp.linalg.solve(s.K, f + gravity_load(rotor, s.M, gravity) + load_vector(rotor, loads))
+    q = jnp.linalg.solve(s.K, f + gravity_load(rotor, s.M, gravity) + load_vector(rotor, loads))
+    if throw and not _tracing(s.K, q):
+        K = np.asarray(s.K)
+        rc = 1.0 / np.linalg.cond(K, 1) if np.all(np.isfinite(K)) else 0.0
+        if not (np.all(np.isfinite(np.asarray(q))) and rc > 1e-14):
+            raise ResultError(f"manoeuvre_static: {message(RESULTS.singular)} [result code {RESULTS.singular}: "
+                              f"singular]; reciprocal condition number of K + K_B is {rc:.3g}: the rotor has no "
+                              "static stiffness in some direction (add bearings or fix DOFs). Pass throw=False to "
+                              "get the raw solve.", RESULTS.singular)
+    return q
 
 
 def _campbell_impl(rotor, w, wd, origin, speeds, n_modes, ix, iy):

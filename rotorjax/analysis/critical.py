@@ -25,6 +25,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
+from .._results import RESULTS, HasResult, ResultError, check_result
 from .._validate import positive
 from .linear import linear_model, node_xy_index
 from .modal import modal_core, modal_quantities, whirl_of
@@ -277,6 +278,7 @@ def critical_speeds(rotor, campbell_result, harmonics=(1,), basis=None, whirl="a
         ``whirl`` is relative to the positive reference spin; ``shaft_whirl``
         relative to the exciting shaft's spin.
     """
+    require_x64()
     if whirl not in ("any", "excitation"):
         raise ValueError(f"critical_speeds.whirl: must be 'any' or 'excitation', got {whirl!r}")
     out = []
@@ -298,8 +300,12 @@ def critical_speeds(rotor, campbell_result, harmonics=(1,), basis=None, whirl="a
     return sorted(out, key=lambda c: (c.speed, c.harmonic, -1 if c.shaft is None else c.shaft))
 
 
+_THRESHOLD_RESULT = {"threshold": RESULTS.successful, "stable": RESULTS.no_root_in_range,
+                     "unstable_at_start": RESULTS.unstable_at_start}
+
+
 @dataclasses.dataclass(frozen=True)
-class ThresholdResult:
+class ThresholdResult(HasResult):
     """Onset of instability.
 
     Attributes
@@ -315,6 +321,9 @@ class ThresholdResult:
     status : str
         'threshold' (found and refined), 'stable' (no crossing in range) or
         'unstable_at_start' (a mode is already unstable at the first speed).
+    result : int (property)
+        The status as a :data:`rotorjax.RESULTS` code: ``successful``, ``no_root_in_range``
+        (stable over the range) or ``unstable_at_start``.
     """
 
     speed: float
@@ -324,12 +333,17 @@ class ThresholdResult:
     status: str
 
     @property
+    def result(self):
+        """The status as a :data:`rotorjax.RESULTS` code."""
+        return np.int32(_THRESHOLD_RESULT[self.status])
+
+    @property
     def whirl_ratio(self):
         """Whirl frequency divided by the threshold speed (about 0.5 for oil whip)."""
         return self.whirl_frequency / self.speed if np.isfinite(self.speed) and self.speed > 0 else np.nan
 
 
-def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=None):
+def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=None, throw=False):
     """First speed at which a mode's real part crosses zero, root-found.
 
     Parameters
@@ -343,6 +357,10 @@ def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=N
         Reduced basis.
     campbell_result : CampbellResult, optional
         Reuse a Campbell sweep over ``speeds`` instead of computing one.
+
+    throw : bool
+        Raise :class:`rotorjax.ResultError` unless a threshold was found (``stable`` and
+        ``unstable_at_start`` are outcomes, so the default ``False`` returns them).
 
     Returns
     -------
@@ -358,22 +376,27 @@ def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=N
     re = np.where(a > 0, np.real(lam) / np.where(a > 0, a, 1.0), 0.0) - _UNSTABLE_TOL
     if np.any(re[0] > 0):
         j = int(np.argmax(re[0]))
-        return ThresholdResult(float(res.speeds[0]), float(res.wd[0, j]), j, int(res.whirl[0, j]), "unstable_at_start")
+        return _checked(ThresholdResult(float(res.speeds[0]), float(res.wd[0, j]), j, int(res.whirl[0, j]), "unstable_at_start"), throw)
     br = []
     for j in range(re.shape[1]):
         idx = np.nonzero(re[1:, j] > 0)[0]
         if idx.size:
             br.append((int(idx[0]), j))
     if not br:
-        return ThresholdResult(float("inf"), float("nan"), -1, 0, "stable")
+        return _checked(ThresholdResult(float("inf"), float("nan"), -1, 0, "stable"), throw)
     first = min(i for i, _ in br)
     br = [p for p in br if p[0] == first]
     s, lam, rigid, whirl, j = _solve_brackets(rotor, res, basis, br, 1.0, 0.0, 0.0)
     n = int(np.argmin(s))
-    return ThresholdResult(float(s[n]), float(abs(np.imag(lam[n]))), int(j[n]), int(whirl[n]), "threshold")
+    return _checked(ThresholdResult(float(s[n]), float(abs(np.imag(lam[n]))), int(j[n]), int(whirl[n]), "threshold"), throw)
 
 
-def synchronous_critical_speeds(rotor, n_modes=8):
+def _checked(res, throw):
+    check_result(res.result, "stability_threshold", when=f"status {res.status!r}", throw=throw)
+    return res
+
+
+def synchronous_critical_speeds(rotor, n_modes=8, throw=True):
     """Undamped synchronous critical speeds from ``(K - Omega^2 (M - iG)) phi = 0``.
 
     Valid for a rotor whose stiffness is symmetric (no cross-coupling, no
@@ -384,10 +407,28 @@ def synchronous_critical_speeds(rotor, n_modes=8):
     -------
     speeds : (n_modes,) [rad/s] ascending
     whirl : (n_modes,) int, +1 forward, -1 backward
+
+    Raises
+    ------
+    rotorjax.ResultError
+        ``singular``: with ``throw=True`` (the default; outside jit) when ``K`` is singular or
+        indefinite (an unsupported rotor), instead of returning Cholesky round-off.
     """
     from ..model.assembly import assemble
+    require_x64()
     s = assemble(rotor, 0.0)
-    return _sync(s.M, s.G, 0.5 * (s.K + s.K.T), n_modes, *node_xy_index(rotor))
+    K = 0.5 * (s.K + s.K.T)
+    if throw and not isinstance(K, jax.core.Tracer):
+        # a Cholesky of a singular or indefinite K (no bearings, a free DOF) gives NaN or 1e-6 rad/s "criticals"
+        ev = np.linalg.eigvalsh(np.asarray(K))
+        if not np.all(np.isfinite(ev)) or ev[0] <= 1e-12 * max(abs(ev[-1]), 1e-300):
+            raise ResultError(
+                f"synchronous_critical_speeds: the stiffness matrix at speed 0 is singular or indefinite "
+                f"(smallest eigenvalue {ev[0]:.3g}, largest {ev[-1]:.3g}): the rotor is not supported in every "
+                f"direction (e.g. no bearings, or free rigid-body DOFs) and has no undamped critical speeds "
+                f"of this form [result code {RESULTS.singular}: singular]. Add bearings or fix DOFs; "
+                f"throw=False returns the raw numbers.", RESULTS.singular)
+    return _sync(s.M, s.G, K, n_modes, *node_xy_index(rotor))
 
 
 def _sync(M, G, K, n_modes, ix, iy):

@@ -48,6 +48,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
+from .._results import RESULTS, HasResult
 from .._validate import show
 from ..model.assembly import _bearing_blocks
 from ..model.rotor import DOF_NAMES
@@ -300,7 +301,7 @@ _frf_jit = jax.jit(_frf_impl, static_argnums=(3, 4, 6, 7))
 
 # ------------------------------------------------------------------ results
 @pytree_dataclass(static=("topology", "kind"))
-class ForcedResponse:
+class ForcedResponse(HasResult):
     """Steady harmonic response over a sweep (unbalance: speeds; harmonic force: frequencies).
 
     Motion is ``Re(A e^{i w t})`` for every complex amplitude ``A``.
@@ -317,7 +318,8 @@ class ForcedResponse:
     bearing_forces : (n, n_bearings, 2) complex force of each bearing on its journal (x, y) [N],
         ``f = -(K_b + i w C_b) d`` with ``d`` the journal displacement relative to the other side
         (ground, support or second node); the force transmitted to the other side is ``-f``
-    singular : (n,) bool, True where the solve is singular (amplitudes inf, complex values NaN)
+    singular : (n,) bool, True where the solve is singular (amplitudes inf, complex values NaN);
+        :attr:`result` gives the same as :data:`rotorjax.RESULTS` codes (``check()`` raises on one)
     rcond : (n,) estimated reciprocal condition number of the equilibrated dynamic stiffness
     kind : ``'unbalance'`` or ``'harmonic'``
     """
@@ -337,6 +339,11 @@ class ForcedResponse:
     rcond: object
     topology: object = None
     kind: str = "unbalance"
+
+    @property
+    def result(self):
+        """(n,) :data:`rotorjax.RESULTS` code per point: ``singular`` where the solve was singular."""
+        return jnp.where(jnp.asarray(self.singular), RESULTS.singular, RESULTS.successful).astype(jnp.int32)
 
     @property
     def x_axis(self):
@@ -426,7 +433,7 @@ class ForcedResponse:
 
 
 @pytree_dataclass(static=("inputs", "outputs"))
-class FRFResult:
+class FRFResult(HasResult):
     """Receptance frequency response functions at one rotor speed.
 
     Attributes
@@ -446,6 +453,11 @@ class FRFResult:
     rcond: object
     inputs: tuple = ()
     outputs: tuple = ()
+
+    @property
+    def result(self):
+        """(n,) :data:`rotorjax.RESULTS` code per point: ``singular`` where the solve was singular."""
+        return jnp.where(jnp.asarray(self.singular), RESULTS.singular, RESULTS.successful).astype(jnp.int32)
 
     def get(self, output, input):
         """Complex receptance series for one ``output`` and ``input`` (node, dof) pair."""

@@ -13,6 +13,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._config import require_x64
 from .._pytree import pytree_dataclass
 from ..model.assembly import _bearing_blocks, _index_maps, assemble_parts
 
@@ -78,6 +79,7 @@ def linear_model(rotor, basis=None):
         (outside jit) if the mass matrix is singular, e.g. massless DOFs;
         condense them first (:func:`rotorjax.reduction.guyan`).
     """
+    require_x64()
     d = reduced_parts(rotor)
     M, K, C, G, Kc1, P = d["M"], d["K"], d["C"], d["G"], d["Kc1"], d["P"]
     if basis is not None:

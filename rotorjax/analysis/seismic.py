@@ -35,6 +35,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._config import require_x64
 from .._validate import finite, positive, show
 from ..model.assembly import assemble
 from ..model.bearing import Bearing, bearing_coefficients
@@ -238,6 +239,7 @@ def bearing_response(rotor, result, bearings=None, clearance=None, offset=None):
         ``reaction = -(K(W) u + C(W) u')`` (paper 003 eq. 4, 7), ``u`` the journal displacement relative to
         ground or to its support, coefficients at the stored speed ``W(t)``.
     """
+    require_x64()
     idx = _bearing_indices(rotor, bearings)
     clearance = _clearance("bearing_response.clearance", clearance, len(idx))
     if result.v is None:
@@ -323,6 +325,7 @@ def rigid_rotor(m, Id, Ip, z_G, z_bearings, bearings, stiff=None):
         Material of the massless connecting elements (1 m diameter); irrelevant to the result (module
         docstring), default steel.
     """
+    require_x64()
     positive("rigid_rotor.m", m)
     positive("rigid_rotor.Id", Id)
     finite("rigid_rotor.Ip", Ip)
@@ -357,6 +360,7 @@ def seismic_response(model, t, motion, speed=0.0, origin=0.0, bearings=None, cle
     ``t, motion, speed, origin, **kwargs`` as for :func:`base_transient`; ``bearings, clearance, offset`` as for
     :func:`bearing_response`. Returns a :class:`SeismicResult` (``.transient`` the raw result).
     """
+    require_x64()
     rotor, T, z0 = _model(model)
     _clearance("seismic_response.clearance", clearance, len(_bearing_indices(rotor, bearings)))
     res = base_transient(rotor, t, motion, speed=speed, origin=origin - z0, basis=T, store_velocity=True, **kwargs)

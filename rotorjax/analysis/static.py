@@ -35,6 +35,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
+from .._results import RESULTS, HasResult
 from .._validate import speeds_array
 from ..forces.linear import ForceElement
 from ..model.assembly import assemble
@@ -192,7 +193,7 @@ def length_scale(elements):
 
 # ------------------------------------------------------------------------------------- equilibrium
 @pytree_dataclass(static=())
-class Equilibrium:
+class Equilibrium(HasResult):
     """Static equilibrium.
 
     Attributes
@@ -204,6 +205,8 @@ class Equilibrium:
     converged : bool
     iterations : int
     residual : float, ``max |R|`` [N]
+    result : int (property), ``RESULTS.successful``, ``nonfinite`` (NaN/inf in ``q``) or
+        ``max_iterations_reached``
     """
 
     q: object
@@ -213,6 +216,13 @@ class Equilibrium:
     converged: object
     iterations: object
     residual: object
+
+    @property
+    def result(self):
+        """The outcome as a :data:`rotorjax.RESULTS` code (traceable; batched with ``converged``)."""
+        finite = jnp.all(jnp.isfinite(self.q), axis=-1)
+        return jnp.where(~finite, RESULTS.nonfinite,
+                         jnp.where(self.converged, RESULTS.successful, RESULTS.max_iterations_reached)).astype(jnp.int32)
 
 
 def _newton_static(R_of, J_of, ratio_of, M, U, q0, tol, scale, maxiter, lam):
@@ -450,6 +460,7 @@ def linearized_bearings(rotor, elements, speeds, gravity=None, loads=None, t=0.0
     ValueError
         Naming the first speed without equilibrium.
     """
+    require_x64()
     sp = np.atleast_1d(np.asarray(speeds, float))
     if sp.size < 1 or np.any(np.diff(sp) <= 0):
         raise ValueError(f"linearized_bearings.speeds: must be strictly increasing, got {sp.tolist()[:8]}")
@@ -486,6 +497,7 @@ def linearized_rotor(rotor, elements, speeds, gravity=None, loads=None, t=0.0):
     -------
     Rotor
     """
+    require_x64()
     return with_bearings(rotor, linearized_bearings(rotor, elements, speeds, gravity, loads, t))
 
 
@@ -514,6 +526,7 @@ def transient_basis(rotor, n_basis, elements=(), speed=0.0, shift=None):
     -------
     T : (n_dof, m) numpy array
     """
+    require_x64()
     import scipy.linalg
     from ..reduction import modal_basis
     elements = check_elements(rotor, elements)

@@ -41,6 +41,7 @@ import jax
 import jax.numpy as jnp
 
 from .._config import require_x64
+from .._results import RESULTS, HasResult, check_result
 from .._pytree import pytree_dataclass
 from .._validate import finite, positive
 from ..model.assembly import _bearing_blocks
@@ -60,8 +61,12 @@ STATUS = {0: "ok", 1: "diverged", 2: "clearance_exceeded"}
 
 
 # ------------------------------------------------------------------------------------------------ result
+#: transient status ints to the shared result codes (rotorjax._results)
+_STATUS_RESULT = np.array([RESULTS.successful, RESULTS.diverged, RESULTS.clearance_exceeded], dtype=np.int32)
+
+
 @pytree_dataclass(static=("probes", "method", "dof_labels"))
-class TransientResult:
+class TransientResult(HasResult):
     """Result of :func:`transient` (arrays at the stored times).
 
     Attributes
@@ -72,7 +77,8 @@ class TransientResult:
     forces : (n_out, n_elements, 2) force of each element on its node [N]
     displacements : (n_out, n_elements, 2) element (relative) displacements [m]
     speed, angle : (n_out,) reference speed [rad/s] and rotation angle [rad]
-    status : int, 0 ok, 1 diverged, 2 clearance_exceeded (:attr:`status_name`)
+    status : int, 0 ok, 1 diverged, 2 clearance_exceeded (:attr:`status_name`); :attr:`result` is the
+        same outcome as a shared result code (``RESULTS.successful``, ``diverged``, ``clearance_exceeded``)
     fail_time : float, time of the first failed step (nan when ok)
     fail_element : int, element index for ``clearance_exceeded`` (-1 otherwise)
     q_final, v_final : (n_dof,) physical state at the end (continue a run from it)
@@ -96,6 +102,11 @@ class TransientResult:
     probes: object = None
     method: str = "newmark"
     dof_labels: object = None
+
+    @property
+    def result(self):
+        """The outcome as a :data:`rotorjax.RESULTS` code (traceable)."""
+        return jnp.asarray(_STATUS_RESULT)[jnp.asarray(self.status)]
 
     @property
     def status_name(self):
@@ -389,7 +400,7 @@ def _time_grid(t, dt, substeps):
 def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, loads=None, force=None,
               method="newmark", beta=0.25, gamma=0.5, dt=None, substeps=None, q0=None, v0=None, angle0=0.0,
               basis=None, probes=None, store_velocity=False, checkpoint=True, newton_tol=1e-10, newton_maxiter=30,
-              max_displacement=None, check_dt=True, base=None):
+              max_displacement=None, check_dt=True, base=None, throw=False):
     """Transient response of a rotor with nonlinear force elements (module docstring).
 
     Parameters
@@ -456,6 +467,10 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
         linearised at the initial state (:func:`highest_frequency`); for
         Newmark with ``2 beta < gamma`` (conditionally stable),
         ``dt * w_max > 1 / sqrt(gamma / 2 - beta)``.
+    rotorjax.ResultError
+        With ``throw=True`` (outside jit), when the run diverged or reached a clearance (its
+        message gives the time and element). The default ``throw=False`` returns the result with
+        ``status``/``result`` set (a status was always returned, so the default keeps it).
     """
     require_x64()
     if method not in ("newmark", "rk4"):
@@ -514,7 +529,11 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
                          method=method, k=int(k), n_out=int(n_out), probe_idx=probe_idx,
                          store_velocity=bool(store_velocity), checkpoint=bool(checkpoint),
                          newton_maxiter=int(newton_maxiter), force_fn=force, base_coef=base_coef)
-    return TransientResult(t=obs["t"], q=obs["q"], v=obs.get("v"), forces=obs["F"], displacements=obs["d"],
-                           speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
-                           fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
-                           probes=probes, method=method, dof_labels=labels)
+    res = TransientResult(t=obs["t"], q=obs["q"], v=obs.get("v"), forces=obs["F"], displacements=obs["d"],
+                          speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
+                          fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
+                          probes=probes, method=method, dof_labels=labels)
+    if throw and not isinstance(res.status, jax.core.Tracer) and int(res.status) != 0:
+        check_result(res.result, "transient", when=f"t = {float(res.fail_time):.6g} s, element "
+                     f"{int(res.fail_element)}")
+    return res

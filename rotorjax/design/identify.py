@@ -40,6 +40,8 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._config import require_x64
+from .._results import RESULTS, HasResult, check_result
 from ..analysis.forced import unbalance_response
 from ..units import to_rads
 
@@ -75,7 +77,7 @@ class UnbalanceMeasurement:
 
 
 @dataclasses.dataclass(frozen=True)
-class IdentificationResult:
+class IdentificationResult(HasResult):
     """Identified bearing coefficients.
 
     Attributes
@@ -88,6 +90,8 @@ class IdentificationResult:
     cost : final 1/2 sum of squared weighted residuals
     iterations, wall_time : solver iterations and seconds
     residual_rms : RMS of the unweighted residuals [m]
+    result : :data:`rotorjax.RESULTS` code: ``successful``, ``max_iterations_reached`` (Levenberg-Marquardt
+        stopped on its iteration budget) or ``nonfinite`` (NaN/inf cost or coefficients)
     """
 
     coefficients: dict
@@ -99,6 +103,7 @@ class IdentificationResult:
     iterations: int
     wall_time: float
     residual_rms: float
+    result: int = 0
 
     def table(self):
         """A text table of the estimates and their standard deviations."""
@@ -181,15 +186,16 @@ def with_coefficients(rotor, names, values):
 
 
 def solve_least_squares(res_f, jac_f, loss_f, x, method, max_iter, optimizer, tol, where):
-    """Minimise ``1/2 |r(x)|^2``; returns ``(x, r, cost, iterations)``.
+    """Minimise ``1/2 |r(x)|^2``; returns ``(x, r, cost, iterations, result code)``.
 
     ``res_f``, ``jac_f`` (for ``'lm'``) and ``loss_f`` (for ``'optax'``) are compiled once by the caller.
     Levenberg-Marquardt: Gauss-Newton steps ``(J^T J + lam diag(J^T J)) dx = -J^T r`` with Marquardt's
     scaling, ``lam`` divided by 10 after an accepted step and multiplied by 10 after a rejected one
     (Nocedal & Wright 2006 section 10.3; Marquardt 1963).
     """
-    it = 0
+    it, code = 0, RESULTS.successful
     if method == "lm":
+        code = RESULTS.max_iterations_reached
         lam = 1e-3
         r0 = res_f(x)
         cost = 0.5 * float(r0 @ r0)
@@ -208,11 +214,13 @@ def solve_least_squares(res_f, jac_f, loss_f, x, method, max_iter, optimizer, to
                     break
                 lam *= 10.0
             if not improved:
+                code = RESULTS.successful     # no descent left: a (local) minimum
                 break
             rel = (cost - c_new) / max(cost, 1e-300)
             x, r0, cost = x_new, r_new, c_new
             lam = max(lam / 10.0, 1e-12)
             if rel < tol or float(jnp.max(jnp.abs(step))) < 1e-12:
+                code = RESULTS.successful
                 break
     elif method == "optax":
         import optax
@@ -227,7 +235,9 @@ def solve_least_squares(res_f, jac_f, loss_f, x, method, max_iter, optimizer, to
         cost = float(loss_f(x))
     else:
         raise ValueError(f"{where}.method: use 'lm' or 'optax', got {method!r}")
-    return x, r0, cost, it
+    if not (np.isfinite(cost) and np.all(np.isfinite(np.asarray(x)))):
+        code = RESULTS.nonfinite
+    return x, r0, cost, it, code
 
 
 def covariance(J, r, known_sigma, x, direct, ref):
@@ -244,8 +254,13 @@ def covariance(J, r, known_sigma, x, direct, ref):
     return cov_x * dpdx[:, None] * dpdx[None, :]
 
 
-def make_result(rotor, names, x, direct, ref, J, r, weights, known_sigma, cost, it, t0):
-    """The :class:`IdentificationResult` at the optimum ``x`` (``weights``: the ``sigma`` of each residual)."""
+def make_result(rotor, names, x, direct, ref, J, r, weights, known_sigma, cost, it, t0, code=0, throw=True,
+                where="identify_bearings"):
+    """The :class:`IdentificationResult` at the optimum ``x`` (``weights``: the ``sigma`` of each residual).
+
+    ``throw=True`` raises :class:`rotorjax.ResultError` unless ``code`` is successful.
+    """
+    check_result(code, where, when=f"after {it} iterations, cost {float(cost):.6g}", throw=throw)
     cov = covariance(J, r, known_sigma, x, direct, ref)
     pv = np.asarray(physical(x, direct, ref))
     rms = float(np.sqrt(np.mean((np.asarray(r) * weights) ** 2)))          # unweighted residual rms
@@ -253,11 +268,11 @@ def make_result(rotor, names, x, direct, ref, J, r, weights, known_sigma, cost, 
         coefficients={k: float(v) for k, v in zip(names, pv)}, std={k: float(np.sqrt(cov[i, i])) for i, k in
                                                                     enumerate(names)},
         covariance=cov, names=names, rotor=with_coefficients(rotor, names, physical(x, direct, ref)),
-        cost=float(cost), iterations=it, wall_time=time.perf_counter() - t0, residual_rms=rms)
+        cost=float(cost), iterations=it, wall_time=time.perf_counter() - t0, residual_rms=rms, result=int(code))
 
 
 def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, start=None, method="lm",
-                      max_iter=50, optimizer=None, tol=1e-12, **orbit_options):
+                      max_iter=50, optimizer=None, tol=1e-12, throw=True, **orbit_options):
     """Fit bearing coefficients to measured unbalance responses.
 
     Parameters
@@ -281,16 +296,20 @@ def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, s
     optimizer : optax.GradientTransformation, optional
     tol : float
         Relative reduction of the cost below which LM stops.
+    throw : bool
+        Raise :class:`rotorjax.ResultError` when the fit did not converge (``result`` not successful);
+        ``False`` returns the result with its ``result`` code.
 
     Returns
     -------
     IdentificationResult
     """
+    require_x64()
     from .identify_orbit import OrbitMeasurement, identify_bearings_orbit
     kinds = {isinstance(m, OrbitMeasurement) for m in measurements or ()}
     if kinds == {True}:
         return identify_bearings_orbit(rotor, measurements, bearings, coefficients, start, method, max_iter,
-                                       optimizer, tol, **orbit_options)
+                                       optimizer, tol, throw=throw, **orbit_options)
     if True in kinds:
         raise ValueError("identify_bearings.measurements: fit either UnbalanceMeasurement or OrbitMeasurement "
                          "data, not a mix")
@@ -329,11 +348,11 @@ def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, s
     res_f = jax.jit(residual)
     jac_f = jax.jit(jax.jacfwd(residual))
     loss_f = jax.jit(lambda x: 0.5 * jnp.sum(residual(x) ** 2))
-    x, r0, cost, it = solve_least_squares(res_f, jac_f, loss_f, jnp.asarray(x0, dtype=float), method, max_iter,
+    x, r0, cost, it, code = solve_least_squares(res_f, jac_f, loss_f, jnp.asarray(x0, dtype=float), method, max_iter,
                                           optimizer, tol, "identify_bearings")
     sig_all = np.concatenate([np.concatenate([np.broadcast_to(np.asarray(c[4]), c[3].shape).ravel()] * 2)
                               for c in cases])
-    return make_result(rotor, names, x, direct, ref, jac_f(x), r0, sig_all, known_sigma, cost, it, t0)
+    return make_result(rotor, names, x, direct, ref, jac_f(x), r0, sig_all, known_sigma, cost, it, t0, code, throw)
 
 
 _COL = re.compile(r"^(x|y)@(\d+)\.(re|im)$")

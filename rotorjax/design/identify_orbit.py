@@ -51,6 +51,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._config import require_x64
 from .._validate import show
 from ..analysis.static import gravity_load, gravity_vector, load_vector
 from ..analysis.transient import ConstantSpeed, transient
@@ -297,7 +298,7 @@ def orbit_residuals(rotor, measurements, substeps=1, initial="rest"):
 
 
 def identify_bearings_orbit(rotor, measurements, bearings=(0,), coefficients=COEFFS, start=None, method="lm",
-                            max_iter=50, optimizer=None, tol=1e-12, substeps=1, initial="rest"):
+                            max_iter=50, optimizer=None, tol=1e-12, substeps=1, initial="rest", throw=True):
     """Fit bearing coefficients to measured orbits (time-domain :func:`rotorjax.design.identify_bearings`).
 
     Parameters
@@ -337,6 +338,7 @@ def identify_bearings_orbit(rotor, measurements, bearings=(0,), coefficients=COE
         Unknown bearings or coefficients, probes or unbalances at nodes that do not exist, a non-positive
         direct start value, an unknown method or initial state.
     """
+    require_x64()
     t0 = time.perf_counter()
     where = "identify_bearings_orbit"
     names = check_bearings(rotor, bearings, coefficients, where)
@@ -354,9 +356,10 @@ def identify_bearings_orbit(rotor, measurements, bearings=(0,), coefficients=COE
     def loss_f(x):
         return _loss_x_jit(x, ref_j, rotor, data, layout)
 
-    x, r, cost, it = solve_least_squares(res_f, jac_f, loss_f, jnp.asarray(x0), method, max_iter, optimizer, tol,
+    x, r, cost, it, code = solve_least_squares(res_f, jac_f, loss_f, jnp.asarray(x0), method, max_iter, optimizer, tol,
                                          where)
-    return make_result(rotor, names, x, direct, ref, jac_f(x), r, weights, known, cost, it, t0)
+    return make_result(rotor, names, x, direct, ref, jac_f(x), r, weights, known, cost, it, t0, code, throw,
+                       "identify_bearings_orbit")
 
 
 # ------------------------------------------------------------------------------------------------ files

@@ -22,6 +22,8 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._config import require_x64
+from .._results import RESULTS, ResultError, message
 from .._validate import finite, positive
 from ..model.edit import add_nodal
 from ..model.nodal import NodalElement
@@ -116,6 +118,7 @@ def leakage_rotor(model, q):
 
 def max_real_part(model, q, speed, basis=None, rotor=None):
     """Largest real part of the state-space eigenvalues [1/s] with leakage ``q`` at ``speed``."""
+    require_x64()
     return jnp.max(jnp.real(eigenvalues_at(model.at(q, rotor), speed, basis)))
 
 
@@ -168,7 +171,7 @@ def _qstar_jvp(model, n_iter, primals, tangents):
     return q, -dh_p / dh_q
 
 
-def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=40):
+def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=40, throw=True):
     """Threshold leakage cross-coupling ``q*`` [N/m] at ``speed``, differentiable.
 
     Parameters
@@ -186,6 +189,8 @@ def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=
     n_iter : int
         Largest number of Newton/bisection iterations (it stops when q* has
         converged to 1e-13 relative).
+    throw : bool
+        Raise :class:`rotorjax.ResultError` (outside jit) when ``q*`` is not finite.
 
     Returns
     -------
@@ -193,5 +198,12 @@ def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=
         with :func:`max_real_part` at ``q = 0``; :func:`rotorjax.design.optimise_diameters`
         refuses such a start).
     """
+    require_x64()
     r = model.rotor if rotor is None else rotor
-    return _qstar(model, r, jnp.asarray(speed, dtype=float), basis, int(n_iter), jnp.asarray(q_guess, dtype=float))
+    q = _qstar(model, r, jnp.asarray(speed, dtype=float), basis, int(n_iter), jnp.asarray(q_guess, dtype=float))
+    if throw and not isinstance(q, jax.core.Tracer) and not np.isfinite(float(q)):
+        raise ResultError(f"leakage_threshold: {message(RESULTS.nonfinite)} [result code {RESULTS.nonfinite}: "
+                          f"nonfinite]; q* = {float(q)!r} at speed {float(speed):.6g} rad/s (no stable bracket "
+                          f"found from q_guess = {float(q_guess):.4g} N/m). Pass throw=False to get it anyway.",
+                          RESULTS.nonfinite)
+    return q

@@ -31,6 +31,7 @@ import jax
 import jax.numpy as jnp
 import optax
 
+from .._config import require_x64
 from .leakage import leakage_threshold, max_real_part
 from .separation import _auto_seeds, _check_seeds, _optimise_separated, separation_band, separation_objective
 
@@ -240,6 +241,7 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
     jump to a neighbouring mode after a large change of the design.  ``history`` holds the
     accepted iterates.
     """
+    require_x64()
     t0 = time.perf_counter()
     rotor0 = model.rotor
     elements = tuple(int(e) for e in elements)

@@ -20,13 +20,16 @@ from __future__ import annotations
 
 import functools
 
+import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._config import require_x64
+from .._results import RESULTS, ResultError, message
 from ..analysis.linear import linear_model, state_matrix
 from ..linalg import eig
 
-__all__ = ["critical_speed", "threshold_speed", "eigenvalues_at", "track_critical_speed"]
+__all__ = ["critical_speed", "threshold_speed", "eigenvalues_at", "track_critical_speed", "root_result", "ROOT_TOL"]
 
 _ITERS = 10
 
@@ -61,6 +64,7 @@ def eigenvalues_at(rotor, speed, basis=None):
     stiffness, or the speed through the gyroscopic terms) gets basis-dependent values
     for the individual members.
     """
+    require_x64()
     return eig(state_matrix(linear_model(rotor, basis), speed))[0]
 
 
@@ -81,7 +85,11 @@ def _newton(rotor, s0, lam0, basis, a, b, k):
     def body(_, c):
         s, lam = c
         (g, lam_new), (dg, _) = jax.jvp(lambda t: _g(rotor, t, basis, lam, a, b, k), (s,), (jnp.ones_like(s),))
-        return s - g / dg, lam_new
+        # guarded step: a zero or non-finite slope (or a non-finite residual) keeps the iterate instead
+        # of producing NaN; the root is then checked by _checked_root
+        ok = jnp.isfinite(g) & jnp.isfinite(dg) & (dg != 0)
+        step = jnp.where(ok, g / jnp.where(ok, dg, 1.0), 0.0)
+        return s - step, jnp.where(jnp.isfinite(lam_new), lam_new, lam)
 
     s, lam = jax.lax.fori_loop(0, _ITERS, body, (s0, lam0))
     return s, _g(rotor, s, basis, lam, a, b, k)[1]
@@ -108,7 +116,7 @@ def _root_jvp(a, b, k, primals, tangents):
     return (s, lam), (ds, dlam_p + dlam_s * ds)
 
 
-def critical_speed(rotor, seed, basis=None):
+def critical_speed(rotor, seed, basis=None, throw=True):
     """A critical speed as a differentiable function of the rotor's parameters.
 
     Parameters
@@ -122,6 +130,11 @@ def critical_speed(rotor, seed, basis=None):
     basis : array, optional
         Reduced basis (held fixed under differentiation).
 
+    throw : bool
+        Raise :class:`rotorjax.ResultError` (outside jit) when Newton did not converge or gave a
+        non-finite root; under a transformation the root is returned unchecked
+        (:func:`root_result` gives its code).
+
     Returns
     -------
     speed : scalar [rad/s], the root of ``Im(lambda(Omega)) = k Omega`` near the seed,
@@ -134,12 +147,40 @@ def critical_speed(rotor, seed, basis=None):
     terms), the derivative stays finite and is exact for parameters that keep the pair
     repeated; see :func:`eigenvalues_at`.
     """
+    require_x64()
     s0 = jnp.asarray(seed.speed, dtype=float)
     lam0 = jnp.asarray(-seed.damping_ratio * seed.frequency + 1j * seed.frequency)
-    return _root(rotor, basis, s0, lam0, 0.0, 1.0, float(getattr(seed, "order", seed.harmonic)))[0]
+    k = float(getattr(seed, "order", seed.harmonic))
+    s, lam = _root(rotor, basis, s0, lam0, 0.0, 1.0, k)
+    return _checked_root(s, lam, 0.0, 1.0, k, "critical_speed", throw)[0]
 
 
-def track_critical_speed(rotor, speed0, eigenvalue0, harmonic=1.0, basis=None):
+#: a root counts as converged when its residual is below this fraction of the eigenvalue's size
+ROOT_TOL = 1e-8
+
+
+def root_result(s, lam, a, b, k):
+    """:data:`rotorjax.RESULTS` code of a Newton root: ``nonfinite`` or ``max_iterations_reached``
+    (residual above :data:`ROOT_TOL` relative), else ``successful`` (traceable)."""
+    g = a * jnp.real(lam) + b * jnp.imag(lam) - k * s
+    fin = jnp.isfinite(s) & jnp.isfinite(lam)
+    small = jnp.abs(g) <= ROOT_TOL * jnp.maximum(jnp.abs(lam) + jnp.abs(k * s), 1.0)
+    return jnp.where(~fin, RESULTS.nonfinite,
+                     jnp.where(small, RESULTS.successful, RESULTS.max_iterations_reached)).astype(jnp.int32)
+
+
+def _checked_root(s, lam, a, b, k, where, throw):
+    """Raise :class:`rotorjax.ResultError` for a failed concrete root when ``throw``; return ``(s, lam)``."""
+    if throw and not any(isinstance(x, jax.core.Tracer) for x in (s, lam)):
+        code = int(root_result(s, lam, a, b, k))
+        if code:
+            raise ResultError(f"{where}: {message(code)} [result code {code}: {RESULTS.name(code)}]; Newton from the "
+                              f"seed ended at {float(np.asarray(s)):.6g} rad/s with eigenvalue "
+                              f"{complex(np.asarray(lam)):.6g}. Seed closer to the root, or pass throw=False.", code)
+    return s, lam
+
+
+def track_critical_speed(rotor, speed0, eigenvalue0, harmonic=1.0, basis=None, throw=True):
     """A critical speed and its eigenvalue, followed from a previous root (for continuation).
 
     Same root and implicit derivative as :func:`critical_speed`, but seeded by numbers
@@ -164,12 +205,14 @@ def track_critical_speed(rotor, speed0, eigenvalue0, harmonic=1.0, basis=None):
     speed : scalar [rad/s], root of ``Im(lambda(Omega)) = k Omega``
     eigenvalue : complex scalar, the followed eigenvalue at ``speed`` (differentiable)
     """
+    require_x64()
     s0 = jnp.asarray(speed0, dtype=float)
     lam0 = jnp.asarray(eigenvalue0, dtype=complex)
-    return _root(rotor, basis, s0, lam0, 0.0, 1.0, float(harmonic))
+    return _checked_root(*_root(rotor, basis, s0, lam0, 0.0, 1.0, float(harmonic)), 0.0, 1.0, float(harmonic),
+                         "track_critical_speed", throw)
 
 
-def threshold_speed(rotor, seed, basis=None):
+def threshold_speed(rotor, seed, basis=None, throw=True):
     """The stability threshold speed as a differentiable function of the rotor's parameters.
 
     Parameters
@@ -183,8 +226,9 @@ def threshold_speed(rotor, seed, basis=None):
     -------
     speed : scalar [rad/s], root of ``Re(lambda(Omega)) = 0`` for the destabilised mode.
     """
+    require_x64()
     if seed.status != "threshold":
         raise ValueError(f"threshold_speed.seed: needs a found threshold, got status {seed.status!r}")
     s0 = jnp.asarray(seed.speed, dtype=float)
     lam0 = jnp.asarray(1j * seed.whirl_frequency)
-    return _root(rotor, basis, s0, lam0, 1.0, 0.0, 0.0)[0]
+    return _checked_root(*_root(rotor, basis, s0, lam0, 1.0, 0.0, 0.0), 1.0, 0.0, 0.0, "threshold_speed", throw)[0]

@@ -21,6 +21,7 @@ import jax
 import jax.numpy as jnp
 import optax
 
+from .._config import require_x64
 from .leakage import leakage_threshold
 from .sensitivity import track_critical_speed
 
@@ -56,6 +57,7 @@ def separation_band(separation, margin=0.0, name="separation_band"):
         For a range that is not a pair, not finite, negative, or with ``w_lo > w_hi``, and
         for a margin outside ``[0, 1)``.
     """
+    require_x64()
     try:
         w_lo, w_hi = (float(v) for v in separation)
     except (TypeError, ValueError):

@@ -19,7 +19,7 @@ import jax
 import jax.numpy as jnp
 
 from .._config import require_x64
-from .._pytree import pytree_dataclass
+from .._pytree import Leaf, PyTree, pytree_dataclass
 from .bearing import bearing_blocks
 from .disk import disk_matrices
 from .shaft import shaft_element_matrices
@@ -28,7 +28,7 @@ __all__ = ["System", "assemble", "assemble_parts"]
 
 
 @pytree_dataclass
-class System:
+class System(PyTree):
     """Assembled system matrices on the free DOFs at one speed.
 
     Attributes
@@ -40,11 +40,11 @@ class System:
     speed : float, reference speed [rad/s]
     """
 
-    M: object
-    C: object
-    G: object
-    K: object
-    speed: object
+    M: Leaf
+    C: Leaf
+    G: Leaf
+    K: Leaf
+    speed: Leaf
 
     @property
     def damping(self):

@@ -19,7 +19,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._pytree import pytree_dataclass, static_field
+from .._pytree import Leaf, PyTree, pytree_dataclass, static_field
 from .._validate import check, finite, integer, nonnegative, positive, real
 
 __all__ = ["Bearing", "Support", "BearingParams", "SupportParams", "bearing_coefficients", "bearing_blocks",
@@ -32,7 +32,7 @@ INTERPOLATIONS = ("linear", "pchip")
 
 
 @pytree_dataclass
-class Support:
+class Support(PyTree):
     """A pedestal between a bearing and ground: mass, stiffness and damping per direction.
 
     Parameters
@@ -45,11 +45,11 @@ class Support:
         Pedestal damping to ground [N s/m]; ``cyy`` defaults to ``cxx``.
     """
 
-    m: object
-    kxx: object
-    kyy: object = None
-    cxx: object = 0.0
-    cyy: object = None
+    m: Leaf
+    kxx: Leaf
+    kyy: Leaf = None
+    cxx: Leaf = 0.0
+    cyy: Leaf = None
 
     def __post_init__(self):
         set_ = lambda f, v: object.__setattr__(self, f, v)  # noqa: E731
@@ -61,7 +61,7 @@ class Support:
 
 
 @pytree_dataclass
-class Bearing:
+class Bearing(PyTree):
     """A linear bearing with 12 stiffness, damping and mass coefficients.
 
     The force on the journal is ``f = -K d - C d' - M d''`` with ``d`` the journal displacement
@@ -107,23 +107,23 @@ class Bearing:
     """
 
     node: int = static_field()
-    kxx: object = None
-    kxy: object = 0.0
-    kyx: object = 0.0
-    kyy: object = None
-    cxx: object = 0.0
-    cxy: object = 0.0
-    cyx: object = 0.0
-    cyy: object = None
-    speeds: object = None
-    node2: int = static_field(None)
-    support: Support = None
-    name: str = static_field("")
-    mxx: object = 0.0
-    mxy: object = 0.0
-    myx: object = 0.0
-    myy: object = None
-    interpolation: str = static_field("linear")
+    kxx: Leaf = None
+    kxy: Leaf = 0.0
+    kyx: Leaf = 0.0
+    kyy: Leaf = None
+    cxx: Leaf = 0.0
+    cxy: Leaf = 0.0
+    cyx: Leaf = 0.0
+    cyy: Leaf = None
+    speeds: Leaf = None
+    node2: int = static_field(default=None)
+    support: Support | None = None
+    name: str = static_field(default="")
+    mxx: Leaf = 0.0
+    mxy: Leaf = 0.0
+    myx: Leaf = 0.0
+    myy: Leaf = None
+    interpolation: str = static_field(default="linear")
 
     def __post_init__(self):
         set_ = lambda f, v: object.__setattr__(self, f, v)  # noqa: E731
@@ -180,18 +180,18 @@ class Bearing:
 
 
 @pytree_dataclass
-class SupportParams:
+class SupportParams(PyTree):
     """Support (pedestal) parameters stacked over supports, each field shape ``(n_supports,)``."""
 
-    m: object
-    kxx: object
-    kyy: object
-    cxx: object
-    cyy: object
+    m: Leaf
+    kxx: Leaf
+    kyy: Leaf
+    cxx: Leaf
+    cyy: Leaf
 
 
 @pytree_dataclass
-class BearingParams:
+class BearingParams(PyTree):
     """Bearing coefficients stacked over bearings: one typed layout evaluated by one kernel.
 
     Attributes
@@ -209,22 +209,22 @@ class BearingParams:
         True for bearings whose mass coefficients are tabulated (a speed-dependent mass matrix).
     """
 
-    kxx: object
-    kxy: object
-    kyx: object
-    kyy: object
-    cxx: object
-    cxy: object
-    cyx: object
-    cyy: object
-    mxx: object
-    mxy: object
-    myx: object
-    myy: object
-    speeds: object
-    count: tuple = static_field(())
-    interpolation: tuple = static_field(())
-    mass_table: tuple = static_field(())
+    kxx: Leaf
+    kxy: Leaf
+    kyx: Leaf
+    kyy: Leaf
+    cxx: Leaf
+    cxy: Leaf
+    cyx: Leaf
+    cyy: Leaf
+    mxx: Leaf
+    mxy: Leaf
+    myx: Leaf
+    myy: Leaf
+    speeds: Leaf
+    count: tuple = static_field(default=())
+    interpolation: tuple = static_field(default=())
+    mass_table: tuple = static_field(default=())
 
     def __len__(self):
         return len(self.count)

@@ -5,7 +5,7 @@ import math
 
 import jax.numpy as jnp
 
-from .._pytree import pytree_dataclass, static_field
+from .._pytree import Leaf, PyTree, pytree_dataclass, static_field
 from .._validate import show, check, integer, nonnegative, positive
 from .material import Material
 
@@ -25,7 +25,7 @@ def disk_matrices(m, Id, Ip):
 
 
 @pytree_dataclass
-class Disk:
+class Disk(PyTree):
     """Rigid disk at a node.
 
     Parameters
@@ -42,10 +42,10 @@ class Disk:
     """
 
     node: int = static_field()
-    m: object = None
-    Id: object = None
-    Ip: object = None
-    name: str = static_field("")
+    m: Leaf = None
+    Id: Leaf = None
+    Ip: Leaf = None
+    name: str = static_field(default="")
 
     def __post_init__(self):
         object.__setattr__(self, "node", integer("Disk.node", self.node))

@@ -1,7 +1,7 @@
 """Isotropic linear-elastic material."""
 from __future__ import annotations
 
-from .._pytree import pytree_dataclass, static_field
+from .._pytree import Leaf, PyTree, pytree_dataclass, static_field
 from .._validate import check, finite, is_traced, positive, real, show
 
 __all__ = ["Material"]
@@ -10,7 +10,7 @@ _DEFAULT_NU = 0.3
 
 
 @pytree_dataclass
-class Material:
+class Material(PyTree):
     """Isotropic material.
 
     Parameters
@@ -35,11 +35,11 @@ class Material:
     (value checks on traced numbers run at run time, see :mod:`rotorjax._validate`).
     """
 
-    E: object
-    rho: object
-    G: object = None
-    nu: object = None
-    name: str = static_field("material")
+    E: Leaf
+    rho: Leaf
+    G: Leaf = None
+    nu: Leaf = None
+    name: str = static_field(default="material")
 
     def __post_init__(self):
         E = positive("Material.E", self.E)

@@ -4,14 +4,14 @@ from __future__ import annotations
 import numpy as np
 import jax.numpy as jnp
 
-from .._pytree import pytree_dataclass, static_field
+from .._pytree import Leaf, PyTree, pytree_dataclass, static_field
 from .._validate import check, check_array, finite, integer, nonnegative, positive
 
 __all__ = ["NodalElement", "point_mass", "magnetic_pull"]
 
 
 @pytree_dataclass
-class NodalElement:
+class NodalElement(PyTree):
     """A 4x4 stiffness/damping/mass element between a node's DOFs (x, y, alpha, beta) and ground.
 
     Parameters
@@ -24,10 +24,10 @@ class NodalElement:
     """
 
     node: int = static_field()
-    K: object = None
-    C: object = None
-    M: object = None
-    name: str = static_field("")
+    K: Leaf = None
+    C: Leaf = None
+    M: Leaf = None
+    name: str = static_field(default="")
 
     def __post_init__(self):
         object.__setattr__(self, "node", integer("NodalElement.node", self.node))

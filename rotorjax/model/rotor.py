@@ -17,7 +17,7 @@ import numpy as np
 import jax.numpy as jnp
 
 from .._config import require_x64
-from .._pytree import pytree_dataclass, static_field
+from .._pytree import Leaf, PyTree, pytree_dataclass, static_field
 from .._validate import check, finite, integer, is_traced, real
 from .bearing import (COEFFICIENTS, Bearing, BearingParams, SupportParams, _pad_table, stack_bearings,
                       stack_supports, warn_duplicates)
@@ -31,37 +31,37 @@ DOF_NAMES = ("x", "y", "alpha", "beta")
 
 
 @pytree_dataclass
-class ShaftParams:
+class ShaftParams(PyTree):
     """Shaft-element parameters stacked over elements (each field shape ``(n_elements,)``)."""
 
-    L: object
-    outer_diameter: object
-    inner_diameter: object
-    E: object
-    G: object
-    rho: object
-    added_mass: object
-    axial_force: object
-    torque: object
-    eta_v: object
-    eta_h: object
-    shear: object
-    rotary_inertia: object
-    gyroscopic: object
-    inertia: object
+    L: Leaf
+    outer_diameter: Leaf
+    inner_diameter: Leaf
+    E: Leaf
+    G: Leaf
+    rho: Leaf
+    added_mass: Leaf
+    axial_force: Leaf
+    torque: Leaf
+    eta_v: Leaf
+    eta_h: Leaf
+    shear: Leaf
+    rotary_inertia: Leaf
+    gyroscopic: Leaf
+    inertia: Leaf
 
 
 @pytree_dataclass
-class DiskParams:
+class DiskParams(PyTree):
     """Disk parameters stacked over disks (shape ``(n_disks,)``)."""
 
-    m: object
-    Id: object
-    Ip: object
+    m: Leaf
+    Id: Leaf
+    Ip: Leaf
 
 
 @pytree_dataclass
-class Topology:
+class Topology(PyTree):
     """Hashable static topology of a rotor (never traced).
 
     ``node_position`` is the build-time axial layout, kept only for drawing: it takes no part in
@@ -81,7 +81,7 @@ class Topology:
     fixed: tuple              # global DOF indices removed from the model
     n_dof_all: int            # 4 n_nodes + 2 n_supports
     free: tuple               # retained global DOF indices
-    node_position: tuple = dataclasses.field(default=None, compare=False)
+    node_position: tuple | None = dataclasses.field(default=None, compare=False)
 
 
 class Names(NamedTuple):
@@ -114,7 +114,7 @@ def _stack(vals):
 
 
 @pytree_dataclass
-class Rotor:
+class Rotor(PyTree):
     """A rotor-bearing model.
 
     Parameters
@@ -172,12 +172,12 @@ class Rotor:
     disks: DiskParams
     bearings: BearingParams
     supports: SupportParams
-    nodal_K: object
-    nodal_C: object
-    nodal_M: object
-    speed_ratios: object
+    nodal_K: Leaf
+    nodal_C: Leaf
+    nodal_M: Leaf
+    speed_ratios: Leaf
     topology: Topology = static_field()
-    names: Names = static_field(Names())
+    names: Names = static_field(default=Names())
 
     def __init__(self, elements, disks=(), bearings=(), nodal=(), fixed=(), speed_ratios=None):
         require_x64()

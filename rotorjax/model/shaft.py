@@ -21,7 +21,7 @@ import math
 import jax.numpy as jnp
 import numpy as np
 
-from .._pytree import pytree_dataclass, static_field
+from .._pytree import Leaf, PyTree, pytree_dataclass, static_field
 from .._validate import show, check, finite, integer, nonnegative, positive
 from .material import Material
 
@@ -176,7 +176,7 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
 
 
 @pytree_dataclass
-class ShaftElement:
+class ShaftElement(PyTree):
     """A 2-node Timoshenko shaft element of uniform (possibly hollow) section.
 
     Parameters
@@ -211,21 +211,21 @@ class ShaftElement:
         Internal hysteretic loss factor [-].
     """
 
-    L: object
-    outer_diameter: object
-    inner_diameter: object = 0.0
-    material: Material = None
-    n: int = static_field(None)
-    shaft: int = static_field(0)
-    shear: bool = static_field(True)
-    rotary_inertia: bool = static_field(True)
-    gyroscopic: bool = static_field(True)
-    inertia: bool = static_field(True)
-    added_mass: object = 0.0
-    axial_force: object = 0.0
-    torque: object = 0.0
-    eta_v: object = 0.0
-    eta_h: object = 0.0
+    L: Leaf
+    outer_diameter: Leaf
+    inner_diameter: Leaf = 0.0
+    material: Material = None  # type: ignore[assignment]  (required; checked in __post_init__)
+    n: int = static_field(default=None)
+    shaft: int = static_field(default=0)
+    shear: bool = static_field(default=True)
+    rotary_inertia: bool = static_field(default=True)
+    gyroscopic: bool = static_field(default=True)
+    inertia: bool = static_field(default=True)
+    added_mass: Leaf = 0.0
+    axial_force: Leaf = 0.0
+    torque: Leaf = 0.0
+    eta_v: Leaf = 0.0
+    eta_h: Leaf = 0.0
 
     def __post_init__(self):
         set_ = lambda f, v: object.__setattr__(self, f, v)  # noqa: E731
