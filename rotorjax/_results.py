@@ -9,6 +9,14 @@ that carries a code (:class:`HasResult`) offers ``.successful``, ``.message`` an
 the code is concrete and not successful.  Inside ``jit`` the code cannot be inspected in Python: the
 numbers and the code are returned and ``throw`` has no effect there (read ``result`` afterwards).
 
+The default of ``throw=`` (one rule): ``throw=True`` where a failure used to be silent (a Newton root,
+an identification fit, a Cholesky or solve of an unsupported rotor: ``critical_speed``,
+``threshold_speed``, ``track_critical_speed``, ``leakage_threshold``, ``identify_bearings``,
+``synchronous_critical_speeds``, ``manoeuvre_static``); ``throw=False`` where the result already carried
+its outcome and callers inspect it (``transient``, ``stability_threshold``; ``ForcedResponse`` and
+``Equilibrium`` expose ``result`` and ``.check()``).  ``static_equilibrium`` keeps its
+``raise_on_failure=True``.
+
 Adding a code: append it to ``_TABLE`` below (never renumber one: codes are stored in results and files).
 """
 from __future__ import annotations

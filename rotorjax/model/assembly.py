@@ -24,6 +24,11 @@ from .bearing import bearing_blocks
 from .disk import disk_matrices
 from .shaft import shaft_element_matrices
 
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .rotor import Rotor
+
 __all__ = ["System", "assemble", "assemble_parts"]
 
 
@@ -118,7 +123,7 @@ def _bearing_ports(idx):
     return np.concatenate([idx["bj"], idx["bo"]], axis=1)
 
 
-def assemble_parts(rotor, speed=None):
+def assemble_parts(rotor: "Rotor", speed: float | jax.Array | None = None) -> dict[str, jax.Array]:
     """Speed-independent parts of the model on all DOFs (before removing fixed ones).
 
     Parameters
@@ -205,7 +210,7 @@ def _assemble(rotor, speed):
 _assemble_jit = jax.jit(_assemble)
 
 
-def assemble(rotor, speed=0.0):
+def assemble(rotor: "Rotor", speed: float | jax.Array = 0.0) -> System:
     """Assemble ``System(M, C, G, K)`` on the free DOFs at reference speed ``speed`` [rad/s].
 
     Parameters

@@ -14,6 +14,7 @@ true length of each bearing's table kept in ``BearingParams.count``), evaluated 
 from __future__ import annotations
 
 import warnings
+from typing import Sequence
 
 import numpy as np
 import jax
@@ -262,7 +263,7 @@ def _pad_table(v, n, T, speeds=False):
     return jnp.concatenate([v, jnp.broadcast_to(v[-1:], (T - n,))])
 
 
-def stack_bearings(bearings, T=None):
+def stack_bearings(bearings: "Sequence[Bearing | dict]", T: int | None = None) -> "BearingParams":
     """Stack :class:`Bearing` s (or rows of :meth:`BearingParams.row`) into one :class:`BearingParams`."""
     rows = [b if isinstance(b, dict) else {**{f: getattr(b, f) for f in COEFFICIENTS}, "speeds": b.speeds,
                                            "interpolation": b.interpolation} for b in bearings]
@@ -348,7 +349,7 @@ def _table_kernel(speed, xs, Y, n, pchip):
     return jnp.where(pchip, cub, lin)
 
 
-def coefficient_values(bp, speed):
+def coefficient_values(bp: "BearingParams", speed: float | jax.Array) -> jax.Array:
     """The 12 coefficients of every bearing at ``speed``: array (n_bearings, 12) in :data:`COEFFICIENTS` order."""
     tab = jnp.stack([getattr(bp, f) for f in COEFFICIENTS], axis=-2)          # (nb, 12, T)
     speed = jnp.asarray(speed, dtype=jnp.float64)
@@ -359,7 +360,7 @@ def coefficient_values(bp, speed):
     return jax.vmap(_table_kernel, in_axes=(None, 0, 0, 0, 0))(speed, bp.speeds, tab, counts, pchip)
 
 
-def bearing_blocks(bp, speed):
+def bearing_blocks(bp: "BearingParams", speed: float | jax.Array) -> tuple[jax.Array, jax.Array, jax.Array]:
     """Stiffness, damping and mass matrices of every bearing at ``speed``: three (n_bearings, 2, 2) arrays."""
     v = coefficient_values(bp, speed)
     nb = v.shape[0]
@@ -367,7 +368,7 @@ def bearing_blocks(bp, speed):
     return K, C, M
 
 
-def bearing_coefficients(b, speed):
+def bearing_coefficients(b: "Bearing | BearingParams | dict", speed: float | jax.Array) -> tuple[jax.Array, jax.Array]:
     """``(K, C)`` (2x2 each) of one bearing at ``speed`` (traceable).
 
     ``b`` is a :class:`Bearing`, a one-bearing :class:`BearingParams` or a row dict of

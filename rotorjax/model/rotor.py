@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import NamedTuple
+from typing import NamedTuple, Sequence
 
 import numpy as np
+import jax
 import jax.numpy as jnp
 
 from .._config import require_x64
@@ -91,7 +92,7 @@ class Names(NamedTuple):
     bearings: tuple = ()
 
 
-def node_positions(topology, L):
+def node_positions(topology: Topology, L: jax.Array) -> jax.Array:
     """Axial node positions [m] from the element lengths ``L`` (traceable): a cumulative sum per shaft.
 
     Each shaft starts at 0. Returns an ``(n_nodes,)`` array.
@@ -179,7 +180,9 @@ class Rotor(PyTree):
     topology: Topology = static_field()
     names: Names = static_field(default=Names())
 
-    def __init__(self, elements, disks=(), bearings=(), nodal=(), fixed=(), speed_ratios=None):
+    def __init__(self, elements: Sequence[ShaftElement], disks: Sequence[Disk] = (), bearings: Sequence[Bearing] = (),
+                 nodal: Sequence[NodalElement] = (), fixed: Sequence[tuple[int, str]] = (),
+                 speed_ratios: Sequence[float] | jax.Array | None = None):
         require_x64()
         fields = _build(list(elements), list(disks), list(bearings), list(nodal), list(fixed), speed_ratios)
         for k, v in fields.items():
