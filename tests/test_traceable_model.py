@@ -294,3 +294,16 @@ def test_issue12_x64_policy_for_models():
             rj.Rotor(els)
     finally:
         jax.config.update("jax_enable_x64", True)
+
+
+def test_constructors_under_scan_and_jacfwd():
+    def step(carry, k):
+        r = sampled_rotor(0.05, 10.0, k)
+        return carry + jnp.trace(rj.assemble(r, 50.0).K), rj.assemble(r, 50.0).K[0, 0]
+
+    ks = jnp.linspace(1e6, 2e6, 5)
+    total, k00 = jax.lax.scan(step, 0.0, ks)
+    loop = [float(rj.assemble(sampled_rotor(0.05, 10.0, float(k)), 50.0).K[0, 0]) for k in ks]
+    np.testing.assert_allclose(np.asarray(k00), loop, rtol=1e-15)
+    J = jax.jacfwd(lambda p: rj.assemble(sampled_rotor(p[0], p[1], p[2]), 50.0).K[0, 0])(jnp.array([0.05, 10.0, 1e6]))
+    assert float(J[2]) == pytest.approx(1.0, rel=1e-12) and float(J[1]) == 0.0
