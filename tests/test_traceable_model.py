@@ -186,7 +186,8 @@ def test_pchip_bearing_matches_scipy_and_linear_matches_interp():
     expect = t * (1 - t) ** 2 * 1.5 + t**2 * (3 - 2 * t)
     assert float(hand.coefficients(0.5)[0][0, 0]) == pytest.approx(expect, rel=1e-15)
     # gradient of an interpolated coefficient with respect to its table equals central differences
-    g = jax.grad(lambda s: rj.Bearing(0, kxx=kx * s, speeds=sp, interpolation="pchip").coefficients(130.0)[0][0, 0])(1.0)
+    g = jax.grad(lambda s: rj.Bearing(0, kxx=kx * s, speeds=sp,
+                                      interpolation="pchip").coefficients(130.0)[0][0, 0])(1.0)
     assert float(g) == pytest.approx(float(PchipInterpolator(sp, kx)(130.0)), rel=1e-12)
 
 

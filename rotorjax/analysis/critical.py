@@ -376,7 +376,8 @@ def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=N
     re = np.where(a > 0, np.real(lam) / np.where(a > 0, a, 1.0), 0.0) - _UNSTABLE_TOL
     if np.any(re[0] > 0):
         j = int(np.argmax(re[0]))
-        return _checked(ThresholdResult(float(res.speeds[0]), float(res.wd[0, j]), j, int(res.whirl[0, j]), "unstable_at_start"), throw)
+        return _checked(ThresholdResult(float(res.speeds[0]), float(res.wd[0, j]), j, int(res.whirl[0, j]),
+                                        "unstable_at_start"), throw)
     br = []
     for j in range(re.shape[1]):
         idx = np.nonzero(re[1:, j] > 0)[0]
@@ -388,7 +389,8 @@ def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=N
     br = [p for p in br if p[0] == first]
     s, lam, rigid, whirl, j = _solve_brackets(rotor, res, basis, br, 1.0, 0.0, 0.0)
     n = int(np.argmin(s))
-    return _checked(ThresholdResult(float(s[n]), float(abs(np.imag(lam[n]))), int(j[n]), int(whirl[n]), "threshold"), throw)
+    return _checked(ThresholdResult(float(s[n]), float(abs(np.imag(lam[n]))), int(j[n]), int(whirl[n]),
+                                    "threshold"), throw)
 
 
 def _checked(res, throw):
@@ -421,7 +423,7 @@ def synchronous_critical_speeds(rotor, n_modes=8, throw=True):
     if throw and not isinstance(K, jax.core.Tracer):
         # a Cholesky of a singular or indefinite K (no bearings, a free DOF) gives NaN or 1e-6 rad/s "criticals"
         ev = np.linalg.eigvalsh(np.asarray(K))
-        if not np.all(np.isfinite(ev)) or ev[0] <= 1e-12 * max(abs(ev[-1]), 1e-300):
+        if not np.all(np.isfinite(ev)) or ev[0] <= 1e-13 * max(abs(ev[-1]), 1e-300):
             raise ResultError(
                 f"synchronous_critical_speeds: the stiffness matrix at speed 0 is singular or indefinite "
                 f"(smallest eigenvalue {ev[0]:.3g}, largest {ev[-1]:.3g}): the rotor is not supported in every "

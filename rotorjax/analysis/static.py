@@ -221,8 +221,8 @@ class Equilibrium(HasResult):
     def result(self):
         """The outcome as a :data:`rotorjax.RESULTS` code (traceable; batched with ``converged``)."""
         finite = jnp.all(jnp.isfinite(self.q), axis=-1)
-        return jnp.where(~finite, RESULTS.nonfinite,
-                         jnp.where(self.converged, RESULTS.successful, RESULTS.max_iterations_reached)).astype(jnp.int32)
+        code = jnp.where(self.converged, RESULTS.successful, RESULTS.max_iterations_reached)
+        return jnp.where(~finite, RESULTS.nonfinite, code).astype(jnp.int32)
 
 
 def _newton_static(R_of, J_of, ratio_of, M, U, q0, tol, scale, maxiter, lam):

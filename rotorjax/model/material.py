@@ -57,7 +57,8 @@ class Material(PyTree):
         elif nu is None:
             nu = E / (2.0 * G) - 1.0
             nu_s = "" if is_traced(nu) else f" {float(nu):.4g}"
-            check("Material.G", nu, in_range, f"G={show(G)} with E={show(E)} implies Poisson ratio{nu_s} outside (-1, 0.5)")
+            check("Material.G", nu, in_range,
+                  f"G={show(G)} with E={show(E)} implies Poisson ratio{nu_s} outside (-1, 0.5)")
         else:
             G_nu = E / (2.0 * (1.0 + nu))
             check("Material.G", (G, G_nu), lambda xp, g, g_nu: xp.abs(g - g_nu) <= 1e-3 * g_nu,

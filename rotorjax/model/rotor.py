@@ -221,7 +221,7 @@ class Rotor(PyTree):
 
     @property
     def nodes_pos(self):
-        """Axial position [m] of each node, ``(n_nodes,)``, from the (traced) element lengths; each shaft starts at 0."""
+        """Axial position [m] of each node, ``(n_nodes,)``, from the (traced) element lengths (each shaft from 0)."""
         return node_positions(self.topology, self.shaft.L)
 
     def dof_index(self, node, dof):
