@@ -401,8 +401,10 @@ def _build(elements, disks, bearings, nodal, fixed, speed_ratios):
     speed_ratios = speed_ratios.reshape(-1)
     if speed_ratios.shape[0] != n_shafts:
         raise ValueError(f"Rotor.speed_ratios: expected {n_shafts} values (one per shaft), got {speed_ratios.shape[0]}")
+    zero = "" if is_traced(speed_ratios) else \
+        f" (shaft {int(np.flatnonzero(np.asarray(speed_ratios) == 0)[0]) if np.any(speed_ratios == 0) else 0}"
     check("Rotor.speed_ratios", speed_ratios, lambda xp, r: r != 0,
-          "a speed ratio of zero is not allowed (that shaft would not turn)")
+          f"a speed ratio of zero is not allowed{zero or ' (that shaft'} would not turn)")
 
     def check_node(what, node):
         if node is None or isinstance(node, (bool, np.bool_)) or not isinstance(node, (int, np.integer)) \
