@@ -85,10 +85,14 @@ def test_concrete_bad_values_keep_named_errors_and_traced_ones_fail_at_run_time(
     with pytest.raises(ValueError, match=r"ShaftElement\.outer_diameter: must be positive, got -0\.05"):
         first_forward(-0.05, 1e6)
     # the same check on a traced value raises the same text when the compiled program runs
-    with pytest.raises(Exception, match=r"ShaftElement\.outer_diameter: must be positive"):
+    # (a negative diameter fails two checks; callbacks are unordered, so either message may come first)
+    with pytest.raises(Exception, match=r"ShaftElement\.(outer_diameter: must be positive|inner_diameter: must be "
+                                        r"below outer_diameter)"):
         jax.block_until_ready(jax.jit(first_forward)(-0.05, 1e6))
+        jax.effects_barrier()        # debug callbacks are unordered effects: wait for them
     with pytest.raises(Exception, match=r"Bearing\.cxx: direct damping must be non-negative"):
         jax.block_until_ready(jax.jit(lambda c: rj.Bearing(0, kxx=1e6, cxx=c).cxx)(-1.0))
+        jax.effects_barrier()
 
 
 # ------------------------------------------------------------------ no recompilation
