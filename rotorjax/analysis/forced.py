@@ -49,6 +49,7 @@ import jax.numpy as jnp
 from .._config import require_x64
 from .._pytree import pytree_dataclass
 from .._limits import check_memory
+from .._results import RESULTS, HasResult
 from .._validate import grid, show
 from ..model.rotor import DOF_NAMES
 from ._dynamic_stiffness import auto_batch, solver_parts, sweep
@@ -150,7 +151,7 @@ def _unbalance_impl(rotor, speeds, unbalances, basis, batch, tol, method):
     f0, ratio = unbalance_load(rotor, unbalances)
     freqs = ratio * speeds
     B = (f0 if basis is None else basis.T @ f0)[:, None]
-    X, rc, Kb, Cb = sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    X, rc, Kb, Cb = sweep(parts, rotor.bearings, speeds, freqs, B, batch)
     return _finish(rotor, parts, speeds, freqs, X, rc, Kb, Cb, freqs**2, basis, tol)
 
 
@@ -158,7 +159,7 @@ def _harmonic_impl(rotor, speed, freqs, F, basis, batch, tol, method):
     parts = solver_parts(rotor, basis, method)
     speeds = jnp.full_like(freqs, speed)
     B = (F if basis is None else basis.T @ F)[:, None]
-    X, rc, Kb, Cb = sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    X, rc, Kb, Cb = sweep(parts, rotor.bearings, speeds, freqs, B, batch)
     return _finish(rotor, parts, speeds, freqs, X, rc, Kb, Cb, jnp.ones_like(freqs), basis, tol)
 
 
@@ -168,7 +169,7 @@ def _frf_impl(rotor, speed, freqs, inp, out, basis, batch, tol, method):
     n = rotor.n_dof
     E = jnp.zeros((n, len(inp))).at[np.asarray(inp), np.arange(len(inp))].set(1.0)
     B = (E if basis is None else basis.T @ E).astype(complex)
-    X, rc, _, _ = sweep(parts, rotor.bearings[0], speeds, freqs, B, batch)
+    X, rc, _, _ = sweep(parts, rotor.bearings, speeds, freqs, B, batch)
     H = X[:, np.asarray(out), :] if basis is None else jnp.einsum("oi,pij->poj", basis[np.asarray(out)], X)
     sing = (rc < tol) | ~jnp.all(jnp.isfinite(H), axis=(1, 2))
     H = jnp.where(sing[:, None, None], jnp.nan, H)
@@ -182,7 +183,7 @@ _frf_jit = jax.jit(_frf_impl, static_argnums=(3, 4, 6, 7, 8))
 
 # ------------------------------------------------------------------ results
 @pytree_dataclass(static=("topology", "kind"))
-class ForcedResponse:
+class ForcedResponse(HasResult):
     """Steady harmonic response over a sweep (unbalance: speeds; harmonic force: frequencies).
 
     Motion is ``Re(A e^{i w t})`` for every complex amplitude ``A``.
@@ -199,7 +200,8 @@ class ForcedResponse:
     bearing_forces : (n, n_bearings, 2) complex force of each bearing on its journal (x, y) [N],
         ``f = -(K_b + i w C_b) d`` with ``d`` the journal displacement relative to the other side
         (ground, support or second node); the force transmitted to the other side is ``-f``
-    singular : (n,) bool, True where the solve is singular (amplitudes inf, complex values NaN)
+    singular : (n,) bool, True where the solve is singular (amplitudes inf, complex values NaN);
+        :attr:`result` gives the same as :data:`rotorjax.RESULTS` codes (``check()`` raises on one)
     rcond : (n,) estimated reciprocal condition number of the equilibrated dynamic stiffness
     kind : ``'unbalance'`` or ``'harmonic'``
     """
@@ -219,6 +221,11 @@ class ForcedResponse:
     rcond: object
     topology: object = None
     kind: str = "unbalance"
+
+    @property
+    def result(self):
+        """(n,) :data:`rotorjax.RESULTS` code per point: ``singular`` where the solve was singular."""
+        return jnp.where(jnp.asarray(self.singular), RESULTS.singular, RESULTS.successful).astype(jnp.int32)
 
     @property
     def x_axis(self):
@@ -308,7 +315,7 @@ class ForcedResponse:
 
 
 @pytree_dataclass(static=("inputs", "outputs"))
-class FRFResult:
+class FRFResult(HasResult):
     """Receptance frequency response functions at one rotor speed.
 
     Attributes
@@ -328,6 +335,11 @@ class FRFResult:
     rcond: object
     inputs: tuple = ()
     outputs: tuple = ()
+
+    @property
+    def result(self):
+        """(n,) :data:`rotorjax.RESULTS` code per point: ``singular`` where the solve was singular."""
+        return jnp.where(jnp.asarray(self.singular), RESULTS.singular, RESULTS.successful).astype(jnp.int32)
 
     def get(self, output, input):
         """Complex receptance series for one ``output`` and ``input`` (node, dof) pair."""

@@ -13,6 +13,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._config import require_x64
 from .._limits import check_memory
 from .._pytree import pytree_dataclass
 from ..model.assembly import _bearing_blocks, _index_maps, assemble_parts
@@ -79,6 +80,7 @@ def linear_model(rotor, basis=None):
         (outside jit) if the mass matrix is singular, e.g. massless DOFs;
         condense them first (:func:`rotorjax.reduction.guyan`).
     """
+    require_x64()
     d = reduced_parts(rotor)
     M, K, C, G, Kc1, P = d["M"], d["K"], d["C"], d["G"], d["Kc1"], d["P"]
     if basis is not None:
@@ -93,7 +95,7 @@ def linear_model(rotor, basis=None):
     m = M.shape[0]
     stacked = solve(jnp.concatenate([K, Kc1, C, G, P.T], axis=1))
     MiK, MiKc1, MiC, MiG, MiP = jnp.split(stacked, np.cumsum([m, m, m, m]), axis=1)
-    return LinearModel(MiK=MiK, MiKc1=MiKc1, MiC=MiC, MiG=MiG, MiP=MiP, P=P, bearings=rotor.bearings[0],
+    return LinearModel(MiK=MiK, MiKc1=MiKc1, MiC=MiC, MiG=MiG, MiP=MiP, P=P, bearings=rotor.bearings,
                        T=T, n_full=rotor.n_dof)
 
 

@@ -35,6 +35,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._config import require_x64
 from .._validate import finite, positive, show
 from ..model.assembly import assemble
 from ..model.bearing import Bearing, bearing_coefficients
@@ -238,23 +239,23 @@ def bearing_response(rotor, result, bearings=None, clearance=None, offset=None):
         ``reaction = -(K(W) u + C(W) u')`` (paper 003 eq. 4, 7), ``u`` the journal displacement relative to
         ground or to its support, coefficients at the stored speed ``W(t)``.
     """
+    require_x64()
     idx = _bearing_indices(rotor, bearings)
     clearance = _clearance("bearing_response.clearance", clearance, len(idx))
     if result.v is None:
         raise ValueError("bearing_response.result: no velocities stored; run the transient with store_velocity=True")
     q, v = np.asarray(result.q), np.asarray(result.v)
-    brg = rotor.bearings[0]
     U, V, F = [], [], []
     for i in idx:
         cj, cs = _columns(rotor, result, i)
         u, ud = q[:, cj], v[:, cj]
         if cs is not None:
             u, ud = u - q[:, cs], ud - v[:, cs]
-        K, C = jax.vmap(lambda W, b=brg[i]: bearing_coefficients(b, W))(jnp.asarray(result.speed))
+        K, C = jax.vmap(lambda W, b=rotor.bearing(i): bearing_coefficients(b, W))(jnp.asarray(result.speed))
         F.append(-(np.einsum("tij,tj->ti", np.asarray(K), u) + np.einsum("tij,tj->ti", np.asarray(C), ud)))
         U.append(u)
         V.append(ud)
-    names = tuple(rotor.names[1][i] or f"bearing {i}" for i in idx)
+    names = tuple(rotor.names.bearings[i] or f"bearing {i}" for i in idx)
     return SeismicResult(t=np.asarray(result.t), displacement=np.stack(U, 1), velocity=np.stack(V, 1),
                          reaction=np.stack(F, 1), clearance=clearance, offset=offset, bearings=idx, names=names,
                          transient=result)
@@ -324,6 +325,7 @@ def rigid_rotor(m, Id, Ip, z_G, z_bearings, bearings, stiff=None):
         Material of the massless connecting elements (1 m diameter); irrelevant to the result (module
         docstring), default steel.
     """
+    require_x64()
     positive("rigid_rotor.m", m)
     positive("rigid_rotor.Id", Id)
     finite("rigid_rotor.Ip", Ip)
@@ -358,6 +360,7 @@ def seismic_response(model, t, motion, speed=0.0, origin=0.0, bearings=None, cle
     ``t, motion, speed, origin, **kwargs`` as for :func:`base_transient`; ``bearings, clearance, offset`` as for
     :func:`bearing_response`. Returns a :class:`SeismicResult` (``.transient`` the raw result).
     """
+    require_x64()
     rotor, T, z0 = _model(model)
     _clearance("seismic_response.clearance", clearance, len(_bearing_indices(rotor, bearings)))
     res = base_transient(rotor, t, motion, speed=speed, origin=origin - z0, basis=T, store_velocity=True, **kwargs)

@@ -35,6 +35,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
+from .._results import RESULTS, HasResult
 from .._validate import speeds_array
 from ..forces.linear import ForceElement
 from ..model.assembly import assemble
@@ -192,7 +193,7 @@ def length_scale(elements):
 
 # ------------------------------------------------------------------------------------- equilibrium
 @pytree_dataclass(static=())
-class Equilibrium:
+class Equilibrium(HasResult):
     """Static equilibrium.
 
     Attributes
@@ -204,6 +205,8 @@ class Equilibrium:
     converged : bool
     iterations : int
     residual : float, ``max |R|`` [N]
+    result : int (property), ``RESULTS.successful``, ``nonfinite`` (NaN/inf in ``q``) or
+        ``max_iterations_reached``
     """
 
     q: object
@@ -213,6 +216,13 @@ class Equilibrium:
     converged: object
     iterations: object
     residual: object
+
+    @property
+    def result(self):
+        """The outcome as a :data:`rotorjax.RESULTS` code (traceable; batched with ``converged``)."""
+        finite = jnp.all(jnp.isfinite(self.q), axis=-1)
+        code = jnp.where(self.converged, RESULTS.successful, RESULTS.max_iterations_reached)
+        return jnp.where(~finite, RESULTS.nonfinite, code).astype(jnp.int32)
 
 
 def _newton_static(R_of, J_of, ratio_of, M, U, q0, tol, scale, maxiter, lam):
@@ -450,6 +460,7 @@ def linearized_bearings(rotor, elements, speeds, gravity=None, loads=None, t=0.0
     ValueError
         Naming the first speed without equilibrium.
     """
+    require_x64()
     sp = np.atleast_1d(np.asarray(speeds, float))
     speeds_array("linearized_bearings.speeds", speeds)
     tab = bearing_tables(rotor, elements, sp, gravity, loads, t)
@@ -469,29 +480,9 @@ def linearized_bearings(rotor, elements, speeds, gravity=None, loads=None, t=0.0
 
 
 def with_bearings(rotor, bearings):
-    """Copy of ``rotor`` with extra (ground or inter-shaft) bearings appended.
-
-    The core :class:`~rotorjax.Rotor` has no public way to add bearings to a
-    built model; this extends its static topology and bearing tuple the way
-    ``Rotor.build`` lays them out (bearings without ``support``).
-    """
-    from ..model.rotor import _bearing_leaves
-    topo = rotor.topology
-    brg, supp = rotor.bearings
-    nodes = list(topo.bearing_nodes)
-    leaves = list(brg)
-    for b in bearings:
-        if b.support is not None:
-            raise ValueError("with_bearings: bearings with a Support cannot be appended to a built rotor")
-        for f in (b.node, b.node2):
-            if f is not None and not 0 <= f < topo.n_nodes:
-                raise ValueError(f"with_bearings: node {f} does not exist (nodes 0..{topo.n_nodes - 1})")
-        nodes.append((b.node, -1 if b.node2 is None else b.node2, -1))
-        leaves.append(_bearing_leaves(b))
-    names = rotor.names if rotor.names else ((), ())
-    new_topo = topo.replace(bearing_nodes=tuple(nodes))
-    return rotor.replace(bearings=(tuple(leaves), supp), topology=new_topo,
-                         names=(names[0], tuple(names[1]) + tuple(b.name for b in bearings)))
+    """Copy of ``rotor`` with extra bearings appended (:func:`rotorjax.model.add_bearings`)."""
+    from ..model.edit import add_bearings
+    return add_bearings(rotor, bearings)
 
 
 def linearized_rotor(rotor, elements, speeds, gravity=None, loads=None, t=0.0):
@@ -505,6 +496,7 @@ def linearized_rotor(rotor, elements, speeds, gravity=None, loads=None, t=0.0):
     -------
     Rotor
     """
+    require_x64()
     return with_bearings(rotor, linearized_bearings(rotor, elements, speeds, gravity, loads, t))
 
 
@@ -533,6 +525,7 @@ def transient_basis(rotor, n_basis, elements=(), speed=0.0, shift=None):
     -------
     T : (n_dof, m) numpy array
     """
+    require_x64()
     import scipy.linalg
     from ..reduction import modal_basis
     elements = check_elements(rotor, elements)

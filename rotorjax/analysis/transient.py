@@ -43,13 +43,13 @@ import jax
 import jax.numpy as jnp
 
 from .._config import fast_compile_jit, require_x64
+from .._limits import check_memory
 from .._pytree import pytree_dataclass
+from .._results import RESULTS, HasResult, ResultWarning, check_result
 from .._validate import finite, positive
 from ..model.assembly import _bearing_blocks
 from .linear import reduced_parts
 from .newmark import newmark_matrices, newmark_step
-from .._limits import check_memory
-from .._results import RESULTS, ResultWarning
 from .rk4 import RK4_LIMIT, highest_frequency, linearised_eigenvalues, rk4_step, rk4_step_in_doubt
 from .speed import ConstantSpeed, LinearRamp, SpeedFunction, angle_increment, as_profile, coast_down, run_up
 from .static import (_Key, check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector,
@@ -66,7 +66,7 @@ STATUS = {0: "ok", 1: "diverged", 2: "clearance_exceeded"}
 
 # ------------------------------------------------------------------------------------------------ result
 @pytree_dataclass(static=("probes", "method", "dof_labels"))
-class TransientResult:
+class TransientResult(HasResult):
     """Result of :func:`transient` (arrays at the stored times).
 
     Attributes
@@ -77,7 +77,8 @@ class TransientResult:
     forces : (n_out, n_elements, 2) force of each element on its node [N]
     displacements : (n_out, n_elements, 2) element (relative) displacements [m]
     speed, angle : (n_out,) reference speed [rad/s] and rotation angle [rad]
-    status : int, 0 ok, 1 diverged, 2 clearance_exceeded (:attr:`status_name`)
+    status : int, 0 ok, 1 diverged, 2 clearance_exceeded (:attr:`status_name`); :attr:`result` is the
+        same outcome as a shared result code (``RESULTS.successful``, ``diverged``, ``clearance_exceeded``)
     fail_time : float, time of the first failed step (nan when ok)
     fail_element : int, element index for ``clearance_exceeded`` (-1 otherwise)
     q_final, v_final : (n_dof,) physical state at the end (continue a run from it)
@@ -418,7 +419,7 @@ def _time_grid(t, dt, substeps):
 def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, loads=None, force=None,
               method="newmark", beta=0.25, gamma=0.5, dt=None, substeps=None, q0=None, v0=None, angle0=0.0,
               basis=None, probes=None, store_velocity=False, checkpoint=True, newton_tol=1e-10, newton_maxiter=30,
-              max_displacement=None, check_dt=True, base=None, progress=None):
+              max_displacement=None, check_dt=True, base=None, progress=None, throw=False):
     """Transient response of a rotor with nonlinear force elements (module docstring).
 
     Parameters
@@ -487,6 +488,10 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
         linearised at the initial state (:func:`highest_frequency`); for
         Newmark with ``2 beta < gamma`` (conditionally stable),
         ``dt * w_max > 1 / sqrt(gamma / 2 - beta)``.
+    rotorjax.ResultError
+        With ``throw=True`` (outside jit), when the run diverged or reached a clearance (its
+        message gives the time and element). The default ``throw=False`` returns the result with
+        ``status``/``result`` set (a status was always returned, so the default keeps it).
     """
     require_x64()
     if method not in ("newmark", "rk4"):
@@ -560,7 +565,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, _Key(U), base)
     meter = as_progress(progress)
     bar = meter.start(n_out - 1, "transient")
-    obs, fin = _impl_jit(pl, rotor.bearings[0], bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),
+    obs, fin = _impl_jit(pl, rotor.bearings, bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),
                          jnp.asarray(t0, float), jnp.asarray(sp, float),
                          jnp.asarray(beta, float), jnp.asarray(gamma, float), jnp.asarray(newton_tol, float), md,
                          method=method, k=int(k), n_out=int(n_out), probe_idx=probe_idx,
@@ -570,8 +575,12 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     if meter.enabled and not _tracing(fin):
         jax.block_until_ready(fin)
     bar.close()
-    return TransientResult(t=obs["t"], q=obs["q"], v=obs.get("v"), forces=obs["F"], displacements=obs["d"],
-                           speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
-                           fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
-                           probes=probes, method=method, dof_labels=labels,
-                           result=_result_code(fin["status"], inaccurate))
+    res = TransientResult(t=obs["t"], q=obs["q"], v=obs.get("v"), forces=obs["F"], displacements=obs["d"],
+                          speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
+                          fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
+                          probes=probes, method=method, dof_labels=labels,
+                          result=_result_code(fin["status"], inaccurate))
+    if throw and not isinstance(res.status, jax.core.Tracer) and int(res.status) != 0:
+        check_result(res.result, "transient", when=f"t = {float(res.fail_time):.6g} s, element "
+                     f"{int(res.fail_element)}")
+    return res
