@@ -21,7 +21,7 @@ import jax.numpy as jnp
 from .._pytree import pytree_dataclass
 from .bearing import bearing_coefficients
 from .disk import disk_matrices
-from .shaft import shaft_element_matrices
+from .shaft import shaft_element_matrices, tapered_element_matrices
 
 __all__ = ["System", "assemble", "assemble_parts"]
 
@@ -117,15 +117,14 @@ def assemble_parts(rotor):
     idx = _index_maps(topo)
     n = idx["n_all"]
     s = rotor.shaft
-    mats = jax.vmap(shaft_element_matrices)(
-        s.L, s.outer_diameter, s.inner_diameter, s.E, s.G, s.rho, s.added_mass, s.axial_force, s.torque,
-        s.shear, s.rotary_inertia, s.gyroscopic, s.inertia)
+    mats = _element_matrices(s)
     ratio_el = rotor.speed_ratios[np.asarray(topo.element_shaft, dtype=int)]
     ed = idx["edofs"]
     M = _scatter(n, ed, mats["M"])
     K = _scatter(n, ed, mats["K"])
     G = _scatter(n, ed, ratio_el[:, None, None] * mats["G"])
-    C = _scatter(n, ed, s.eta_v[:, None, None] * mats["Kbs"])
+    C = _scatter(n, ed, s.eta_v[:, None, None] * mats["Kbs"]
+                 + s.rayleigh_alpha[:, None, None] * mats["M"] + s.rayleigh_beta[:, None, None] * mats["K"])
     Kc1 = _scatter(n, ed, (ratio_el * s.eta_v)[:, None, None] * mats["Kskew"])
     # hysteretic: equivalent circulatory coefficient eta_h / sqrt(1 + eta_h^2)  (thesis 000 eq. 3.55)
     h = jnp.sign(ratio_el) * s.eta_h / jnp.sqrt(1.0 + s.eta_h**2)
@@ -147,7 +146,41 @@ def assemble_parts(rotor):
         M = M + _scatter(n, idx["sdofs"], sm)
         K = K + _scatter(n, idx["sdofs"], sk)
         C = C + _scatter(n, idx["sdofs"], sc)
+    M = M + _bearing_mass(rotor, idx)
     return dict(M=M, K0=K, C0=C, G=G, Kc1=Kc1, Kh=Kh)
+
+
+def _element_matrices(s):
+    """Element matrices of all shaft elements (vmapped kernels); tapered ones from the conical kernel.
+
+    The uniform kernel runs on the mid-length diameters (equal to the end ones for a
+    uniform element); where an element is tapered its ``M``, ``G`` and bending/shear
+    stiffness come from :func:`tapered_element_matrices` (Genta & Gugliotta 1988) and
+    its axial-load and torque terms from the uniform kernel.
+    """
+    do, di = s.outer_diameter + 0.5 * s.outer_taper, s.inner_diameter + 0.5 * s.inner_taper
+    u = jax.vmap(shaft_element_matrices)(
+        s.L, do, di, s.E, s.G, s.rho, s.added_mass, s.axial_force, s.torque,
+        s.shear, s.rotary_inertia, s.gyroscopic, s.inertia, s.hutchinson)
+    t = jax.vmap(tapered_element_matrices)(
+        s.L, s.outer_diameter, s.inner_diameter, s.outer_diameter + s.outer_taper, s.inner_diameter + s.inner_taper,
+        s.E, s.G, s.rho, s.added_mass, s.shear, s.rotary_inertia, s.gyroscopic, s.inertia, s.hutchinson)
+    tap = ((s.outer_taper != 0) | (s.inner_taper != 0))[:, None, None]
+    return dict(M=jnp.where(tap, t["M"], u["M"]), G=jnp.where(tap, t["G"], u["G"]),
+                K=jnp.where(tap, t["Kbs"] + u["K"] - u["Kbs"], u["K"]), Kbs=jnp.where(tap, t["Kbs"], u["Kbs"]),
+                Kskew=u["Kskew"])
+
+
+def _bearing_mass(rotor, idx):
+    """Constant bearing mass coefficients (mxx, mxy, myx, myy) scattered at the bearing ports."""
+    brg = rotor.bearings[0]
+    if not brg or all("mxx" not in b for b in brg):
+        return 0.0
+    Mb = jnp.stack([jnp.array([[b.get("mxx", 0.0), b.get("mxy", 0.0)], [b.get("myx", 0.0), b.get("myy", 0.0)]],
+                              dtype=float) for b in brg])
+    P = jnp.array([[1.0, -1.0], [-1.0, 1.0]])
+    ports = np.concatenate([idx["bj"], idx["bo"]], axis=1)
+    return _scatter(idx["n_all"], ports, jnp.kron(P, Mb))
 
 
 def bearing_matrices(rotor, speed):

@@ -9,8 +9,6 @@ recompiles; changing numbers does not.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import jax.numpy as jnp
 
@@ -19,7 +17,7 @@ from .._validate import finite
 from .bearing import Bearing
 from .disk import Disk
 from .nodal import NodalElement
-from .shaft import ShaftElement
+from .shaft import ShaftElement, section_area_mean
 
 __all__ = ["Rotor", "ShaftParams", "DiskParams", "Topology", "DOF_NAMES"]
 
@@ -28,7 +26,11 @@ DOF_NAMES = ("x", "y", "alpha", "beta")
 
 @pytree_dataclass(static=())
 class ShaftParams:
-    """Shaft-element parameters stacked over elements (each field shape ``(n_elements,)``)."""
+    """Shaft-element parameters stacked over elements (each field shape ``(n_elements,)``).
+
+    ``outer_taper``/``inner_taper`` are right-node minus left-node diameters (zero for a
+    uniform element), so that replacing ``outer_diameter`` moves both ends of an element.
+    """
 
     L: object
     outer_diameter: object
@@ -45,6 +47,12 @@ class ShaftParams:
     rotary_inertia: object
     gyroscopic: object
     inertia: object
+    # --- ROSS interoperability (tapered elements, proportional damping, shear coefficient)
+    outer_taper: object = None
+    inner_taper: object = None
+    rayleigh_alpha: object = None
+    rayleigh_beta: object = None
+    hutchinson: object = None
 
 
 @pytree_dataclass(static=())
@@ -146,8 +154,13 @@ class Rotor:
             next_free = max(next_free, n + 2)
         for sh in range(n_shafts):
             ln = sorted(n for n, e in zip(left, elements) if e.shaft == sh)
-            if len(set(ln)) != len(ln):
-                raise ValueError(f"Rotor.elements: two elements of shaft {sh} start at the same node")
+            # several elements on one node pair (explicit n, equal lengths) are layers whose matrices add
+            for k in set(ln):
+                lay = [e for n, e in zip(left, elements) if e.shaft == sh and n == k]
+                if len(lay) > 1 and (any(e.n is None for e in lay) or len({float(e.L) for e in lay}) > 1):
+                    raise ValueError(f"Rotor.elements: two elements of shaft {sh} start at node {k}; layers on "
+                                     f"one node pair need an explicit n and equal lengths")
+            ln = sorted(set(ln))
             gaps = [b for a, b in zip(ln, ln[1:]) if b != a + 1]
             if gaps:
                 raise ValueError(f"Rotor.elements: shaft {sh} is not one connected chain of elements "
@@ -239,7 +252,12 @@ class Rotor:
             shear=stack([float(e.shear) for e in elements]),
             rotary_inertia=stack([float(e.rotary_inertia) for e in elements]),
             gyroscopic=stack([float(e.gyroscopic) for e in elements]),
-            inertia=stack([float(e.inertia) for e in elements]))
+            inertia=stack([float(e.inertia) for e in elements]),
+            outer_taper=stack([e.outer_diameter_right - e.outer_diameter for e in elements]),
+            inner_taper=stack([e.inner_diameter_right - e.inner_diameter for e in elements]),
+            rayleigh_alpha=stack([e.rayleigh_alpha for e in elements]),
+            rayleigh_beta=stack([e.rayleigh_beta for e in elements]),
+            hutchinson=stack([float(e.shear_method == "hutchinson") for e in elements]))
         dp = DiskParams(m=stack([d.m for d in disks]), Id=stack([d.Id for d in disks]),
                         Ip=stack([d.Ip for d in disks]))
         brg = tuple(_bearing_leaves(b) for b in bearings)
@@ -316,7 +334,7 @@ class Rotor:
     def mass(self):
         """Total mass [kg]: shaft (with added mass), disks and nodal point masses."""
         s = self.shaft
-        A = math.pi / 4 * (s.outer_diameter**2 - s.inner_diameter**2)
+        A = _mean_area(s)
         return (jnp.sum(s.inertia * (s.rho * A + s.added_mass) * s.L) + jnp.sum(self.disks.m)
                 + jnp.sum(self.nodal_M[:, 0, 0]))
 
@@ -324,7 +342,7 @@ class Rotor:
     def shaft_mass(self):
         """Mass of the shaft elements [kg] (structural and added)."""
         s = self.shaft
-        A = math.pi / 4 * (s.outer_diameter**2 - s.inner_diameter**2)
+        A = _mean_area(s)
         return jnp.sum(s.inertia * (s.rho * A + s.added_mass) * s.L)
 
     # ---------------------------------------------------- traced replacements
@@ -352,9 +370,18 @@ class Rotor:
         return self.replace(speed_ratios=jnp.asarray(ratios, dtype=float))
 
 
+def _mean_area(s):
+    """Mean section area (volume / length) of each element, tapered ones included."""
+    return section_area_mean(s.outer_diameter, s.inner_diameter, s.outer_diameter + s.outer_taper,
+                             s.inner_diameter + s.inner_taper)
+
+
 def _bearing_leaves(b):
     """A bearing's numbers as a dict of arrays (a pytree of traced leaves)."""
     d = {f: jnp.asarray(np.asarray(getattr(b, f), dtype=float)) for f in
          ("kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy")}
     d["speeds"] = None if b.speeds is None else jnp.asarray(np.asarray(b.speeds, dtype=float))
+    d.update({f: jnp.asarray(float(getattr(b, f))) for f in ("mxx", "mxy", "myx", "myy")})
+    if b.interpolation == "pchip":
+        d["pchip"] = ()     # a leafless marker: the interpolation is part of the static tree structure
     return d

@@ -25,7 +25,7 @@ from .._pytree import pytree_dataclass
 from .._validate import positive, nonnegative, finite
 from .material import Material
 
-__all__ = ["ShaftElement", "shaft_element_matrices", "shear_coefficient"]
+__all__ = ["ShaftElement", "shaft_element_matrices", "shear_coefficient", "tapered_element_matrices"]
 
 # 5-point Gauss-Legendre on [0, 1]: exact for polynomials up to degree 9; the
 # products of the cubic shape functions are of degree 6 at most.
@@ -53,6 +53,21 @@ def shear_coefficient(nu, ratio):
     m2 = ratio ** 2
     a = (1.0 + m2) ** 2
     return 6.0 * (1.0 + nu) * a / ((7.0 + 6.0 * nu) * a + (20.0 + 12.0 * nu) * m2)
+
+
+def shear_coefficient_hutchinson(nu, ratio):
+    """Hutchinson's (2001) shear coefficient of a hollow circular section (as ROSS uses it).
+
+    ``6 (1+nu)(1+m^2)^2 / ((1+m^2)^2 (7 + 12 nu + 4 nu^2) + 4 m^2 (5 + 6 nu + 2 nu^2))``.
+    """
+    m2 = ratio ** 2
+    a = (1.0 + m2) ** 2
+    return 6.0 * (1.0 + nu) * a / (a * (7.0 + 12.0 * nu + 4.0 * nu**2) + 4.0 * m2 * (5.0 + 6.0 * nu + 2.0 * nu**2))
+
+
+def _kappa(nu, ratio, hutchinson):
+    """Cowper (``hutchinson=0``) or Hutchinson (``hutchinson=1``) shear coefficient."""
+    return (1.0 - hutchinson) * shear_coefficient(nu, ratio) + hutchinson * shear_coefficient_hutchinson(nu, ratio)
 
 
 def _shape(xi, L, phi):
@@ -101,7 +116,7 @@ _J = np.array([[0.0, -1.0], [1.0, 0.0]])
 
 
 def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0, torque=0.0,
-                           shear=1.0, rotary_inertia=1.0, gyroscopic=1.0, inertia=1.0):
+                           shear=1.0, rotary_inertia=1.0, gyroscopic=1.0, inertia=1.0, hutchinson=0.0):
     """Matrices of one Timoshenko shaft element (pure function, traceable).
 
     Parameters
@@ -122,6 +137,8 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
         ``gyroscopic=0`` the gyroscopic matrix, ``inertia=0`` all of the
         element's inertia (a massless elastic element, as in the lumped models of
         thesis 002 sections 2.3-2.4).
+    hutchinson : float
+        0: Cowper's (1966) shear coefficient; 1: Hutchinson's (2001).
 
     Returns
     -------
@@ -136,7 +153,7 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
     nu = E / (2.0 * G) - 1.0
     A = math.pi / 4.0 * (do**2 - di**2)
     I = math.pi / 64.0 * (do**4 - di**4)
-    kappa = shear_coefficient(nu, di / do)
+    kappa = _kappa(nu, di / do, hutchinson)
     phi = shear * 12.0 * E * I / (kappa * G * A * L**2)
 
     # shape functions at all Gauss points at once: each (4, n_gauss) -> interpolation rows (n_gauss, 8)
@@ -175,9 +192,134 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
     return {"M": M, "G": Gy, "K": Kbs + Kp + Kt, "Kbs": Kbs, "Kskew": Kskew}
 
 
-@pytree_dataclass(static=("n", "shaft", "shear", "rotary_inertia", "gyroscopic", "inertia"))
+def _plane(c, rows):
+    """(8, 8) from one bending plane's 4x4 pattern on (w0, theta0, w1, theta1) (same for both planes)."""
+    P = jnp.asarray(rows, dtype=float)
+    return c * (_SX.T @ P @ _SX + _SY.T @ P @ _SY)
+
+
+def tapered_element_matrices(L, dol, dil, dor, dir_, E, G, rho, added_mass=0.0, shear=1.0, rotary_inertia=1.0,
+                             gyroscopic=1.0, inertia=1.0, hutchinson=0.0):
+    """Matrices of a linearly tapered Timoshenko element (Genta & Gugliotta 1988), traceable.
+
+    The outer and inner radii vary linearly from ``(dol, dil)`` at the left node to
+    ``(dor, dir_)`` at the right node, so the area and second moment of area are
+    polynomials in ``xi = s / L``:
+    ``A(xi) = A_l (1 + a1 xi + b1 xi^2)`` and
+    ``I(xi) = I_l (1 + a2 xi + b2 xi^2 + gamma xi^3 + delta xi^4)``
+    (Genta & Gugliotta, "A conical element for finite element rotor dynamics",
+    J. Sound Vib. 120(1), 1988, eq. 3-4).  The mass, gyroscopic and stiffness
+    matrices are their closed-form integrals against the Timoshenko shape functions,
+    with the shear parameter ``phi = 12 E I / (kappa G A L^2)`` of the mid-length
+    section (eq. 13-21 of that paper, in the form ROSS 3.1 ``ShaftElement`` uses; the
+    tests check them against ROSS's matrices to rounding).  For ``dol == dor`` and
+    ``dil == dir_`` they are the uniform element's matrices.
+
+    Parameters
+    ----------
+    L : float
+        Length [m].
+    dol, dil, dor, dir_ : float
+        Outer and inner diameters at the left and right node [m].
+    E, G, rho : float
+        Material [Pa, Pa, kg/m^3].
+    added_mass : float
+        Non-structural mass per unit length [kg/m] (translational, uniform).
+    shear, rotary_inertia, gyroscopic, inertia, hutchinson : float
+        Multipliers as in :func:`shaft_element_matrices`.
+
+    Returns
+    -------
+    dict of (8, 8) arrays
+        ``M``, ``G`` and ``Kbs`` (bending + shear stiffness) on DOFs
+        ``(x0, y0, alpha0, beta0, x1, y1, alpha1, beta1)``.
+    """
+    nu = E / (2.0 * G) - 1.0
+    roj, rij, rok, rik = dol / 2, dil / 2, dor / 2, dir_ / 2
+    A_l = math.pi * (dol**2 - dil**2) / 4
+    I_l = math.pi * (dol**4 - dil**4) / 64
+    dro, dri = rok - roj, rik - rij
+    # Genta & Gugliotta (1988) eq. 3-4: polynomial coefficients of A(xi)/A_l and I(xi)/I_l
+    a1 = 2 * math.pi * (roj * dro - rij * dri) / A_l
+    a2 = math.pi * (roj**3 * dro - rij**3 * dri) / I_l
+    b1 = math.pi * (dro**2 - dri**2) / A_l
+    b2 = 3 * math.pi * (roj**2 * dro**2 - rij**2 * dri**2) / (2 * I_l)
+    ga = math.pi * (roj * dro**3 - rij * dri**3) / I_l
+    de = math.pi * (dro**4 - dri**4) / (4 * I_l)
+    A = A_l * (1 + a1 / 2 + b1 / 4)                                   # mid-length section
+    I = I_l * (1 + a2 / 2 + b2 / 4 + ga / 8 + de / 16)
+    kappa = _kappa(nu, (dil + dir_) / (dol + dor), hutchinson)
+    phi = shear * 12 * E * I / (G * kappa * A * L**2)
+    p2, d2 = phi**2, (1 + phi) ** 2
+
+    def tmass(a1, b1):
+        """Translational mass pattern (eq. 13), factor rho A_l L / (1260 (1+phi)^2) applied by the caller."""
+        m1 = (468 + 882 * phi + 420 * p2) + a1 * (108 + 210 * phi + 105 * p2) + b1 * (38 + 78 * phi + 42 * p2)
+        m2 = ((66 + 115.5 * phi + 52.5 * p2) + a1 * (21 + 40.5 * phi + 21 * p2) + b1 * (8.5 + 18 * phi + 10.5 * p2)) * L
+        m3 = (162 + 378 * phi + 210 * p2) + a1 * (81 + 189 * phi + 105 * p2) + b1 * (46 + 111 * phi + 63 * p2)
+        m4 = ((39 + 94.5 * phi + 52.5 * p2) + a1 * (18 + 40.5 * phi + 21 * p2) + b1 * (9.5 + 21 * phi + 10.5 * p2)) * L
+        m5 = ((12 + 21 * phi + 10.5 * p2) + a1 * (4.5 + 9 * phi + 5.25 * p2) + b1 * (2 + 4.5 * phi + 3 * p2)) * L**2
+        m6 = ((39 + 94.5 * phi + 52.5 * p2) + a1 * (21 + 54 * phi + 31.5 * p2) + b1 * (12.5 + 34.5 * phi + 21 * p2)) * L
+        m7 = ((9 + 21 * phi + 10.5 * p2) + a1 * (4.5 + 10.5 * phi + 5.25 * p2) + b1 * (2.5 + 6 * phi + 3 * p2)) * L**2
+        m8 = (468 + 882 * phi + 420 * p2) + a1 * (360 + 672 * phi + 315 * p2) + b1 * (290 + 540 * phi + 252 * p2)
+        m9 = ((66 + 115.5 * phi + 52.5 * p2) + a1 * (45 + 75 * phi + 31.5 * p2) + b1 * (32.5 + 52.5 * phi + 21 * p2)) * L
+        m10 = ((12 + 21 * phi + 10.5 * p2) + a1 * (7.5 + 12 * phi + 5.25 * p2) + b1 * (5 + 7.5 * phi + 3 * p2)) * L**2
+        return jnp.stack([jnp.stack([m1, m2, m3, -m4]), jnp.stack([m2, m5, m6, -m7]),
+                          jnp.stack([m3, m6, m8, -m9]), jnp.stack([-m4, -m7, -m9, m10])])
+
+    # rotary inertia and gyroscopic coefficients (eq. 14, 16); the same g1..g6 serve both
+    g1 = 252 + 126 * a2 + 72 * b2 + 45 * ga + 30 * de + 0 * phi
+    g2 = (21 - 105 * phi + a2 * (21 - 42 * phi) + b2 * (15 - 21 * phi) + ga * (10.5 - 12 * phi)
+          + de * (7.5 - 7.5 * phi)) * L
+    g3 = (21 - 105 * phi - 63 * a2 * phi - b2 * (6 + 42 * phi) - ga * (7.5 + 30 * phi) - de * (7.5 + 22.5 * phi)) * L
+    g4 = (28 + 35 * phi + 70 * p2 + a2 * (7 - 7 * phi + 17.5 * p2) + b2 * (4 - 7 * phi + 7 * p2)
+          + ga * (2.75 - 5 * phi + 3.5 * p2) + de * (2 - 3.5 * phi + 2 * p2)) * L**2
+    g5 = (7 + 35 * phi - 35 * p2 + a2 * (3.5 + 17.5 * phi - 17.5 * p2) + b2 * (3 + 10.5 * phi - 10.5 * p2)
+          + ga * (2.75 + 7 * phi - 7 * p2) + de * (2.5 + 5 * phi - 5 * p2)) * L**2
+    g6 = (28 + 35 * phi + 70 * p2 + a2 * (21 + 42 * phi + 52.5 * p2) + b2 * (18 + 42 * phi + 42 * p2)
+          + ga * (16.25 + 40 * phi + 35 * p2) + de * (15 + 37.5 * phi + 30 * p2)) * L**2
+    Mr = jnp.stack([jnp.stack([g1, g2, -g1, g3]), jnp.stack([g2, g4, -g2, -g5]),
+                    jnp.stack([-g1, -g2, g1, -g3]), jnp.stack([g3, -g5, -g3, g6])])
+    M = (_plane(rho * A_l * L / (1260 * d2), tmass(a1, b1))
+         + _plane(added_mass * L / (1260 * d2), tmass(0.0 * a1, 0.0 * b1))
+         + _plane(rotary_inertia * rho * I_l / (210 * L * d2), Mr))
+    z = 0.0 * g1
+    Gy = jnp.stack([
+        jnp.stack([z, g1, -g2, z, z, -g1, -g3, z]),
+        jnp.stack([-g1, z, z, -g2, g1, z, z, -g3]),
+        jnp.stack([g2, z, z, g4, -g2, z, z, -g5]),
+        jnp.stack([z, g2, -g4, z, z, -g2, g5, z]),
+        jnp.stack([z, -g1, g2, z, z, g1, g3, z]),
+        jnp.stack([g1, z, z, g2, -g1, z, z, g3]),
+        jnp.stack([g3, z, z, -g5, -g3, z, z, g6]),
+        jnp.stack([z, g3, g5, z, z, -g3, -g6, z]),
+    ]) * (gyroscopic * 2 * rho * I_l / (210 * L * d2))
+    # bending (eq. 18) and shear (eq. 19) stiffness
+    k1 = 1260 + 630 * a2 + 504 * b2 + 441 * ga + 396 * de + 0 * phi
+    sh = phi * (105 * a2 + 105 * b2 + 94.5 * ga + 84 * de)
+    k2 = (630 + 210 * a2 + 147 * b2 + 126 * ga + 114 * de - sh) * L
+    k3 = (630 + 420 * a2 + 357 * b2 + 315 * ga + 282 * de + sh) * L
+    k4 = (420 + 210 * phi + 105 * p2 + a2 * (105 + 52.5 * p2) + b2 * (56 - 35 * phi + 35 * p2)
+          + ga * (42 - 42 * phi + 26.25 * p2) + de * (36 - 42 * phi + 21 * p2)) * L**2
+    k5 = (210 - 210 * phi - 105 * p2 + a2 * (105 - 105 * phi - 52.5 * p2) + b2 * (91 - 70 * phi - 35 * p2)
+          + ga * (84 - 52.5 * phi - 26.25 * p2) + de * (78 - 42 * phi - 21 * p2)) * L**2
+    k6 = (420 + 210 * phi + 105 * p2 + a2 * (315 + 210 * phi + 52.5 * p2) + b2 * (266 + 175 * phi + 35 * p2)
+          + ga * (231 + 147 * phi + 26.25 * p2) + de * (204 + 126 * phi + 21 * p2)) * L**2
+    k7 = 12 + 6 * a1 + 4 * b1 + 0 * phi
+    k8 = (6 + 3 * a1 + 2 * b1 + 0 * phi) * L
+    k9 = (3 + 1.5 * a1 + b1 + 0 * phi) * L**2
+    K1 = jnp.stack([jnp.stack([k1, k2, -k1, k3]), jnp.stack([k2, k4, -k2, k5]),
+                    jnp.stack([-k1, -k2, k1, -k3]), jnp.stack([k3, k5, -k3, k6])])
+    K2 = jnp.stack([jnp.stack([k7, k8, -k7, k8]), jnp.stack([k8, k9, -k8, k9]),
+                    jnp.stack([-k7, -k8, k7, -k8]), jnp.stack([k8, k9, -k8, k9])])
+    c = E / (L**3 * d2)
+    Kbs = _plane(c * I_l / 105, K1) + _plane(c * I * phi * A_l / A, K2)
+    return {"M": inertia * M, "G": inertia * Gy, "Kbs": Kbs}
+
+
+@pytree_dataclass(static=("n", "shaft", "shear", "rotary_inertia", "gyroscopic", "inertia", "shear_method"))
 class ShaftElement:
-    """A 2-node Timoshenko shaft element of uniform (possibly hollow) section.
+    """A 2-node Timoshenko shaft element of uniform or linearly tapered (possibly hollow) section.
 
     Parameters
     ----------
@@ -209,6 +351,15 @@ class ShaftElement:
         Internal (rotating) viscous damping time constant [s]: stress = E (strain + eta_v strain rate).
     eta_h : float, default 0
         Internal hysteretic loss factor [-].
+    outer_diameter_right, inner_diameter_right : float, optional
+        Diameters at the right node [m] of a linearly tapered element (Genta &
+        Gugliotta 1988, :func:`tapered_element_matrices`); omitted: equal to the
+        left ones (uniform). ``outer_diameter``/``inner_diameter`` are then the
+        left-node diameters.
+    rayleigh_alpha, rayleigh_beta : float, default 0
+        Element proportional damping ``C_e = alpha M_e + beta K_e`` [1/s, s].
+    shear_method : {'cowper', 'hutchinson'}, default 'cowper'
+        Shear coefficient of Cowper (1966) or Hutchinson (2001).
     """
 
     L: object
@@ -226,6 +377,11 @@ class ShaftElement:
     torque: object = 0.0
     eta_v: object = 0.0
     eta_h: object = 0.0
+    outer_diameter_right: object = None
+    inner_diameter_right: object = None
+    rayleigh_alpha: object = 0.0
+    rayleigh_beta: object = 0.0
+    shear_method: str = "cowper"
 
     def __post_init__(self):
         positive("ShaftElement.L", self.L)
@@ -242,21 +398,63 @@ class ShaftElement:
         finite("ShaftElement.torque", self.torque)
         nonnegative("ShaftElement.eta_v", self.eta_v)
         nonnegative("ShaftElement.eta_h", self.eta_h)
+        for f, left in (("outer_diameter_right", "outer_diameter"), ("inner_diameter_right", "inner_diameter")):
+            if getattr(self, f) is None:
+                object.__setattr__(self, f, getattr(self, left))
+        positive("ShaftElement.outer_diameter_right", self.outer_diameter_right)
+        nonnegative("ShaftElement.inner_diameter_right", self.inner_diameter_right)
+        if float(self.inner_diameter_right) >= float(self.outer_diameter_right):
+            raise ValueError(
+                f"ShaftElement.inner_diameter_right: must be below outer_diameter_right "
+                f"({self.outer_diameter_right!r}), got {self.inner_diameter_right!r}")
+        if self.tapered and (float(self.eta_v) != 0 or float(self.eta_h) != 0):
+            raise ValueError("ShaftElement.eta_v/eta_h: internal damping is not implemented for tapered "
+                             "elements (outer/inner_diameter_right differ from the left diameters)")
+        nonnegative("ShaftElement.rayleigh_alpha", self.rayleigh_alpha)
+        nonnegative("ShaftElement.rayleigh_beta", self.rayleigh_beta)
+        if self.shear_method not in ("cowper", "hutchinson"):
+            raise ValueError(f"ShaftElement.shear_method: must be 'cowper' or 'hutchinson', "
+                             f"got {self.shear_method!r}")
         if self.n is not None and (int(self.n) != self.n or self.n < 0):
             raise ValueError(f"ShaftElement.n: must be a non-negative integer, got {self.n!r}")
         if int(self.shaft) != self.shaft or self.shaft < 0:
             raise ValueError(f"ShaftElement.shaft: must be a non-negative integer, got {self.shaft!r}")
 
+    @property
+    def tapered(self):
+        """True if the right-node diameters differ from the left ones."""
+        return (float(self.outer_diameter_right) != float(self.outer_diameter)
+                or float(self.inner_diameter_right) != float(self.inner_diameter))
+
     def matrices(self):
-        """Element matrices of :func:`shaft_element_matrices` for this element."""
+        """Element matrices of :func:`shaft_element_matrices` for this element.
+
+        A tapered element's ``M``, ``G`` and ``Kbs`` are those of
+        :func:`tapered_element_matrices`; its axial-load and torque terms are those of
+        the uniform element of the mid-length section.
+        """
         m = self.material
-        return shaft_element_matrices(
-            self.L, self.outer_diameter, self.inner_diameter, m.E, m.G, m.rho, self.added_mass,
-            self.axial_force, self.torque, float(self.shear), float(self.rotary_inertia),
-            float(self.gyroscopic), float(self.inertia))
+        h = float(self.shear_method == "hutchinson")
+        flags = (float(self.shear), float(self.rotary_inertia), float(self.gyroscopic), float(self.inertia))
+        do = 0.5 * (self.outer_diameter + self.outer_diameter_right)
+        di = 0.5 * (self.inner_diameter + self.inner_diameter_right)
+        u = shaft_element_matrices(self.L, do, di, m.E, m.G, m.rho, self.added_mass, self.axial_force,
+                                   self.torque, *flags, hutchinson=h)
+        if not self.tapered:
+            return u
+        t = tapered_element_matrices(self.L, self.outer_diameter, self.inner_diameter, self.outer_diameter_right,
+                                     self.inner_diameter_right, m.E, m.G, m.rho, self.added_mass, *flags,
+                                     hutchinson=h)
+        return {"M": t["M"], "G": t["G"], "K": t["Kbs"] + u["K"] - u["Kbs"], "Kbs": t["Kbs"], "Kskew": u["Kskew"]}
 
     @property
     def mass(self):
-        """Structural plus added mass [kg]."""
-        A = math.pi / 4.0 * (self.outer_diameter**2 - self.inner_diameter**2)
+        """Structural plus added mass [kg] (a tapered element: the frustum's volume)."""
+        A = section_area_mean(self.outer_diameter, self.inner_diameter, self.outer_diameter_right,
+                              self.inner_diameter_right)
         return float(self.inertia) * (self.material.rho * A + self.added_mass) * self.L
+
+
+def section_area_mean(dol, dil, dor, dir_):
+    """Mean cross-section area of a linearly tapered element, volume / length [m^2]."""
+    return math.pi / 12.0 * (dol**2 + dol * dor + dor**2 - dil**2 - dil * dir_ - dir_**2)
