@@ -1,4 +1,4 @@
-"""Command-line interface: analyses of a TOML model file.
+"""Command-line interface: analyses of a TOML model file (rotorjax format, or saved by ROSS Rotor.save).
 
 Usage::
 
@@ -128,8 +128,8 @@ def _save_plot(make_plot, path):
 
 
 def _load(path):
-    from .io import load_model
-    rotor = load_model(path)
+    from .io import is_ross_file, load_model, load_ross
+    rotor = load_ross(path) if is_ross_file(path) else load_model(path)   # a file saved by ROSS's Rotor.save
     print(f"model {path}: {rotor.n_nodes} nodes, {rotor.n_elements} elements, {rotor.n_dof} DOFs")
     return rotor
 
@@ -247,7 +247,7 @@ def build_parser():
     sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
     def common(sp, modes_help="number of modes to track (default: 8, or all DOFs if fewer)"):
-        sp.add_argument("model", metavar="MODEL.toml", help="model file")
+        sp.add_argument("model", metavar="MODEL.toml", help="model file (rotorjax TOML, or a file saved by ROSS)")
         sp.add_argument("--unit", choices=_UNITS, default="rpm", help="speed unit (default: rpm)")
         sp.add_argument("--modes", type=_positive_int, default=None, help=modes_help)
 
