@@ -26,7 +26,7 @@ N_KEEP = 16                       # lowest lateral modes stored per speed
 
 def own_model():
     """A model of ours: tapered (solid and hollow) elements, a sleeve layer, Hutchinson shear,
-    element proportional damping, a point mass on the shaft, a bearing linked to a point-mass
+    element proportional damping, a bearing linked to a point-mass
     support (n_link), a speed table with linear interpolation and bearing mass coefficients."""
     steel = rs.Material(name="steel_rj", rho=7810.0, E=211e9, G_s=81.2e9)
     alu = rs.Material(name="alu_rj", rho=2700.0, E=70e9, G_s=26e9)
@@ -45,9 +45,11 @@ def own_model():
     sh = [rs.ShaftElement(L, idl, odl, idr, odr, material=m, n=i, shear_method_calc=meth, alpha=a, beta=b,
                           tag=f"el{i}")
           for i, (L, idl, odl, idr, odr, m, meth, a, b) in enumerate(spec)]
-    # sleeve layers on the node pairs (1, 2) and (7, 8): their matrices add to the shaft's
-    sh.append(rs.ShaftElement(0.10, 0.05, 0.07, material=alu, n=1, tag="sleeve1"))
-    sh.append(rs.ShaftElement(0.10, 0.055, 0.075, 0.05, 0.07, material=alu, n=7, tag="sleeve7"))
+    # sleeve layers on the node pairs (1, 2) and (7, 8): their matrices add to the shaft's. ROSS takes
+    # the last shaft element of the list as the last node (link nodes are numbered after it), so the
+    # sleeves go in node order.
+    sh.insert(8, rs.ShaftElement(0.10, 0.055, 0.075, 0.05, 0.07, material=alu, n=7, tag="sleeve7"))
+    sh.insert(2, rs.ShaftElement(0.10, 0.05, 0.07, material=alu, n=1, tag="sleeve1"))
     disks = [rs.DiskElement(n=5, m=12.0, Id=0.08, Ip=0.15, tag="disk5"),
              rs.DiskElement(n=9, m=4.0, Id=0.01, Ip=0.018, tag="disk9")]
     speeds = np.array([0.0, 250.0, 500.0, 750.0, 1000.0])
@@ -60,7 +62,9 @@ def own_model():
                           mxx=0.8, myy=1.1, mxy=0.1, myx=0.1, speed=speeds, interpolation="linear",
                           tag="brg10"),
     ]
-    pms = [rs.PointMass(n=11, mx=15.0, my=15.0, mz=15.0, tag="pm11"), rs.PointMass(n=7, mx=2.0, my=2.0, tag="pm7")]
+    # (a PointMass on a shaft node is not usable in ROSS 3.1: Rotor counts 3 extra DOFs per point mass,
+    # which stay massless and make M singular; the link node is numbered right after the last shaft node)
+    pms = [rs.PointMass(n=11, mx=15.0, my=15.0, mz=15.0, tag="pm11")]
     return rs.Rotor(sh, disks, brg, pms)
 
 
