@@ -340,16 +340,20 @@ def save_ross(rotor, path):
         For what ROSS cannot represent: several shafts or speed ratios other than 1,
         fixed DOFs, inter-shaft bearings, internal damping (``eta_v``, ``eta_h``),
         added mass, massless elements, torque, nodal elements other than point masses
-        (with, at most, the ``alpha M`` damping :func:`load_ross` adds), supports with
-        ``kxx != kyy`` handled (written as a diagonal ground bearing) but not massless ones.
+        with ``mx == my`` (with, at most, the ``alpha M`` damping :func:`load_ross`
+        adds for a rotor-level ``alpha``).
 
     Notes
     -----
     A :class:`Support` becomes ROSS's support model: a point mass on a new node linked
-    (``n_link``) to the bearing, on a diagonal ground bearing.  Element proportional
-    damping is written per element (ROSS's element ``alpha, beta``); the ``alpha M`` disk
-    and point-mass damping :func:`load_ross` creates for a rotor-level ``alpha`` is written
-    back as the rotor-level ``alpha, beta`` when every shaft element carries the same pair.
+    (``n_link``) to the bearing, on a diagonal ground bearing (link nodes are numbered
+    right after the last shaft node, as ROSS requires; shaft elements are written in node
+    order).  A point mass on a shaft node is written as a ``DiskElement`` with
+    ``Id = Ip = 0`` (a ROSS 3.1 ``PointMass`` on a shaft node adds three massless DOFs and
+    makes ROSS's mass matrix singular).  Element proportional damping is written per
+    element (ROSS's element ``alpha, beta``); the ``alpha M`` disk and point-mass damping
+    :func:`load_ross` creates for a rotor-level ``alpha`` is written back as the
+    rotor-level ``alpha, beta`` when every shaft element carries the same pair.
     """
     topo = rotor.topology
     if rotor.n_shafts != 1 or not np.allclose(np.asarray(rotor.speed_ratios), 1.0):
@@ -399,13 +403,14 @@ def save_ross(rotor, path):
         damped = {n for n, C in zip(topo.nodal_nodes, nC) if np.any(C != 0)}
         if set(topo.disk_nodes) - damped or any(n not in damped for n, _, _ in pms):
             uniform, g_alpha = False, 0.0       # not ROSS's rotor-level damping: write it per element
-    import rotorjax
     out = ["# Written by rotorjax.io.save_ross (ROSS 3.1 Rotor.save format).", "",
            'ross_version = "3.1.0"', "", "[parameters]", "default_damping_ratio = 0.0",
            f"alpha = {_toml_value(float(ra[0]) if uniform else 0.0)}",
            f"beta = {_toml_value(float(rb[0]) if uniform else 0.0)}", ""]
     mats = {}
-    for i, n in enumerate(topo.element_nodes):
+    # ROSS numbers link (support) nodes after its last shaft element's node: write elements in node order
+    for i in sorted(range(len(topo.element_nodes)), key=lambda k: topo.element_nodes[k]):
+        n = topo.element_nodes[i]
         key = (s["E"][i], s["G"][i], s["rho"][i])
         name = mats.setdefault(key, f"rotorjax_mat_{len(mats)}")
         out.append(_table(f"ShaftElement_ShaftElement {i}", dict(
@@ -445,8 +450,14 @@ def save_ross(rotor, path):
         else:
             out.append(_table(f"BearingElement_{tag}", d))
     for k, (node, mx, my) in enumerate(pms):
-        out.append(_table(f"PointMass_PointMass {k}", dict(n=int(node), mx=mx, my=my, mz=0.0,
-                                                          tag=f"PointMass {k}")))
+        # a point mass on a shaft node: a ROSS 3.1 PointMass there adds 3 massless DOFs (singular M),
+        # so it is written as a disk without inertia
+        if mx != my:
+            raise ValueError(f"save_ross: the point mass at node {node} has mx != my ({mx}, {my}); ROSS 3.1 "
+                             f"point masses on shaft nodes are unusable and a disk has one mass")
+        out.append(_table(f"DiskElement_PointMass {k}", dict(n=int(node), m=mx, Id=0.0, Ip=0.0,
+                                                            tag=f"PointMass {k}", scale_factor=1.0,
+                                                            color="DarkSalmon")))
     Path(path).write_text("\n".join(out))
 
 

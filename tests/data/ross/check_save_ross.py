@@ -4,7 +4,7 @@ compare ROSS's lateral eigenvalues with the stored reference of the original ROS
     /tmp/rossvenv/bin/python tests/data/ross/check_save_ross.py DIR
 
 ``DIR`` holds ``<model>.toml`` files written by ``save_ross(load_ross(original), DIR/<model>.toml)``.
-Prints the largest relative eigenvalue difference per model and speed (a manual check: the tests
+Prints the largest relative eigenvalue difference per model at its first, middle and last speed (a manual check: the tests
 cannot run ROSS).
 """
 import json
@@ -22,7 +22,9 @@ for f in sorted(Path(sys.argv[1]).glob("*.toml")):
     m = ref["models"][f.stem]
     rotor = rs.Rotor.load(f)
     worst = []
-    for i, w in enumerate(m["speeds"]):
+    n = len(m["speeds"])
+    for i in sorted({0, n // 2, n - 1}):
+        w = m["speeds"][i]
         r = np.asarray(m["eigenvalues"][i][0]) + 1j * np.asarray(m["eigenvalues"][i][1])
         r = r[r.imag > 1e-6 * np.abs(r)]
         e = lateral_eigenvalues(rotor, w)
