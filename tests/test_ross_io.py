@@ -2,8 +2,8 @@
 
 Reference data: ``tests/data/ross/`` (written by ``generate.py`` there with ross-rotordynamics
 3.1.0; ROSS is not needed to run these tests).  ROSS's lateral damped eigenvalues at several
-speeds must be reproduced to 1e-6 (relative to ``|lambda|``), its unbalance responses to
-1e-5 of the peak, and its tapered element matrices to rounding.
+speeds must be reproduced to 1e-6 (relative to ``|lambda|``; asserted: 1e-8), its unbalance
+responses to 1e-5 of the peak (asserted: 1e-8), and its tapered element matrices to rounding.
 """
 import json
 import warnings
@@ -21,8 +21,10 @@ from rotorjax.model.shaft import shaft_element_matrices, tapered_element_matrice
 DATA = Path(__file__).parent / "data" / "ross"
 REF = json.loads((DATA / "reference.json").read_text())
 MODELS = REF["models"]
-FREQ_TOL = 1e-6
-RESP_TOL = 1e-5
+# targets of the issue: 1e-6 (frequencies), 1e-5 of the peak (responses); measured: <= 1.1e-11 and
+# <= 9.6e-11 on every stored speed (the same element formulas; rounding only), so the checks are tighter
+FREQ_TOL = 1e-8
+RESP_TOL = 1e-8
 
 
 def _load(name):
