@@ -349,6 +349,18 @@ def _table_kernel(speed, xs, Y, n, pchip):
     return jnp.where(pchip, cub, lin)
 
 
+def pchip_interp(xq, x, y):
+    """Monotone cubic (PCHIP) interpolation of the table ``(x, y)`` at ``xq``, held beyond the ends.
+
+    The kernel of tabulated coefficients (:func:`_table_kernel`) on one table; equals
+    ``scipy.interpolate.PchipInterpolator`` inside the table (Fritsch & Carlson 1980).
+    """
+    x = jnp.asarray(x, dtype=float)
+    Y = jnp.asarray(y, dtype=float)[None, :]
+    f = lambda v: _table_kernel(v, x, Y, x.shape[0], True)[0]
+    return jax.vmap(f)(jnp.atleast_1d(jnp.asarray(xq, dtype=float))).reshape(jnp.shape(xq))
+
+
 def coefficient_values(bp: "BearingParams", speed: float | jax.Array) -> jax.Array:
     """The 12 coefficients of every bearing at ``speed``: array (n_bearings, 12) in :data:`COEFFICIENTS` order."""
     tab = jnp.stack([getattr(bp, f) for f in COEFFICIENTS], axis=-2)          # (nb, 12, T)

@@ -10,7 +10,6 @@ recompiles; changing numbers does not.
 from __future__ import annotations
 
 import dataclasses
-import math
 from typing import NamedTuple, Sequence
 
 import numpy as np
@@ -24,7 +23,7 @@ from .bearing import (COEFFICIENTS, Bearing, BearingParams, SupportParams, _pad_
                       stack_supports, warn_duplicates)
 from .disk import Disk
 from .nodal import NodalElement
-from .shaft import ShaftElement
+from .shaft import ShaftElement, section_area_mean
 
 __all__ = ["Rotor", "ShaftParams", "DiskParams", "Topology", "Names", "DOF_NAMES", "node_positions"]
 
@@ -50,6 +49,13 @@ class ShaftParams(PyTree):
     rotary_inertia: Leaf
     gyroscopic: Leaf
     inertia: Leaf
+    # tapered elements (Genta & Gugliotta 1988): right-node minus left-node diameters, zero for a uniform element,
+    # so that replacing ``outer_diameter`` moves both ends; element proportional damping; Hutchinson's shear flag
+    outer_taper: Leaf = None  # type: ignore[assignment]
+    inner_taper: Leaf = None  # type: ignore[assignment]
+    rayleigh_alpha: Leaf = None  # type: ignore[assignment]
+    rayleigh_beta: Leaf = None  # type: ignore[assignment]
+    hutchinson: Leaf = None  # type: ignore[assignment]
 
 
 @pytree_dataclass
@@ -101,8 +107,17 @@ def node_positions(topology: Topology, L: jax.Array) -> jax.Array:
     esh = np.asarray(topology.element_shaft, dtype=int)
     nsh = np.asarray(topology.node_shaft, dtype=int)
     k = np.arange(topology.n_nodes)
-    A = (nsh[:, None] == esh[None, :]) & (left[None, :] < k[:, None])      # (n_nodes, n_el)
+    # layered elements (several on one node pair) count once
+    first = np.array([not any((esh[j], left[j]) == (esh[i], left[i]) for j in range(i)) for i in range(left.size)],
+                     dtype=bool)
+    A = (nsh[:, None] == esh[None, :]) & (left[None, :] < k[:, None]) & first[None, :]      # (n_nodes, n_el)
     return jnp.asarray(A, dtype=jnp.float64) @ jnp.asarray(L, dtype=jnp.float64)
+
+
+def _mean_area(s):
+    """Mean section area (volume / length) of each element, tapered ones included."""
+    return section_area_mean(s.outer_diameter, s.inner_diameter, s.outer_diameter + s.outer_taper,
+                             s.inner_diameter + s.inner_taper)
 
 
 def _stack(vals):
@@ -251,7 +266,7 @@ class Rotor(PyTree):
     def mass(self):
         """Total mass [kg]: shaft (with added mass), disks and nodal point masses."""
         s = self.shaft
-        A = math.pi / 4 * (s.outer_diameter**2 - s.inner_diameter**2)
+        A = _mean_area(s)
         return (jnp.sum(s.inertia * (s.rho * A + s.added_mass) * s.L) + jnp.sum(self.disks.m)
                 + jnp.sum(self.nodal_M[:, 0, 0]))
 
@@ -259,7 +274,7 @@ class Rotor(PyTree):
     def shaft_mass(self):
         """Mass of the shaft elements [kg] (structural and added)."""
         s = self.shaft
-        A = math.pi / 4 * (s.outer_diameter**2 - s.inner_diameter**2)
+        A = _mean_area(s)
         return jnp.sum(s.inertia * (s.rho * A + s.added_mass) * s.L)
 
     # ---------------------------------------------------- traced replacements
@@ -378,8 +393,14 @@ def _build(elements, disks, bearings, nodal, fixed, speed_ratios):
         next_free = max(next_free, n + 2)
     for sh in range(n_shafts):
         ln = sorted(n for n, e in zip(left, elements) if e.shaft == sh)
-        if len(set(ln)) != len(ln):
-            raise ValueError(f"Rotor.elements: two elements of shaft {sh} start at the same node")
+        # several elements on one node pair (explicit n, equal lengths) are layers whose matrices add
+        for k in set(ln):
+            lay = [e for n, e in zip(left, elements) if e.shaft == sh and n == k]
+            if len(lay) > 1 and (any(e.n is None for e in lay)
+                                 or (not is_traced([e.L for e in lay]) and len({float(e.L) for e in lay}) > 1)):
+                raise ValueError(f"Rotor.elements: two elements of shaft {sh} start at node {k}; layers on "
+                                 f"one node pair need an explicit n and equal lengths")
+        ln = sorted(set(ln))
         gaps = [b for a, b in zip(ln, ln[1:]) if b != a + 1]
         if gaps:
             raise ValueError(f"Rotor.elements: shaft {sh} is not one connected chain of elements "
@@ -466,7 +487,12 @@ def _build(elements, disks, bearings, nodal, fixed, speed_ratios):
         shear=_stack([float(e.shear) for e in elements]),
         rotary_inertia=_stack([float(e.rotary_inertia) for e in elements]),
         gyroscopic=_stack([float(e.gyroscopic) for e in elements]),
-        inertia=_stack([float(e.inertia) for e in elements]))
+        inertia=_stack([float(e.inertia) for e in elements]),
+        outer_taper=_stack([e.outer_diameter_right - e.outer_diameter for e in elements]),
+        inner_taper=_stack([e.inner_diameter_right - e.inner_diameter for e in elements]),
+        rayleigh_alpha=_stack([e.rayleigh_alpha for e in elements]),
+        rayleigh_beta=_stack([e.rayleigh_beta for e in elements]),
+        hutchinson=_stack([float(e.shear_method == "hutchinson") for e in elements]))
     if not is_traced(shaft.L):
         topo = dataclasses.replace(topo, node_position=tuple(np.asarray(node_positions(topo, shaft.L)).tolist()))
     dp = DiskParams(m=_stack([d.m for d in disks]), Id=_stack([d.Id for d in disks]),
