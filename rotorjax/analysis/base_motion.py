@@ -474,7 +474,7 @@ def _campbell_impl(rotor, w, wd, origin, speeds, n_modes, ix, iy):
     MiC, MiK0, MiK1 = jnp.split(jnp.linalg.solve(M, jnp.concatenate(_mats_impl(rotor, w, wd, origin), 1)), 3, 1)
     lm = lm.replace(MiC=lm.MiC + MiC, MiK=lm.MiK + MiK0, MiKc1=lm.MiKc1 + MiK1)
     r = jax.vmap(lambda sp: modal_core(lm, sp, _n_candidates(lm.n, n_modes), np.asarray(ix), np.asarray(iy)))(speeds)
-    order, mmin = track_modes(r["shapes"], n_modes)
+    order, mmin = track_modes(r["shapes"], n_modes, r["rigid"])
     take = lambda a: jnp.take_along_axis(a, order, axis=1)          # noqa: E731
     lam = take(r["eigenvalues"])
     wdm, wn, zeta, ld = modal_quantities(lam, take(r["rigid"]))

@@ -15,11 +15,12 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import pytree_dataclass
+from .._results import RESULTS
 from .._validate import speeds_array
 from .linear import linear_model, node_xy_index, require_mass
-from .modal import modal_core, modal_quantities
+from .modal import modal_core, modal_quantities, unstable_mask
 
-__all__ = ["CampbellResult", "campbell", "track_modes", "mac"]
+__all__ = ["CampbellResult", "campbell", "track_modes", "mac", "check_basis", "fingerprint"]
 
 
 def mac(U, V):
@@ -45,7 +46,7 @@ def _greedy_assign(S, n_track):
     return assign
 
 
-def track_modes(shapes, n_track):
+def track_modes(shapes, n_track, rigid=None):
     """Order of candidates at each speed that follows modes by MAC.
 
     Parameters
@@ -54,6 +55,10 @@ def track_modes(shapes, n_track):
         Candidate mode shapes at each speed (sorted by frequency).
     n_track : int
         Number of modes to follow (the first ``n_track`` candidates at the first speed).
+    rigid : (n_speeds, n_cand) bool, optional
+        Rigid-body candidates (``lambda`` round-off of zero, a free-free rotor). Their shapes are an
+        arbitrary basis of the rigid-body space at each speed, so MAC says nothing: a rigid-body mode
+        follows a rigid-body candidate (MAC taken as 1) where one is left.
 
     Returns
     -------
@@ -61,19 +66,66 @@ def track_modes(shapes, n_track):
         ``order[s, j]``: candidate index at speed ``s`` of tracked mode ``j``.
     mac_min : (n_speeds,) worst MAC of the assignment at each step (1 = clean).
     """
-    def step(prev, cur):
+    if rigid is None:
+        rigid = jnp.zeros(shapes.shape[::2], dtype=bool)
+
+    def step(carry, inp):
+        prev, rprev = carry
+        cur, rcur = inp
         S = mac(prev, cur)
+        # a rigid-body mode may turn elastic (the nutation of a free gyroscopic rotor): compare a candidate
+        # with the whole rigid-body space of the previous step, |proj|^2 / |v|^2 (regularised Gram solve:
+        # the rigid-body eigenvectors of a defective zero eigenvalue can be nearly parallel)
+        Pm = prev * rprev[None, :].astype(prev.dtype)
+        Gm = jnp.conj(Pm).T @ Pm
+        Gm = Gm + jnp.diag(jnp.where(rprev, 1e-10 * jnp.maximum(jnp.real(jnp.trace(Gm)), 1e-300), 1.0))
+        bm = jnp.conj(Pm).T @ cur
+        sub = jnp.real(jnp.sum(jnp.conj(bm) * jnp.linalg.solve(Gm, bm), axis=0))
+        sub = sub / jnp.maximum(jnp.real(jnp.sum(jnp.conj(cur) * cur, axis=0)), 1e-300)
+        S = jnp.where(rprev[:, None], jnp.where(rcur[None, :], 1.0, jnp.minimum(sub, 1.0)[None, :]), S)
         a = _greedy_assign(S, n_track)
-        return cur[:, a], (a, jnp.min(S[jnp.arange(n_track), a]))
+        return (cur[:, a], rcur[a]), (a, jnp.min(S[jnp.arange(n_track), a]))
 
     first = shapes[0][:, :n_track]
-    _, (order, mmin) = jax.lax.scan(step, first, shapes[1:])
+    _, (order, mmin) = jax.lax.scan(step, (first, rigid[0, :n_track]), (shapes[1:], rigid[1:]))
     order = jnp.concatenate([jnp.arange(n_track)[None, :], order], axis=0)
     mmin = jnp.concatenate([jnp.ones(1), mmin])
     return order, mmin
 
 
-@pytree_dataclass(static=("topology", "critical"))
+_MAC_TRACK_MIN = 0.5     # a tracking step with a worse MAC is flagged RESULTS.tracking_uncertain
+
+
+def check_basis(where, rotor, basis):
+    """Raise a ``ValueError`` naming ``where`` unless ``basis`` is None or an ``(n_dof, m)`` array, 1 <= m <= n_dof."""
+    if basis is None:
+        return
+    shape = np.shape(basis)
+    n = rotor.n_dof
+    if len(shape) != 2 or shape[0] != n or not 1 <= shape[1] <= n:
+        raise ValueError(f"{where}: expected an (n_dof, m) array with n_dof = {n} rows (the rotor's free DOFs) "
+                         f"and 1 <= m <= {n} columns, got shape {tuple(shape)}")
+
+
+def fingerprint(rotor, basis=None):
+    """A digest of the rotor's (and basis') numbers, or None when any is traced.
+
+    Stored in :class:`CampbellResult` so that :func:`~rotorjax.critical_speeds` can refuse a Campbell
+    result computed for another rotor of the same topology.
+    """
+    import hashlib
+    leaves = jax.tree_util.tree_leaves((rotor, basis))
+    if any(isinstance(x, jax.core.Tracer) for x in leaves):
+        return None
+    h = hashlib.sha1(repr(rotor.topology).encode())
+    for x in leaves:
+        a = np.asarray(x)
+        h.update(str(a.shape).encode())
+        h.update(np.ascontiguousarray(a, dtype=np.float64 if a.dtype.kind in "biuf" else a.dtype).tobytes())
+    return h.hexdigest()
+
+
+@pytree_dataclass(static=("topology", "critical", "fingerprint"))
 class CampbellResult:
     """Tracked modes over a speed grid.
 
@@ -91,6 +143,12 @@ class CampbellResult:
     critical : tuple of CriticalSpeed, filled when ``harmonics`` were asked for
     speed_ratios : (n_shafts,) the rotor's shaft speed ratios (for excitation
         lines of other shafts and whirl relative to them)
+    result : int
+        ``RESULTS.successful``, or ``RESULTS.tracking_uncertain`` when a tracking step has
+        ``mac_min < 0.5`` (a mode may have jumped between branches; refine the grid at
+        :attr:`uncertain_speeds`).
+    fingerprint : str or None
+        Digest of the rotor's numbers (see :func:`fingerprint`), checked by ``critical_speeds``.
     """
 
     speeds: object
@@ -106,6 +164,16 @@ class CampbellResult:
     topology: object = None
     critical: tuple = ()
     speed_ratios: object = None
+    result: object = 0
+    fingerprint: object = None
+
+    @property
+    def uncertain_speeds(self):
+        """(k, 2) speed intervals [rad/s] of the tracking steps with ``mac_min < 0.5``."""
+        m = np.asarray(self.mac_min)
+        sp = np.asarray(self.speeds)
+        i = np.nonzero(m[1:] < _MAC_TRACK_MIN)[0]
+        return np.stack([sp[i], sp[i + 1]], axis=1) if i.size else np.zeros((0, 2))
 
     @property
     def mode_whirl(self):
@@ -143,12 +211,10 @@ class CampbellResult:
 
     @property
     def unstable(self):
-        """(n_speeds, n_modes) bool: damping ratio below ``-1e-9`` (the tolerance of
-        :func:`~rotorjax.stability_threshold`; conservative systems show round-off ~1e-13)."""
-        from .critical import _UNSTABLE_TOL
-        lam = np.asarray(self.eigenvalues)
-        a = np.abs(lam)
-        return np.real(lam) > _UNSTABLE_TOL * np.where(a > 0, a, np.inf)
+        """(n_speeds, n_modes) bool: damping ratio below ``-1e-9``, rigid-body modes excepted (the one
+        tolerance of :func:`rotorjax.analysis.modal.unstable_mask`, shared with
+        :attr:`ModalResult.stable` and :func:`~rotorjax.stability_threshold`)."""
+        return unstable_mask(self.eigenvalues, self.wn)
 
     def table(self, unit="rpm", freq_unit="Hz", every=None):
         """Text table of tracked damped frequencies (rows: speeds) and the critical speeds."""
@@ -200,7 +266,7 @@ def _campbell_arrays(rotor, speeds, n_modes, basis, ix, iy, batch):
     else:
         r = jax.lax.map(f, speeds, batch_size=batch)
     # track in generalised coordinates: the reduced shapes are much shorter than the physical ones
-    order, mmin = track_modes(r["shapes"] if basis is None else r["zshapes"], n_modes)
+    order, mmin = track_modes(r["shapes"] if basis is None else r["zshapes"], n_modes, r["rigid"])
     take = lambda a: jnp.take_along_axis(a, order, axis=1)
     lam = take(r["eigenvalues"])
     rigid = take(r["rigid"])
@@ -271,6 +337,7 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
     require_x64()
     speeds_array("campbell.speeds", speeds)
     speeds = jnp.atleast_1d(jnp.asarray(speeds, dtype=float))
+    check_basis("campbell.basis", rotor, basis)
     m = rotor.n_dof if basis is None else basis.shape[1]
     if not 1 <= int(n_modes) <= m:
         raise ValueError(f"campbell.n_modes: must be between 1 and {m}, got {n_modes}")
@@ -279,7 +346,10 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
         batch = _auto_batch(m, speeds.shape[0])
     ix, iy = node_xy_index(rotor)
     out = _campbell_jit(rotor, speeds, int(n_modes), basis, _Key(ix), _Key(iy), batch)
-    res = CampbellResult(topology=rotor.topology, speed_ratios=rotor.speed_ratios, **out)
+    code = RESULTS.tracking_uncertain if bool(np.any(np.asarray(out["mac_min"]) < _MAC_TRACK_MIN)) \
+        else RESULTS.successful
+    res = CampbellResult(topology=rotor.topology, speed_ratios=rotor.speed_ratios, result=code,
+                         fingerprint=fingerprint(rotor, basis), **out)
     if harmonics:
         from .critical import critical_speeds
         crit = critical_speeds(rotor, res, harmonics=harmonics, basis=basis)

@@ -27,7 +27,7 @@ from .._config import require_x64
 from .._pytree import pytree_dataclass
 from .._validate import positive
 from .linear import linear_model, node_xy_index
-from .modal import modal_core, modal_quantities, whirl_of
+from .modal import STABILITY_TOL, modal_core, modal_quantities, whirl_of
 
 __all__ = ["CriticalSpeed", "critical_speeds", "excitations", "excitation_label", "ThresholdResult",
            "stability_threshold",
@@ -35,7 +35,7 @@ __all__ = ["CriticalSpeed", "critical_speeds", "excitations", "excitation_label"
 
 _WHIRL = {1: "forward", -1: "backward", 0: "mixed"}
 _NEWTON_ITERS = 12
-_UNSTABLE_TOL = 1e-9
+_UNSTABLE_TOL = STABILITY_TOL     # one tolerance (rotorjax.analysis.modal.unstable_mask)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -247,6 +247,18 @@ def _solve_brackets(rotor, res, basis, brackets, a, b, k):
     return np.asarray(s)[:nb], np.asarray(lam)[:nb], np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j
 
 
+def _check_same_rotor(where, rotor, basis, res):
+    """Refuse a Campbell result computed for another rotor or basis (same topology, other numbers)."""
+    from .campbell import fingerprint
+    fp = getattr(res, "fingerprint", None)
+    if fp is None:
+        return
+    mine = fingerprint(rotor, basis)
+    if mine is not None and mine != fp:
+        raise ValueError(f"{where}: this Campbell result was computed for another rotor (or another basis) "
+                         "than the one passed; recompute it with rotorjax.campbell(rotor, ...)")
+
+
 def critical_speeds(rotor, campbell_result, harmonics=(1,), basis=None, whirl="any"):
     """Crossings of the tracked modes with the excitation lines ``frequency = order * speed``.
 
@@ -279,6 +291,7 @@ def critical_speeds(rotor, campbell_result, harmonics=(1,), basis=None, whirl="a
     """
     if whirl not in ("any", "excitation"):
         raise ValueError(f"critical_speeds.whirl: must be 'any' or 'excitation', got {whirl!r}")
+    _check_same_rotor("critical_speeds.campbell_result", rotor, basis, campbell_result)
     out = []
     wd = np.asarray(campbell_result.wd)
     sp = np.asarray(campbell_result.speeds)
@@ -335,8 +348,9 @@ def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=N
     Parameters
     ----------
     rotor : Rotor
-    speeds : array
-        Speed grid [rad/s] bracketing the search (increasing).
+    speeds : array or None
+        Speed grid [rad/s] bracketing the search (increasing); with ``campbell_result`` it must
+        equal that result's grid, or be None.
     n_modes : int
         Modes to track.
     basis : array, optional
@@ -350,12 +364,23 @@ def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=N
     """
     require_x64()
     from .campbell import campbell
+    if campbell_result is not None:
+        _check_same_rotor("stability_threshold.campbell_result", rotor, basis, campbell_result)
+        if speeds is not None:
+            given = np.atleast_1d(np.asarray(speeds, dtype=float))
+            have = np.asarray(campbell_result.speeds)
+            if given.shape != have.shape or not np.array_equal(given, have):
+                raise ValueError("stability_threshold.speeds: differ from the speeds of campbell_result "
+                                 f"({given.size} speeds {given[:1]}..{given[-1:]} vs {have.size} speeds "
+                                 f"{have[:1]}..{have[-1:]}); pass speeds=None to use the result's grid")
     res = campbell_result if campbell_result is not None else campbell(rotor, speeds, n_modes, basis=basis)
     lam = np.asarray(res.eigenvalues)
     # a mode counts as unstable when its damping ratio is below -_UNSTABLE_TOL (round-off of
     # conservative systems gives |zeta| ~ 1e-13): re > 0 <=> Re(lambda)/|lambda| > _UNSTABLE_TOL
+    # rigid-body modes (wn == 0) are neutral: their eigenvalues are round-off of zero (free-free rotor)
     a = np.abs(lam)
     re = np.where(a > 0, np.real(lam) / np.where(a > 0, a, 1.0), 0.0) - _UNSTABLE_TOL
+    re = np.where(np.asarray(res.wn) > 0, re, -1.0)
     if np.any(re[0] > 0):
         j = int(np.argmax(re[0]))
         return ThresholdResult(float(res.speeds[0]), float(res.wd[0, j]), j, int(res.whirl[0, j]), "unstable_at_start")

@@ -26,11 +26,27 @@ from .._validate import finite
 from ..linalg import eig
 from .linear import linear_model, node_xy_index, require_mass, state_matrix
 
-__all__ = ["ModalResult", "modal", "modal_core", "FORWARD", "BACKWARD", "MIXED"]
+__all__ = ["ModalResult", "modal", "modal_core", "FORWARD", "BACKWARD", "MIXED", "STABILITY_TOL", "unstable_mask"]
 
 FORWARD, BACKWARD, MIXED = 1, -1, 0
 _RIGID_TOL = 1e-6     # |lambda| below this times sqrt(||A||) is a rigid-body mode
 _NODE_TOL = 1e-3      # nodes with orbit below this fraction of the largest are ignored for whirl
+STABILITY_TOL = 1e-9  # a mode is unstable when Re(lambda) > STABILITY_TOL |lambda| (damping ratio < -1e-9)
+
+
+def unstable_mask(eigenvalues, wn):
+    """Unstable modes under the one stability tolerance of rotorjax (numpy, concrete values).
+
+    A mode is unstable when ``Re(lambda) > STABILITY_TOL * |lambda|``, i.e. its damping ratio is
+    below ``-1e-9``: conservative systems show round-off ``|zeta| ~ 1e-13`` and must read as stable.
+    Rigid-body modes (reported with ``wn == 0``, ``|lambda|`` below the rigid-body tolerance of
+    :func:`modal_core`) are neutral, never unstable: their eigenvalues are round-off of zero.
+    Used by :attr:`ModalResult.stable`, :attr:`~rotorjax.CampbellResult.unstable` and
+    :func:`~rotorjax.stability_threshold`.
+    """
+    lam = np.asarray(eigenvalues)
+    a = np.abs(lam)
+    return (np.real(lam) > STABILITY_TOL * a) & (np.asarray(wn) > 0)
 
 
 @pytree_dataclass(static=("topology",))
@@ -68,8 +84,9 @@ class ModalResult:
 
     @property
     def stable(self):
-        """True when every mode has a non-positive real part."""
-        return bool(np.all(np.real(np.asarray(self.eigenvalues))[np.asarray(self.valid)] <= 0))
+        """True when no valid mode is unstable beyond round-off (:func:`unstable_mask`:
+        ``Re(lambda) <= 1e-9 |lambda|``; rigid-body modes are neutral)."""
+        return not bool(np.any(unstable_mask(self.eigenvalues, self.wn)[np.asarray(self.valid)]))
 
     def table(self, unit="rad/s"):
         """A text table of the modes (frequencies in ``unit``)."""
@@ -202,6 +219,8 @@ def modal(rotor, speed=0.0, n_modes=None, basis=None):
         finite("modal.speed", speed)
         if float(speed) < 0:
             raise ValueError(f"modal.speed: must be non-negative, got {speed!r}")
+    from .campbell import check_basis
+    check_basis("modal.basis", rotor, basis)
     m = rotor.n_dof if basis is None else basis.shape[1]
     n_modes = m if n_modes is None else int(n_modes)
     if not 1 <= n_modes <= m:
