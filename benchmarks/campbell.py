@@ -7,8 +7,10 @@ and two undamped orthotropic bearings at the ends (kxx = 1e6, kyy = 8e5 N/m).
 For each size it times a Campbell sweep of ``--speeds`` speeds over
 0..``--max-speed`` rad/s tracking 12 modes:
 
-(a) rotorjax full: ``rj.campbell(rotor, speeds, 12)``; compile (first call) and
-    steady run (median of repeated calls) reported separately;
+(a) rotorjax full dense: ``rj.campbell(rotor, speeds, 12, method="dense")``; compile (first
+    call) and steady run (median of repeated calls) reported separately;
+(a') rotorjax default: ``rj.campbell(rotor, speeds, 12)`` (dense eig up to 64 DOFs, above that a Ritz
+    start refined on the full banded model), with its accuracy against the dense eig;
 (b) rotorjax reduced: ``rj.campbell(rotor, speeds, 12, basis=rj.modal_basis(rotor, n_basis))``;
 (c) the LAPACK floor: a numpy/scipy loop of ``scipy.linalg.eig`` (with right
     eigenvectors) on the state matrix built from ``rj.assemble`` with M^-1 precomputed;
@@ -115,7 +117,8 @@ def bench_size(n_el, args, ross_exe):
     _, t_T2 = wall(lambda: rj.modal_basis(rotor, n_basis))
     m = int(T.shape[1])
     run_red = lambda: rj.campbell(rotor, speeds, nm, basis=T)          # noqa: E731
-    run_full = lambda: rj.campbell(rotor, sp_full, nm)                  # noqa: E731
+    run_full = lambda: rj.campbell(rotor, sp_full, nm, method="dense")  # noqa: E731
+    run_def = lambda: rj.campbell(rotor, speeds, nm)                    # noqa: E731
     run_sp = lambda: scipy_loop(rotor, sp_full, nm)                     # noqa: E731
 
     # first calls: compile (rotorjax) and a first scipy run
@@ -125,17 +128,29 @@ def bench_size(n_el, args, ross_exe):
     with COMPILE:
         full, full_first = wall(run_full)
     full_comp = COMPILE.total
+    with COMPILE:
+        dflt, def_first = wall(run_def)
+    def_comp = COMPILE.total
     (t_sp0, wd_sp), _ = wall(run_sp)
 
     # steady state: interleaved rounds (red, full, scipy) so all see the same machine load
     est = max(red_first - red_comp, 0.0) + max(full_first - full_comp, 0.0) + t_sp0
     n_rounds = max(1, min(args.repeats, int(args.budget // max(est, 1e-9))))
-    t_red, t_full, t_sp = [], [], [t_sp0]
+    t_red, t_full, t_sp, t_def = [], [], [t_sp0], []
     for _ in range(n_rounds):
+        t_def.append(wall(run_def)[1])
         t_red.append(wall(run_red)[1])
         t_full.append(wall(run_full)[1])
         t_sp.append(wall(run_sp)[0][0])
     med = statistics.median
+    lam_def, lam_full = np.asarray(dflt.eigenvalues)[idx], np.asarray(full.eigenvalues)
+    order = lambda L: np.take_along_axis(L, np.argsort(np.abs(L), axis=1), axis=1)       # noqa: E731
+    row.update(def_ms=1e3 * med(t_def) / speeds.size, def_compile_s=def_comp, def_method=dflt.method,
+               def_err=float(np.max(np.abs(order(lam_def) - order(lam_full)) / np.abs(order(lam_full)))),
+               def_res=None if dflt.residual is None else float(np.max(np.asarray(dflt.residual))))
+    print(f"  default   : method {dflt.method!r}, {speeds.size} speeds; first call {def_first:.3f} s (compile "
+          f"{def_comp:.3f} s), steady {row['def_ms']:.3f} ms/speed; eigenvalues vs dense eig max rel. diff "
+          f"{row['def_err']:.2e}; max backward error {row['def_res']}", flush=True)
     row.update(n_basis=n_basis, m=m, T_s=t_T, T2_s=t_T2,
                red_ms=1e3 * med(t_red) / speeds.size, red_first_s=red_first, red_compile_s=red_comp,
                full_ms=1e3 * med(t_full) / sp_full.size, full_first_s=full_first, full_compile_s=full_comp,
@@ -189,24 +204,27 @@ def bench_size(n_el, args, ross_exe):
 
 # ----------------------------------------------------------------------------- report
 def table(rows, args, ross_note):
-    head = ["elements", "DOFs", "red m", "full ms/spd", "red ms/spd", "scipy ms/spd", "ROSS ms/spd",
-            "full/scipy", "ROSS/red", "ROSS/full", "compile full s", "compile red s", "red-vs-full",
-            "rj-vs-ROSS"]
+    head = ["elements", "DOFs", "default", "def ms/spd", "dense ms/spd", "red ms/spd", "scipy ms/spd",
+            "ROSS ms/spd", "ROSS/def", "dense/scipy", "ROSS/red", "compile def s", "compile dense s",
+            "def-vs-dense", "red-vs-dense", "rj-vs-ROSS"]
     lines = []
     for r in rows:
-        lines.append([str(r["n_el"]), str(r["n_dof"]), str(r["m"]), fmt(r["full_ms"], ".3f"), fmt(r["red_ms"], ".3f"),
-                      fmt(r["scipy_ms"], ".3f"), fmt(r["ross_ms"], ".3f"),
+        lines.append([str(r["n_el"]), str(r["n_dof"]), r["def_method"], fmt(r["def_ms"], ".3f"),
+                      fmt(r["full_ms"], ".3f"), fmt(r["red_ms"], ".3f"),
+                      fmt(r["scipy_ms"], ".3f"), fmt(r["ross_ms"], ".3f"), fmt(ratio(r["ross_ms"], r["def_ms"]), ".1f"),
                       fmt(ratio(r["full_ms"], r["scipy_ms"]), ".2f"), fmt(ratio(r["ross_ms"], r["red_ms"]), ".1f"),
-                      fmt(ratio(r["ross_ms"], r["full_ms"]), ".2f"),
-                      fmt(r["full_compile_s"], ".2f"), fmt(r["red_compile_s"], ".2f"),
-                      fmt(r["red_err"], ".1e"), fmt(r["ross_err"], ".1e")])
+                      fmt(r["def_compile_s"], ".2f"), fmt(r["full_compile_s"], ".2f"),
+                      fmt(r["def_err"], ".1e"), fmt(r["red_err"], ".1e"), fmt(r["ross_err"], ".1e")])
     w = [max(len(h), *(len(l[i]) for l in lines)) for i, h in enumerate(head)]
     out = ["", "Campbell sweep, %d speeds 0..%g rad/s, %d modes tracked" % (args.speeds, args.max_speed, args.n_modes),
            "  ".join(h.rjust(w[i]) for i, h in enumerate(head)),
            "  ".join("-" * x for x in w)]
     out += ["  ".join(c.rjust(w[i]) for i, c in enumerate(l)) for l in lines]
     notes = [
-        "DOFs: rotorjax free DOFs (4 per node); red m: reduced coordinates (n_basis modes + bearing attachment shapes).",
+        "DOFs: rotorjax free DOFs (4 per node); default: the method rj.campbell picks without options "
+        "('dense' eig, or 'refine': Ritz start + Newton on the full banded model); red: basis= with "
+        "n_basis modes + bearing attachment shapes.",
+        "def-vs-dense: max relative difference of the tracked eigenvalues, default vs dense eig, per speed.",
         "ms/spd: steady wall time per speed, median of interleaved rounds after the first (compiling) call; "
         "rotorjax blocks on the results; the scipy loop includes building A(speed).",
         "compile: JAX trace + lowering + XLA compile time during the first call (jax.monitoring events).",
@@ -225,11 +243,15 @@ def table(rows, args, ross_note):
     tgt = []
     for r in rows:
         fs = ratio(r["full_ms"], r["scipy_ms"])
-        rr = ratio(r["ross_ms"], r["red_ms"])
-        tgt.append(f"{r['n_el']} el: full/scipy {fmt(fs, '.2f')} {'ok' if fs is not None and fs <= 1.3 else 'MISS'}"
-                   + (f", ROSS/red {fmt(rr, '.0f')} {'ok' if rr >= 30 else 'MISS'}" if rr is not None else "")
+        rr = ratio(r["ross_ms"], r["def_ms"])
+        need = 50 if r["n_el"] >= 100 else 30
+        tgt.append(f"{r['n_el']} el: dense/scipy {fmt(fs, '.2f')} {'ok' if fs is not None and fs <= 1.3 else 'MISS'}"
+                   + (f", ROSS/def {fmt(rr, '.0f')} {'ok' if rr >= need else 'MISS'} (>= {need})"
+                      if rr is not None and r["n_el"] >= 50 else "")
+                   + f", def-vs-dense {fmt(r['def_err'], '.1e')} {'ok' if r['def_err'] <= 1e-8 else 'MISS'}"
                    + f", red-vs-full {fmt(r['red_err'], '.1e')} {'ok' if r['red_err'] <= 1e-3 else 'MISS'}")
-    notes.append("targets (full/scipy <= 1.3, ROSS/red >= 30, red-vs-full <= 1e-3): " + "; ".join(tgt))
+    notes.append("targets (dense/scipy <= 1.3, ROSS/def >= 30 on 50 el and >= 50 on 100 el, def-vs-dense <= 1e-8, "
+                 "red-vs-dense <= 1e-3): " + "; ".join(tgt))
     out += [""] + ["  " + n for n in notes]
     return "\n".join(out)
 

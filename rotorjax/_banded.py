@@ -16,7 +16,8 @@ API (all functions are pure and ``vmap``-able; the layout is static, hashable):
 * :func:`layout` (numpy, once per pattern): ordering and block size;
 * :func:`to_blocks` dense ``(n, n)`` -> ``(D, L, U)`` blocks; :func:`from_blocks` back;
 * :func:`matvec` ``A x`` on blocks; :func:`conj_transpose` blocks of ``A^H``;
-* :func:`factor` ``(D, L, U)`` -> factors; :func:`solve` factors, ``b`` -> ``A^-1 b``.
+* :func:`factor` ``(D, L, U)`` -> factors; :func:`solve` factors, ``b`` -> ``A^-1 b``;
+* :func:`solve_once` blocks, ``b`` -> ``A^-1 b`` in one sweep (one right-hand side).
 
 Vectors passed to :func:`matvec` / :func:`solve` are in the ORIGINAL ordering (length ``n``).
 """
@@ -28,7 +29,8 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-__all__ = ["Layout", "layout", "to_blocks", "from_blocks", "matvec", "conj_transpose", "factor", "solve"]
+__all__ = ["Layout", "layout", "to_blocks", "from_blocks", "matvec", "conj_transpose", "factor", "solve",
+           "solve_once"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -196,6 +198,56 @@ def _inv_small(S):
         f = jnp.where(ar == c, 0.0, A[:, c])
         A = jnp.where((ar == c)[:, None], rowc[None, :], A - f[:, None] * rowc[None, :])
     return A[:, b:]
+
+
+def _inv_nopivot(S):
+    """Inverse of a small matrix by Gauss-Jordan elimination WITHOUT pivoting (4x cheaper than
+    :func:`_inv_small`); for the Schur complements of block-diagonally dominant matrices such as
+    ``lambda^2 M + lambda D + K`` of a beam model (callers check their residuals)."""
+    b = S.shape[-1]
+    A = jnp.concatenate([S, jnp.eye(b, dtype=S.dtype)], axis=-1)
+    ar = np.arange(b)
+    for c in range(b):
+        rowc = A[c] / A[c, c]
+        f = jnp.where(ar == c, 0.0, A[:, c])
+        A = jnp.where((ar == c)[:, None], rowc[None, :], A - f[:, None] * rowc[None, :])
+    return A[:, b:]
+
+
+def solve_once(blocks, rhs, lay, pivot=False):
+    """``A^-1 rhs`` in one forward elimination and one back substitution (no stored factors): the
+    cheapest solve for a single right-hand side (the Newton steps of an eigenvalue refinement).
+
+    ``pivot=False`` skips the partial pivoting inside the diagonal blocks (see :func:`_inv_nopivot`).
+    """
+    D, L, U = blocks
+    inv = _inv_small if pivot else _inv_nopivot
+    r = _to_bvec(rhs.astype(jnp.result_type(D.dtype, rhs.dtype)), lay)
+    if lay.nb == 1:
+        return _from_bvec(_mm(inv(D[0]), r[0])[None], lay)
+    S0i = inv(D[0])
+
+    def fwd(carry, inp):
+        Wp, zp = carry
+        Dk, Lk, Uk, rk = inp
+        Si = inv(Dk - _mm(Lk, Wp))
+        z = _mm(Si, rk - _mm(Lk, zp))
+        W = _mm(Si, Uk)
+        return (W, z), (W, z)
+
+    Upad = jnp.concatenate([U[1:], jnp.zeros_like(U[:1])])
+    W0, z0 = _mm(S0i, U[0]), _mm(S0i, r[0])
+    _, (Ws, zs) = jax.lax.scan(fwd, (W0, z0), (D[1:], L, Upad, r[1:]))
+    W = jnp.concatenate([W0[None], Ws[:-1]])
+    z = jnp.concatenate([z0[None], zs])
+
+    def bwd(nxt, inp):
+        Wk, zk = inp
+        xk = zk - _mm(Wk, nxt)
+        return xk, xk
+
+    _, xs = jax.lax.scan(bwd, z[-1], (W, z[:-1]), reverse=True)
+    return _from_bvec(jnp.concatenate([xs, z[-1:]]), lay)
 
 
 def factor(blocks):

@@ -49,3 +49,16 @@ def test_block_solve_vmaps_and_pivots():
     got = np.asarray(f(jnp.asarray(As), jnp.asarray(xs)))
     for k in range(3):
         np.testing.assert_allclose(got[k], np.linalg.solve(As[k], xs[k]), rtol=1e-11, atol=1e-12)
+
+
+def test_solve_once_matches_dense():
+    n = 24
+    rng = np.random.default_rng(3)
+    P = _pattern(n, True)
+    lay = bd.layout(P)
+    A = np.where(P | P.T, rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n)), 0) + 6 * np.eye(n)
+    x = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+    ref = np.linalg.solve(A, x)
+    for pivot in (False, True):
+        got = np.asarray(bd.solve_once(bd.to_blocks(jnp.asarray(A), lay), jnp.asarray(x), lay, pivot=pivot))
+        assert np.max(np.abs(got - ref)) <= 1e-12 * np.max(np.abs(ref))

@@ -38,7 +38,7 @@ from .linear import _port_matrix, reduced_parts
 
 __all__ = ["FullModel", "full_model", "refine_pairs", "NEWTON_STEPS", "RESIDUAL_TOL"]
 
-NEWTON_STEPS = 3          # from a Ritz start (relative error ~1e-4 .. 1e-7): 1e-8 -> 1e-16 -> round-off
+NEWTON_STEPS = 2          # from a Ritz start (relative error 1e-8 .. 1e-5): quadratic -> round-off
 RESIDUAL_TOL = 1e-11      # backward error above this marks the pair for the fallback
 
 
@@ -162,7 +162,7 @@ def _newton(M, D, K, lam, x, lay, steps):
         lam, x = carry
         T = lam**2 * M + lam * D + K
         Tp = 2.0 * lam * M + D
-        u = _banded.solve(_banded.factor(_unflat(T, lay)), _mv(Tp.astype(complex), x, lay), lay)
+        u = _banded.solve_once(_unflat(T, lay), _mv(Tp.astype(complex), x, lay), lay)
         s = jnp.vdot(c, u)
         return lam - 1.0 / s, u / s
 

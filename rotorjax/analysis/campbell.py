@@ -18,7 +18,8 @@ from .._pytree import pytree_dataclass
 from .._results import RESULTS
 from .._validate import speeds_array
 from .linear import linear_model, node_xy_index, require_mass
-from .modal import modal_core, modal_quantities, unstable_mask
+from . import _eigen
+from .modal import _normalise, modal_core, modal_quantities, unstable_mask, whirl_of
 
 __all__ = ["CampbellResult", "campbell", "track_modes", "mac", "check_basis", "fingerprint"]
 
@@ -125,7 +126,7 @@ def fingerprint(rotor, basis=None):
     return h.hexdigest()
 
 
-@pytree_dataclass(static=("topology", "critical", "fingerprint"))
+@pytree_dataclass(static=("topology", "critical", "fingerprint", "method"))
 class CampbellResult:
     """Tracked modes over a speed grid.
 
@@ -143,9 +144,16 @@ class CampbellResult:
     critical : tuple of CriticalSpeed, filled when ``harmonics`` were asked for
     speed_ratios : (n_shafts,) the rotor's shaft speed ratios (for excitation
         lines of other shafts and whirl relative to them)
+    residual : (n_speeds, n_modes) or None
+        Backward error of each eigenpair on the full model, ``|T x| / ((|l|^2 |M| + |l| |D| + |K|) |x|)``
+        (``method='refine'``; about 1e-16 when exact); None for the dense and the reduced solve.
+    method : str
+        'dense' (eig of the state matrix), 'refine' (Ritz start refined on the full model) or
+        'basis' (the user's projection).
     result : int
-        ``RESULTS.successful``, or ``RESULTS.tracking_uncertain`` when a tracking step has
-        ``mac_min < 0.5`` (a mode may have jumped between branches; refine the grid at
+        ``RESULTS.successful``; ``RESULTS.residual_too_large`` when a refined pair stayed above its
+        tolerance after the dense fallback; else ``RESULTS.tracking_uncertain`` when a tracking step
+        has ``mac_min < 0.5`` (a mode may have jumped between branches; refine the grid at
         :attr:`uncertain_speeds`).
     fingerprint : str or None
         Digest of the rotor's numbers (see :func:`fingerprint`), checked by ``critical_speeds``.
@@ -166,6 +174,8 @@ class CampbellResult:
     speed_ratios: object = None
     result: object = 0
     fingerprint: object = None
+    residual: object = None
+    method: str = "dense"
 
     @property
     def uncertain_speeds(self):
@@ -279,6 +289,97 @@ def _campbell_arrays(rotor, speeds, n_modes, basis, ix, iy, batch):
 _campbell_jit = jax.jit(_campbell_arrays, static_argnums=(2, 4, 5, 6))
 
 
+_DENSE_MAX = 64          # models with at most this many DOFs keep the dense eig (measured, benchmarks/campbell.py)
+_START_TOL = 1e-2        # a refined eigenvalue farther than this (relative) from its Ritz start jumped modes
+
+
+def _n_ritz(n, n_modes):
+    """Undamped modes in the Ritz basis of the default path: twice the tracking candidates (at most n - 8)."""
+    return int(max(1, min(n - 8, 2 * _n_candidates(n, n_modes))))
+
+
+def ritz_basis(rotor, n_modes):
+    """The Ritz basis of the default (refined) path: :func:`~rotorjax.reduction.modal_basis` with
+    bearing attachment shapes; traceable (all attachment shapes kept) when the rotor is traced."""
+    from ..reduction import _basis_stage1, _basis_stage2, modal_basis
+    nb = _n_ritz(rotor.n_dof, n_modes)
+    if not any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves(rotor)):
+        return modal_basis(rotor, nb)
+    from .linear import _port_matrix
+    P = _port_matrix(rotor)
+    P = jnp.asarray(P[np.abs(P).sum(axis=1) > 0])
+    sp = jnp.zeros(())
+    Phi, S, g, U, _ = _basis_stage1(rotor, sp, nb, P, None)
+    keep = jnp.arange(min(P.shape[0], rotor.n_dof - nb))
+    return _basis_stage2(rotor, sp, Phi, S, g, U, keep[::-1] + (P.shape[0] - keep.shape[0]))
+
+
+def _refined_impl(rotor, speeds, lam0, x0, ix, iy):
+    """Refine tracked Ritz pairs ``(n_speeds, k)``, ``(n_speeds, n, k)`` on the full model; quantities."""
+    ix, iy = np.asarray(ix), np.asarray(iy)
+    fm = _eigen.full_model(rotor)
+    lam, x, res = jax.vmap(lambda s, l, v: _eigen.refine_pairs(fm, s, l, v))(speeds, lam0, x0)
+    q = jax.vmap(_normalise)(x)
+    whirl, ratio = jax.vmap(lambda v: whirl_of(v, jnp.asarray(ix), jnp.asarray(iy)))(q)
+    # rigid-body modes: |lambda| below the tolerance of modal_core, relative to sqrt(max |M^-1 K|) ~ w_max
+    scale = jnp.sqrt(jnp.max(jnp.abs(jax.lax.stop_gradient(lam0)), axis=1, keepdims=True)
+                     * jnp.max(jnp.abs(jax.lax.stop_gradient(lam0))))
+    rigid = jnp.abs(lam) < 1e-6 * scale
+    wd, wn, zeta, ld = modal_quantities(lam, rigid)
+    # a pair that left its start (converged to another mode) counts as not converged
+    far = jnp.abs(lam - lam0) > _START_TOL * jnp.maximum(jnp.abs(lam0), 1e-300)
+    res = jnp.where(far | ~jnp.isfinite(res), jnp.inf, res)
+    return dict(eigenvalues=lam, wd=wd, wn=wn, damping_ratio=zeta, log_dec=ld, whirl=whirl, whirl_ratio=ratio,
+                modes=q, residual=res)
+
+
+_refined_jit = jax.jit(_refined_impl, static_argnums=(4, 5))
+
+
+def _dense_start_impl(rotor, speeds, n_cand, ix, iy):
+    lm = linear_model(rotor)
+    r = jax.vmap(lambda s: modal_core(lm, s, n_cand, np.asarray(ix), np.asarray(iy)))(speeds)
+    return r["eigenvalues"], r["shapes"]
+
+
+_dense_start_jit = jax.jit(_dense_start_impl, static_argnums=(2, 3, 4))
+
+
+def _fallback(rotor, speeds, out, x0, ix, iy):
+    """Dense eig at the speeds with a pair above tolerance, matched to the Ritz shapes by MAC, refined again."""
+    res = np.asarray(out["residual"])
+    bad = np.nonzero(~(res <= _eigen.RESIDUAL_TOL).all(axis=1))[0]
+    if bad.size == 0:
+        return out
+    k = res.shape[1]
+    pad = np.concatenate([bad, np.repeat(bad[-1:], -bad.size % 8)])
+    n_cand = _n_candidates(rotor.n_dof, k)
+    lam_d, x_d = _dense_start_jit(rotor, speeds[pad], n_cand, ix, iy)
+    S = np.asarray(jax.vmap(mac)(jnp.asarray(x0)[pad], x_d))                        # (nb, k, n_cand)
+    pick = np.asarray(jax.vmap(lambda Si: _greedy_assign(Si, k))(jnp.asarray(S)))[:, :k]
+    lam_s = np.take_along_axis(np.asarray(lam_d), pick, axis=1)
+    x_s = np.take_along_axis(np.asarray(x_d), pick[:, None, :], axis=2)
+    new = _refined_jit(rotor, speeds[pad], jnp.asarray(lam_s), jnp.asarray(x_s), ix, iy)
+    out = {key: np.array(v) for key, v in out.items()}
+    for key in new:
+        out[key][bad] = np.asarray(new[key])[:bad.size]
+    return {key: jnp.asarray(v) for key, v in out.items()}
+
+
+def _campbell_refined(rotor, speeds, n_modes, ix, iy, batch):
+    """Default path above ``_DENSE_MAX`` DOFs: reduced sweep (Ritz basis) for starts and tracking,
+    Newton refinement of the tracked pairs on the full banded model, dense fallback where needed."""
+    T = ritz_basis(rotor, n_modes)
+    start = _campbell_jit(rotor, speeds, n_modes, T, ix, iy, batch)
+    out = _refined_jit(rotor, speeds, start["eigenvalues"], start["modes"], ix, iy)
+    traced = any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((rotor, speeds)))
+    if not traced:
+        out = _fallback(rotor, speeds, out, start["modes"], ix, iy)
+    out["speeds"] = speeds
+    out["mac_min"] = start["mac_min"]
+    return out
+
+
 class _Key:
     """Hashable wrapper of a static index array (for jit static arguments)."""
 
@@ -307,7 +408,35 @@ def _auto_batch(m, n_speeds):
     return None if b >= n_speeds else int(b)
 
 
-def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
+def _result_code(res):
+    """Result code of a sweep (concrete: worst of residual and tracking; traced: residual only)."""
+    if isinstance(res.eigenvalues, jax.core.Tracer) or isinstance(res.mac_min, jax.core.Tracer):
+        if res.residual is None:
+            return RESULTS.successful
+        return jnp.where(jnp.all(res.residual <= _eigen.RESIDUAL_TOL), RESULTS.successful,
+                         RESULTS.residual_too_large)
+    if res.residual is not None and not np.all(np.asarray(res.residual) <= _eigen.RESIDUAL_TOL):
+        return RESULTS.residual_too_large
+    if np.any(np.asarray(res.mac_min) < _MAC_TRACK_MIN):
+        return RESULTS.tracking_uncertain
+    return RESULTS.successful
+
+
+def resolve_method(where, method, rotor, basis):
+    """'dense', 'refine' or 'basis' for a ``method`` argument ('auto', 'dense', 'refine')."""
+    if method not in ("auto", "dense", "refine"):
+        raise ValueError(f"{where}: must be 'auto', 'dense' or 'refine', got {method!r}")
+    if basis is not None:
+        if method == "refine":
+            raise ValueError(f"{where}: 'refine' uses its own Ritz basis; pass basis=None (or method='auto' "
+                             "to solve on the given basis)")
+        return "basis"
+    if method == "auto":
+        return "dense" if rotor.n_dof <= _DENSE_MAX else "refine"
+    return method
+
+
+def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None, method="auto"):
     """Campbell diagram over a speed grid (one compiled, vectorised call).
 
     Parameters
@@ -329,6 +458,14 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
         Solve the speeds in batches of this size (``lax.map``) to bound memory;
         default: chosen so that a batch holds about 512 MB of eigen-workspace
         (all speeds at once for small models).
+    method : {'auto', 'dense', 'refine'}
+        'dense': eig of the full state matrix at every speed. 'refine': a Ritz
+        basis (:func:`ritz_basis`) gives starting pairs and the tracking, each
+        tracked pair is refined by Newton iteration on the full model with a
+        block-tridiagonal LU (exact: backward error in ``result.residual``), with
+        the dense solve as fallback where a pair does not converge. 'auto'
+        (default): 'dense' up to 64 DOFs, 'refine' above. With ``basis`` the
+        analysis is the reduced model's (no refinement).
 
     Returns
     -------
@@ -342,14 +479,19 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None):
     if not 1 <= int(n_modes) <= m:
         raise ValueError(f"campbell.n_modes: must be between 1 and {m}, got {n_modes}")
     require_mass(rotor, basis)
-    if batch is None:
-        batch = _auto_batch(m, speeds.shape[0])
+    how = resolve_method("campbell.method", method, rotor, basis)
     ix, iy = node_xy_index(rotor)
-    out = _campbell_jit(rotor, speeds, int(n_modes), basis, _Key(ix), _Key(iy), batch)
-    code = RESULTS.tracking_uncertain if bool(np.any(np.asarray(out["mac_min"]) < _MAC_TRACK_MIN)) \
-        else RESULTS.successful
-    res = CampbellResult(topology=rotor.topology, speed_ratios=rotor.speed_ratios, result=code,
+    if how == "refine":
+        if batch is None:
+            batch = _auto_batch(_n_ritz(rotor.n_dof, int(n_modes)) + 8, speeds.shape[0])
+        out = _campbell_refined(rotor, speeds, int(n_modes), _Key(ix), _Key(iy), batch)
+    else:
+        if batch is None:
+            batch = _auto_batch(m, speeds.shape[0])
+        out = _campbell_jit(rotor, speeds, int(n_modes), basis, _Key(ix), _Key(iy), batch)
+    res = CampbellResult(topology=rotor.topology, speed_ratios=rotor.speed_ratios, method=how,
                          fingerprint=fingerprint(rotor, basis), **out)
+    res = res.replace(result=_result_code(res))
     if harmonics:
         from .critical import critical_speeds
         crit = critical_speeds(rotor, res, harmonics=harmonics, basis=basis)

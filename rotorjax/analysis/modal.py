@@ -49,7 +49,7 @@ def unstable_mask(eigenvalues, wn):
     return (np.real(lam) > STABILITY_TOL * a) & (np.asarray(wn) > 0)
 
 
-@pytree_dataclass(static=("topology",))
+@pytree_dataclass(static=("topology", "method"))
 class ModalResult:
     """Modes at one speed.
 
@@ -68,6 +68,11 @@ class ModalResult:
     modes : (n_dof, n_modes) complex mode shapes on the free DOFs, largest
         component 1
     valid : (n_modes,) bool, False for padding when fewer modes exist
+    residual : (n_modes,) or None
+        Backward error of each eigenpair on the full model (``method='refine'``; see
+        :class:`~rotorjax.CampbellResult`); None for the dense and the reduced solve.
+    method : str
+        'dense', 'refine' or 'basis' (see :func:`modal`).
     """
 
     speed: object
@@ -81,6 +86,8 @@ class ModalResult:
     modes: object
     valid: object
     topology: object = None
+    residual: object = None
+    method: str = "dense"
 
     @property
     def stable(self):
@@ -197,7 +204,7 @@ def modal_quantities(lam, rigid):
     return wd, wn, zeta, logdec
 
 
-def modal(rotor, speed=0.0, n_modes=None, basis=None):
+def modal(rotor, speed=0.0, n_modes=None, basis=None, method="auto"):
     """Complex modes of a rotor at one speed.
 
     Parameters
@@ -209,6 +216,10 @@ def modal(rotor, speed=0.0, n_modes=None, basis=None):
         Number of modes to return (default: all, i.e. the number of DOFs).
     basis : (n_dof, m) array, optional
         Reduced basis (see :func:`rotorjax.reduction.modal_basis`).
+    method : {'auto', 'dense', 'refine'}
+        As in :func:`rotorjax.campbell`: 'auto' (default) refines Ritz pairs on the
+        full model above 64 DOFs when ``n_modes`` is given (exact; backward error in
+        ``result.residual``), else the dense eig; 'dense' always the dense eig.
 
     Returns
     -------
@@ -226,10 +237,18 @@ def modal(rotor, speed=0.0, n_modes=None, basis=None):
     if not 1 <= n_modes <= m:
         raise ValueError(f"modal.n_modes: must be between 1 and {m}, got {n_modes}")
     require_mass(rotor, basis)
-    from .campbell import _Key
+    from .campbell import _Key, _campbell_refined, resolve_method
+    how = resolve_method("modal.method", method, rotor, basis)
+    if how == "refine" and n_modes == m and method == "auto":
+        how = "dense"                       # all modes: the dense eig is the way
     ix, iy = node_xy_index(rotor)
+    if how == "refine":
+        sp = jnp.asarray(speed, dtype=float)
+        out = _campbell_refined(rotor, sp[None], n_modes, _Key(ix), _Key(iy), None)
+        one = {k: v[0] for k, v in out.items() if k not in ("speeds", "mac_min")}
+        return ModalResult(topology=rotor.topology, speed=sp, valid=jnp.ones(n_modes, bool), method=how, **one)
     out = _modal_jit(rotor, jnp.asarray(speed, dtype=float), n_modes, basis, _Key(ix), _Key(iy))
-    return ModalResult(topology=rotor.topology, **out)
+    return ModalResult(topology=rotor.topology, method="basis" if basis is not None else "dense", **out)
 
 
 def _modal_impl(rotor, speed, n_modes, basis, ix, iy):
