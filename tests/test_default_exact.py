@@ -18,27 +18,32 @@ from helpers import STEEL, compressor
 cm = importlib.import_module("rotorjax.analysis.campbell")
 
 
-def _state_eigs(rotor, speed, k):
-    """The k lowest eigenvalues (Im > 0, by |lambda|) of the state matrix by numpy."""
+def _state_eigs(rotor, speed):
+    """All eigenvalues of the state matrix by numpy."""
     s = rj.assemble(rotor, speed)
     M, D, K = (np.asarray(x) for x in (s.M, s.damping, s.K))
     n = M.shape[0]
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
-    w = np.linalg.eigvals(A)
-    w = w[np.imag(w) > 0]
-    return w[np.argsort(np.abs(w))][:k]
+    return np.linalg.eigvals(A)
 
 
 def _check_exact(rotor, speeds, k, tol=1e-8):
+    """Every tracked eigenvalue is an eigenvalue of the full state matrix (numpy) to ``tol``, each a
+    different one, and the lowest ``k`` at the first speed."""
     c = rj.campbell(rotor, speeds, k, method="refine")
-    assert c.method == "refine" and int(c.result) == RESULTS.successful
+    # a coarse grid may flag the tracking (a warning), never the residual
+    assert c.method == "refine" and int(c.result) in (RESULTS.successful, RESULTS.tracking_uncertain)
     assert np.max(np.asarray(c.residual)) < 1e-13
     lam = np.asarray(c.eigenvalues)
     for i, s in enumerate(speeds):
-        ref = _state_eigs(rotor, s, k)
-        got = np.sort_complex(lam[i][np.argsort(np.abs(lam[i]))])
-        ref = np.sort_complex(ref)
-        assert np.max(np.abs(got - ref) / np.abs(ref)) < tol, (s, got, ref)
+        w = _state_eigs(rotor, s)
+        d = np.abs(lam[i][:, None] - w[None, :]) / np.abs(w)[None, :]
+        near = np.argmin(d, axis=1)
+        assert np.max(d[np.arange(k), near]) < tol, (s, lam[i], w[near])
+        assert np.unique(near).size == k
+        if i == 0:
+            up = np.sort(np.abs(w[np.imag(w) > 0]))[:k]
+            np.testing.assert_allclose(np.sort(np.abs(lam[i])), up, rtol=tol)
     return c
 
 

@@ -125,10 +125,12 @@ def speed_matrices(lm, speed):
     Kb, Cb = _bearing_blocks(lm.bearings, speed)
     nb = Kb.shape[0]
     if nb:
-        Kbd = jax.scipy.linalg.block_diag(*[Kb[i] for i in range(nb)])
-        Cbd = jax.scipy.linalg.block_diag(*[Cb[i] for i in range(nb)])
-        MiKb = lm.MiP @ Kbd @ lm.P
-        MiCb = lm.MiP @ Cbd @ lm.P
+        # M^-1 P^T blockdiag(K_b) P as one contraction over the stacked (nb, 4, 4) blocks (no per-bearing
+        # Python loop in the traced program); rows of P are bearing-major ports
+        MiP3 = lm.MiP.reshape(lm.MiP.shape[0], nb, 4)
+        P3 = lm.P.reshape(nb, 4, lm.P.shape[1])
+        MiKb = jnp.einsum("mbi,bin->mn", MiP3, jnp.einsum("bij,bjn->bin", Kb, P3))
+        MiCb = jnp.einsum("mbi,bin->mn", MiP3, jnp.einsum("bij,bjn->bin", Cb, P3))
     else:
         MiKb = MiCb = 0.0
     MiK = lm.MiK + speed * lm.MiKc1 + MiKb
