@@ -26,14 +26,30 @@ from .._validate import finite
 from ..linalg import eig
 from .linear import linear_model, node_xy_index, require_mass, state_matrix
 
-__all__ = ["ModalResult", "modal", "modal_core", "FORWARD", "BACKWARD", "MIXED"]
+__all__ = ["ModalResult", "modal", "modal_core", "FORWARD", "BACKWARD", "MIXED", "STABILITY_TOL", "unstable_mask"]
 
 FORWARD, BACKWARD, MIXED = 1, -1, 0
 _RIGID_TOL = 1e-6     # |lambda| below this times sqrt(||A||) is a rigid-body mode
 _NODE_TOL = 1e-3      # nodes with orbit below this fraction of the largest are ignored for whirl
+STABILITY_TOL = 1e-9  # a mode is unstable when Re(lambda) > STABILITY_TOL |lambda| (damping ratio < -1e-9)
 
 
-@pytree_dataclass(static=("topology",))
+def unstable_mask(eigenvalues, wn):
+    """Unstable modes under the one stability tolerance of rotorjax (numpy, concrete values).
+
+    A mode is unstable when ``Re(lambda) > STABILITY_TOL * |lambda|``, i.e. its damping ratio is
+    below ``-1e-9``: conservative systems show round-off ``|zeta| ~ 1e-13`` and must read as stable.
+    Rigid-body modes (reported with ``wn == 0``, ``|lambda|`` below the rigid-body tolerance of
+    :func:`modal_core`) are neutral, never unstable: their eigenvalues are round-off of zero.
+    Used by :attr:`ModalResult.stable`, :attr:`~rotorjax.CampbellResult.unstable` and
+    :func:`~rotorjax.stability_threshold`.
+    """
+    lam = np.asarray(eigenvalues)
+    a = np.abs(lam)
+    return (np.real(lam) > STABILITY_TOL * a) & (np.asarray(wn) > 0)
+
+
+@pytree_dataclass(static=("topology", "method"))
 class ModalResult:
     """Modes at one speed.
 
@@ -52,6 +68,11 @@ class ModalResult:
     modes : (n_dof, n_modes) complex mode shapes on the free DOFs, largest
         component 1
     valid : (n_modes,) bool, False for padding when fewer modes exist
+    residual : (n_modes,) or None
+        Backward error of each eigenpair on the full model (``method='refine'``; see
+        :class:`~rotorjax.CampbellResult`); None for the dense and the reduced solve.
+    method : str
+        'dense', 'refine' or 'basis' (see :func:`modal`).
     """
 
     speed: object
@@ -65,11 +86,14 @@ class ModalResult:
     modes: object
     valid: object
     topology: object = None
+    residual: object = None
+    method: str = "dense"
 
     @property
     def stable(self):
-        """True when every mode has a non-positive real part."""
-        return bool(np.all(np.real(np.asarray(self.eigenvalues))[np.asarray(self.valid)] <= 0))
+        """True when no valid mode is unstable beyond round-off (:func:`unstable_mask`:
+        ``Re(lambda) <= 1e-9 |lambda|``; rigid-body modes are neutral)."""
+        return not bool(np.any(unstable_mask(self.eigenvalues, self.wn)[np.asarray(self.valid)]))
 
     def table(self, unit="rad/s"):
         """A text table of the modes (frequencies in ``unit``)."""
@@ -180,7 +204,7 @@ def modal_quantities(lam, rigid):
     return wd, wn, zeta, logdec
 
 
-def modal(rotor, speed=0.0, n_modes=None, basis=None):
+def modal(rotor, speed=0.0, n_modes=None, basis=None, method="auto"):
     """Complex modes of a rotor at one speed.
 
     Parameters
@@ -192,6 +216,10 @@ def modal(rotor, speed=0.0, n_modes=None, basis=None):
         Number of modes to return (default: all, i.e. the number of DOFs).
     basis : (n_dof, m) array, optional
         Reduced basis (see :func:`rotorjax.reduction.modal_basis`).
+    method : {'auto', 'dense', 'refine'}
+        As in :func:`rotorjax.campbell`: 'auto' (default) refines Ritz pairs on the
+        full model above 64 DOFs when ``n_modes`` is given (exact; backward error in
+        ``result.residual``), else the dense eig; 'dense' always the dense eig.
 
     Returns
     -------
@@ -202,15 +230,25 @@ def modal(rotor, speed=0.0, n_modes=None, basis=None):
         finite("modal.speed", speed)
         if float(speed) < 0:
             raise ValueError(f"modal.speed: must be non-negative, got {speed!r}")
+    from .campbell import check_basis
+    check_basis("modal.basis", rotor, basis)
     m = rotor.n_dof if basis is None else basis.shape[1]
     n_modes = m if n_modes is None else int(n_modes)
     if not 1 <= n_modes <= m:
         raise ValueError(f"modal.n_modes: must be between 1 and {m}, got {n_modes}")
     require_mass(rotor, basis)
-    from .campbell import _Key
+    from .campbell import _Key, _campbell_refined, resolve_method
+    how = resolve_method("modal.method", method, rotor, basis)
+    if how == "refine" and n_modes == m and method == "auto":
+        how = "dense"                       # all modes: the dense eig is the way
     ix, iy = node_xy_index(rotor)
+    if how == "refine":
+        sp = jnp.asarray(speed, dtype=float)
+        out = _campbell_refined(rotor, sp[None], n_modes, _Key(ix), _Key(iy), None)
+        one = {k: v[0] for k, v in out.items() if k not in ("speeds", "mac_min")}
+        return ModalResult(topology=rotor.topology, speed=sp, valid=jnp.ones(n_modes, bool), method=how, **one)
     out = _modal_jit(rotor, jnp.asarray(speed, dtype=float), n_modes, basis, _Key(ix), _Key(iy))
-    return ModalResult(topology=rotor.topology, **out)
+    return ModalResult(topology=rotor.topology, method="basis" if basis is not None else "dense", **out)
 
 
 def _modal_impl(rotor, speed, n_modes, basis, ix, iy):
