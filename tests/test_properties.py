@@ -118,7 +118,7 @@ def _prop_campbell_unbalance(rotor):
 
 
 def _prop_gradient(rotor):
-    k0 = float(np.asarray(rotor.bearings[0][0]["kxx"]))
+    k0 = float(np.asarray(rotor.bearings.row(0)["kxx"]))
 
     def f(k):
         return rj.modal(rotor.with_bearing(0, kxx=k), 300.0, 4).wn[0]

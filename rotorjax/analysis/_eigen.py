@@ -135,7 +135,7 @@ def full_model(rotor):
     d = reduced_parts(rotor)
     fl = lambda X: _flat(X, lay)
     return FullModel(M=fl(d["M"]), K=fl(d["K"]), C=fl(d["C"]), G=fl(d["G"]), Kc1=fl(d["Kc1"]),
-                     bearings=rotor.bearings[0], lay=lay, bpos=_Static(bpos))
+                     bearings=rotor.bearings, lay=lay, bpos=_Static(bpos))
 
 
 def speed_parts(fm, speed):
