@@ -1,0 +1,12 @@
+"""Uncertainty quantification: distributions, sampling, batched Monte Carlo, statistics, polynomial chaos.
+
+See ``docs/uq.md``.
+"""
+from .distributions import Distribution, Joint, LogNormal, Normal, Samples, TruncatedNormal, Uniform, as_joint
+from .sampling import METHODS, germ_samples, sample, unit_samples
+from .montecarlo import MonteCarloResult, evaluate, monte_carlo
+from .statistics import Estimate, mean, percentile, probability, std, summary_table
+
+__all__ = ["Distribution", "Joint", "LogNormal", "Normal", "Samples", "TruncatedNormal", "Uniform", "as_joint",
+           "METHODS", "germ_samples", "sample", "unit_samples", "MonteCarloResult", "evaluate", "monte_carlo",
+           "Estimate", "mean", "percentile", "probability", "std", "summary_table"]

@@ -1,0 +1,278 @@
+"""Batched Monte Carlo: one compiled program over chunks of samples.
+
+``monte_carlo(fn, distributions, n, key)`` draws ``n`` samples of the parameters, splits them into
+chunks of ``chunk_size`` (the last one padded), and runs each chunk through one jitted program that
+maps ``jax.vmap(fn)`` over batches of ``batch_size`` samples with ``lax.map`` (memory bounded by one
+batch).  The chunk's sample axis is sharded over the local devices (a 1-D ``NamedSharding`` mesh,
+``shard_map``), and chunks can be handed to any ``concurrent.futures.Executor`` (Dask:
+``client.get_executor()``; see :mod:`rotorjax.uq.executors`).
+
+The samples depend only on ``key``, ``method`` and ``chunk_size`` (plain Monte Carlo draws chunk ``c``
+from ``jax.random.fold_in(key, c)``), never on the number of devices or workers, so a run is
+reproducible bit for bit across machines of one kind.
+
+Each sample gets a result code (:data:`rotorjax.RESULTS`): the code ``fn`` returns (``has_result=True``)
+or ``nonfinite`` when an output is NaN or infinite.  Statistics exclude failed samples and report how
+many were excluded.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from .._pytree import pytree_dataclass
+from .._results import RESULTS, HasResult, worst
+from . import statistics as _stats
+from .distributions import as_joint
+from .sampling import METHODS, _check_n, germ_samples, unit_samples
+
+__all__ = ["MonteCarloResult", "monte_carlo", "evaluate", "chunk_germs"]
+
+
+@pytree_dataclass(static=("method", "chunk_size"))
+class MonteCarloResult(HasResult):
+    """Samples, outputs and per-sample result codes of :func:`monte_carlo`.
+
+    Attributes
+    ----------
+    samples : pytree
+        The parameters, each leaf with a leading axis ``n``.
+    germs : (n, d) array
+        The independent germs the samples were mapped from (for polynomial chaos).
+    outputs : pytree
+        What ``fn`` returned, stacked along a leading axis ``n``.
+    result : (n,) int32
+        Result code per sample (0 successful).
+    """
+
+    samples: object
+    germs: object
+    outputs: object
+    result: object
+    method: str = "mc"
+    chunk_size: int = 0
+
+    @property
+    def n(self):
+        return int(np.asarray(self.result).shape[0])
+
+    @property
+    def valid(self):
+        """(n,) bool: samples whose result code is successful."""
+        return np.asarray(self.result) == RESULTS.successful
+
+    @property
+    def n_failed(self):
+        return int(np.sum(~self.valid))
+
+    def _values(self, output):
+        if output is None:
+            v = self.outputs
+        elif callable(output):
+            v = output(self.outputs)
+        else:
+            v = self.outputs[output]
+        if not hasattr(v, "shape"):
+            raise ValueError("MonteCarloResult: the outputs are a pytree; name one with output=KEY or a callable")
+        return v
+
+    def mean(self, output=None):
+        """:func:`rotorjax.uq.mean` of one output (``output``: a key of the outputs or a callable)."""
+        return _stats.mean(self._values(output), self.result)
+
+    def std(self, output=None):
+        return _stats.std(self._values(output), self.result)
+
+    def percentile(self, q, output=None):
+        return _stats.percentile(self._values(output), q, self.result)
+
+    def probability(self, threshold, output=None, below=True):
+        """P(output < threshold) (``below``) or P(output > threshold), with its standard error."""
+        return _stats.probability(self._values(output), threshold, self.result, below=below)
+
+
+def chunk_germs(joint, n, key, method, chunk_size):
+    """The germs of every chunk: a list of ``(rows, d)`` arrays (plain MC: ``fold_in(key, c)`` per chunk)."""
+    n_chunks = -(-n // chunk_size)
+    if method == "mc":
+        out = []
+        for c in range(n_chunks):
+            rows = min(chunk_size, n - c * chunk_size)
+            xi = germ_samples(joint, chunk_size, jax.random.fold_in(key, c), "mc")
+            out.append(xi[:rows])
+        return out
+    xi = germ_samples(joint, n, key, method)
+    return [xi[c * chunk_size:(c + 1) * chunk_size] for c in range(n_chunks)]
+
+
+def _with_code(fn, has_result):
+    def f(params):
+        out = fn(params)
+        code = jnp.int32(0)
+        if has_result:
+            out, code = out
+        leaves = [jnp.asarray(x) for x in jax.tree_util.tree_leaves(out)]
+        finite = jnp.all(jnp.asarray([jnp.all(jnp.isfinite(x)) for x in leaves])) if leaves else True
+        bad = jnp.where(finite, jnp.int32(0), jnp.int32(RESULTS.nonfinite))
+        return out, worst(jnp.stack([jnp.asarray(code, jnp.int32).reshape(()), bad]))
+    return f
+
+
+_PROGRAMS = {}
+
+
+def _program(fn, has_result, batch_size, devices):
+    """The jitted chunk program ``(joint, germs) -> (params, outputs, codes)`` (cached per fn)."""
+    key = (fn, has_result, batch_size, tuple(d.id for d in devices) if devices else None)
+    prog = _PROGRAMS.get(key)
+    if prog is not None:
+        return prog
+    f = _with_code(fn, has_result)
+
+    def local(joint, xi):
+        params = joint.transform(xi)
+        out, code = jax.lax.map(f, params, batch_size=min(batch_size, xi.shape[0]))
+        return params, out, code
+
+    if devices and len(devices) > 1:
+        from jax.sharding import Mesh, PartitionSpec as P
+        mesh = Mesh(np.asarray(devices), ("samples",))
+        body = jax.shard_map(local, mesh=mesh, in_specs=(P(), P("samples")), out_specs=P("samples"),
+                             check_vma=False)
+        prog = (jax.jit(body), mesh)
+    else:
+        prog = (jax.jit(local), None)
+    _PROGRAMS[key] = prog
+    return prog
+
+
+def _devices(devices):
+    if devices is None or devices == "auto":
+        return tuple(jax.local_devices())
+    if isinstance(devices, (int, np.integer)):
+        return tuple(jax.local_devices()[:int(devices)])
+    return tuple(devices)
+
+
+def evaluate(fn, joint, xi, batch_size=64, has_result=False, devices="auto"):
+    """Run ``fn`` on the samples of germs ``xi`` (one chunk): ``(params, outputs, codes)`` as numpy arrays.
+
+    The rows are padded (with copies of the first row) to a multiple of ``batch_size`` times the device
+    count, sharded over ``devices`` (all local devices by default) and cut back afterwards.
+    """
+    devs = _devices(devices)
+    rows = xi.shape[0]
+    per = min(batch_size, -(-rows // len(devs)))
+    mult = per * len(devs)
+    padded = -(-rows // mult) * mult
+    if padded > rows:
+        xi = jnp.concatenate([xi, jnp.broadcast_to(xi[:1], (padded - rows, xi.shape[1]))], axis=0)
+    prog, mesh = _program(fn, has_result, per, devs)
+    if mesh is not None:
+        from jax.sharding import NamedSharding, PartitionSpec as P
+        xi = jax.device_put(xi, NamedSharding(mesh, P("samples")))
+    out = prog(joint, xi)
+    return jax.tree_util.tree_map(lambda a: np.asarray(a)[:rows], out)
+
+
+class _Meter:
+    """tqdm progress bar when available, else a text meter on stderr."""
+
+    def __init__(self, total, enabled, desc="monte carlo"):
+        self.bar, self.enabled, self.total, self.done, self.t0 = None, enabled, total, 0, time.perf_counter()
+        if not enabled:
+            return
+        try:
+            from tqdm.auto import tqdm
+            self.bar = tqdm(total=total, desc=desc, unit="sample")
+        except ImportError:
+            pass
+
+    def update(self, k):
+        self.done += k
+        if not self.enabled:
+            return
+        if self.bar is not None:
+            self.bar.update(k)
+        else:
+            rate = self.done / max(time.perf_counter() - self.t0, 1e-9)
+            print(f"\r{self.done}/{self.total} samples ({rate:.0f}/s)", end="", file=sys.stderr, flush=True)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+        elif self.enabled:
+            print(file=sys.stderr)
+
+
+def monte_carlo(fn, distributions, n, key, *, method="mc", batch_size=64, chunk_size=1024, has_result=False,
+                devices="auto", executor=None, progress=False):
+    """Monte Carlo propagation of parameter uncertainty through ``fn``.
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(params) -> outputs`` for one sample; ``params`` has the structure of ``distributions``.
+        Any traceable rotorjax program, e.g. ``lambda p: rj.campbell(rotor.with_bearing(0, kxx=p["k"]),
+        speeds, 8).wd``.  With ``has_result=True`` it returns ``(outputs, code)`` with a
+        :data:`rotorjax.RESULTS` code.
+    distributions : pytree of Distribution, or Joint
+    n : int
+        Number of samples.
+    key : jax.random key
+    method : {'mc', 'lhs', 'sobol'}
+        Sampling design (:func:`rotorjax.uq.unit_samples`).
+    batch_size : int
+        Samples evaluated at once by ``vmap`` (per device); bounds the memory of one step.
+    chunk_size : int
+        Samples per chunk: per call of the compiled program, per task of an executor, per key of plain
+        Monte Carlo (``fold_in(key, chunk)``).  Results depend on it (for ``method='mc'``), not on the
+        device or worker count.
+    has_result : bool
+        ``fn`` returns ``(outputs, code)``.
+    devices : 'auto', int or sequence of Device
+        Devices to shard the sample axis over (default all local devices).
+    executor : concurrent.futures.Executor or dask.distributed.Client, optional
+        Run chunks as tasks on it (see :func:`rotorjax.uq.executors.run_chunks`); ``fn`` and the
+        distributions are shipped once (scattered, for Dask).
+    progress : bool
+        Show a progress bar (tqdm, else a text meter).
+
+    Returns
+    -------
+    MonteCarloResult
+    """
+    n = _check_n(n)
+    chunk_size = _check_n(chunk_size, "chunk_size")
+    _check_n(batch_size, "batch_size")
+    if method not in METHODS:
+        raise ValueError(f"method: expected one of {METHODS}, got {method!r}")
+    if not callable(fn):
+        raise ValueError(f"fn: expected a callable fn(params) -> outputs, got {type(fn).__name__}")
+    joint = as_joint(distributions)
+    chunks = chunk_germs(joint, n, key, method, chunk_size)
+    meter = _Meter(n, progress)
+    try:
+        if executor is None:
+            parts = []
+            for xi in chunks:
+                parts.append(evaluate(fn, joint, xi, batch_size, has_result, devices))
+                meter.update(xi.shape[0])
+        else:
+            from .executors import run_chunks
+            parts = run_chunks(executor, fn, joint, chunks, batch_size=batch_size, has_result=has_result,
+                               on_done=meter.update)
+    finally:
+        meter.close()
+    cat = lambda *a: np.concatenate(a, axis=0)   # noqa: E731
+    params = jax.tree_util.tree_map(cat, *[p[0] for p in parts])
+    outputs = jax.tree_util.tree_map(cat, *[p[1] for p in parts])
+    codes = np.concatenate([p[2] for p in parts])
+    germs = np.concatenate([np.asarray(c) for c in chunks], axis=0)
+    return MonteCarloResult(samples=params, germs=germs, outputs=outputs, result=codes, method=method,
+                            chunk_size=chunk_size)
