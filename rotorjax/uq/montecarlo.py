@@ -147,6 +147,8 @@ def _program(fn, has_result, batch_size, devices):
         prog = (jax.jit(body), mesh)
     else:
         prog = (jax.jit(local), None)
+    if len(_PROGRAMS) >= 16:            # keep the programs of the last few functions only
+        _PROGRAMS.pop(next(iter(_PROGRAMS)))
     _PROGRAMS[key] = prog
     return prog
 
@@ -159,17 +161,19 @@ def _devices(devices):
     return tuple(devices)
 
 
-def evaluate(fn, joint, xi, batch_size=64, has_result=False, devices="auto"):
+def evaluate(fn, joint, xi, batch_size=64, has_result=False, devices="auto", pad_to=None):
     """Run ``fn`` on the samples of germs ``xi`` (one chunk): ``(params, outputs, codes)`` as numpy arrays.
 
-    The rows are padded (with copies of the first row) to a multiple of ``batch_size`` times the device
-    count, sharded over ``devices`` (all local devices by default) and cut back afterwards.
+    The rows are padded (with copies of the first row) to at least ``pad_to`` rows and to a multiple of
+    ``batch_size`` times the device count (so every chunk of a run has one shape: one compiled program),
+    sharded over ``devices`` (all local devices by default) and cut back afterwards.
     """
     devs = _devices(devices)
     rows = xi.shape[0]
-    per = min(batch_size, -(-rows // len(devs)))
+    target = max(rows, pad_to or 0)
+    per = min(batch_size, -(-target // len(devs)))
     mult = per * len(devs)
-    padded = -(-rows // mult) * mult
+    padded = -(-target // mult) * mult
     if padded > rows:
         xi = jnp.concatenate([xi, jnp.broadcast_to(xi[:1], (padded - rows, xi.shape[1]))], axis=0)
     prog, mesh = _program(fn, has_result, per, devs)
@@ -261,12 +265,12 @@ def monte_carlo(fn, distributions, n, key, *, method="mc", batch_size=64, chunk_
         if executor is None:
             parts = []
             for xi in chunks:
-                parts.append(evaluate(fn, joint, xi, batch_size, has_result, devices))
+                parts.append(evaluate(fn, joint, xi, batch_size, has_result, devices, pad_to=min(n, chunk_size)))
                 meter.update(xi.shape[0])
         else:
             from .executors import run_chunks
             parts = run_chunks(executor, fn, joint, chunks, batch_size=batch_size, has_result=has_result,
-                               on_done=meter.update)
+                               devices=devices, pad_to=min(n, chunk_size), on_done=meter.update)
     finally:
         meter.close()
     cat = lambda *a: np.concatenate(a, axis=0)   # noqa: E731

@@ -8,6 +8,8 @@ dependency: ``pip install rotorjax[uq]``).  Points are mapped to the user's para
 """
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 import jax
 import jax.numpy as jnp
@@ -45,12 +47,8 @@ def unit_samples(d, n, key, method="mc"):
     (n, d) array
     """
     n = _check_n(n)
-    if method == "mc":
-        u = jax.random.uniform(key, (n, d), dtype=float)
-    elif method == "lhs":
-        kp, ku = jax.random.split(key)
-        perms = jax.vmap(lambda k: jax.random.permutation(k, n))(jax.random.split(kp, d)).T
-        u = (perms + jax.random.uniform(ku, (n, d), dtype=float)) / n
+    if method in ("mc", "lhs"):
+        return _unit_jax(key, n, int(d), method)
     elif method == "sobol":
         try:
             from scipy.stats import qmc
@@ -64,12 +62,28 @@ def unit_samples(d, n, key, method="mc"):
     return jnp.clip(u, _EPS, 1 - _EPS)
 
 
+@partial(jax.jit, static_argnums=(1, 2, 3))
+def _unit_jax(key, n, d, method):
+    if method == "mc":
+        u = jax.random.uniform(key, (n, d), dtype=float)
+    else:
+        # Latin hypercube: stratum indices from the ranks of uniforms (a random permutation per column)
+        kp, ku = jax.random.split(key)
+        perms = jnp.argsort(jax.random.uniform(kp, (n, d)), axis=0)
+        u = (perms + jax.random.uniform(ku, (n, d), dtype=float)) / n
+    return jnp.clip(u, _EPS, 1 - _EPS)
+
+
+@partial(jax.jit, static_argnums=(1,))
+def _to_germs(u, germs):
+    cols = [ndtri(u[:, j]) if g == "hermite" else 2 * u[:, j] - 1 for j, g in enumerate(germs)]
+    return jnp.stack(cols, axis=1)
+
+
 def germ_samples(distributions, n, key, method="mc"):
     """``(n, d)`` samples of the independent germs of a joint distribution (``N(0,1)`` or ``U(-1,1)``)."""
     joint = as_joint(distributions)
-    u = unit_samples(joint.dim, n, key, method)
-    cols = [ndtri(u[:, j]) if g == "hermite" else 2 * u[:, j] - 1 for j, g in enumerate(joint.germs)]
-    return jnp.stack(cols, axis=1)
+    return _to_germs(unit_samples(joint.dim, n, key, method), tuple(joint.germs))
 
 
 def sample(distributions, n, key, method="mc"):
@@ -90,4 +104,9 @@ def sample(distributions, n, key, method="mc"):
     (1000,)
     """
     joint = as_joint(distributions)
-    return joint.transform(germ_samples(joint, n, key, method))
+    return _transform(joint, germ_samples(joint, n, key, method))
+
+
+@jax.jit
+def _transform(joint, xi):
+    return joint.transform(xi)
