@@ -26,7 +26,7 @@ import jax
 import jax.numpy as jnp
 
 from .._pytree import pytree_dataclass
-from .._results import RESULTS, HasResult, worst
+from .._results import RESULTS, HasResult
 from . import statistics as _stats
 from .distributions import as_joint
 from .sampling import METHODS, _check_n, germ_samples, unit_samples
@@ -116,10 +116,12 @@ def _with_code(fn, has_result):
         code = jnp.int32(0)
         if has_result:
             out, code = out
-        leaves = [jnp.asarray(x) for x in jax.tree_util.tree_leaves(out)]
-        finite = jnp.all(jnp.asarray([jnp.all(jnp.isfinite(x)) for x in leaves])) if leaves else True
-        bad = jnp.where(finite, jnp.int32(0), jnp.int32(RESULTS.nonfinite))
-        return out, worst(jnp.stack([jnp.asarray(code, jnp.int32).reshape(()), bad]))
+        finite = jnp.bool_(True)
+        for x in jax.tree_util.tree_leaves(out):
+            finite = finite & jnp.all(jnp.isfinite(jnp.asarray(x)))
+        code = jnp.asarray(code, jnp.int32).reshape(())
+        # fn's own code first; otherwise nonfinite where an output is NaN or inf
+        return out, jnp.where(code != 0, code, jnp.where(finite, jnp.int32(0), jnp.int32(RESULTS.nonfinite)))
     return f
 
 
@@ -139,14 +141,7 @@ def _program(fn, has_result, batch_size, devices):
         out, code = jax.lax.map(f, params, batch_size=min(batch_size, xi.shape[0]))
         return params, out, code
 
-    if devices and len(devices) > 1:
-        from jax.sharding import Mesh, PartitionSpec as P
-        mesh = Mesh(np.asarray(devices), ("samples",))
-        body = jax.shard_map(local, mesh=mesh, in_specs=(P(), P("samples")), out_specs=P("samples"),
-                             check_vma=False)
-        prog = (jax.jit(body), mesh)
-    else:
-        prog = (jax.jit(local), None)
+    prog = (jax.jit(local), None)
     if len(_PROGRAMS) >= 16:            # keep the programs of the last few functions only
         _PROGRAMS.pop(next(iter(_PROGRAMS)))
     _PROGRAMS[key] = prog
@@ -176,11 +171,25 @@ def evaluate(fn, joint, xi, batch_size=64, has_result=False, devices="auto", pad
     padded = -(-target // mult) * mult
     if padded > rows:
         xi = jnp.concatenate([xi, jnp.broadcast_to(xi[:1], (padded - rows, xi.shape[1]))], axis=0)
-    prog, mesh = _program(fn, has_result, per, devs)
-    if mesh is not None:
-        from jax.sharding import NamedSharding, PartitionSpec as P
-        xi = jax.device_put(xi, NamedSharding(mesh, P("samples")))
-    out = prog(joint, xi)
+    prog, _ = _program(fn, has_result, per, devs)
+    if len(devs) == 1:
+        out = prog(joint, xi)
+        return jax.tree_util.tree_map(lambda a: np.asarray(a)[:rows], out)
+    # the sample axis over a 1-D mesh of the devices (NamedSharding): each device runs the one-device
+    # program on its contiguous share, dispatched asynchronously so the devices work at once, and the
+    # shares are assembled into arrays sharded like the input.  (One SPMD program, jit of shard_map,
+    # deadlocked on forced host devices in jax 0.10.2 on a loaded 2-core machine; the per-device
+    # dispatch did not.)
+    from jax.sharding import Mesh, NamedSharding, PartitionSpec as P
+    mesh = Mesh(np.asarray(devs), ("samples",))
+    spec = NamedSharding(mesh, P("samples"))
+    xs = jax.device_put(xi, spec)
+    shards = sorted(xs.addressable_shards, key=lambda sh: sh.index[0].start or 0)
+    outs = [prog(jax.device_put(joint, sh.device), sh.data) for sh in shards]
+    flat = [jax.tree_util.tree_flatten(o) for o in outs]
+    leaves = [jax.make_array_from_single_device_arrays((padded,) + l0.shape[1:], spec, [f[0][j] for f in flat])
+              for j, l0 in enumerate(flat[0][0])]
+    out = jax.tree_util.tree_unflatten(flat[0][1], leaves)
     return jax.tree_util.tree_map(lambda a: np.asarray(a)[:rows], out)
 
 
