@@ -25,3 +25,53 @@ def test_sharded_over_four_host_devices_bit_identical():
 @pytest.mark.slow
 def test_sharded_rotor_modal_bit_identical():
     _shard_check()
+
+
+@pytest.mark.slow          # ~70 s on the loaded 2-core machine: cluster start, worker imports, a restart
+def test_dask_local_cluster(tmp_path):
+    """Two worker processes (one thread each): the same samples and outputs as in-process, bit for bit; a
+    worker killed during its first task is replaced and the task retried; the model is serialised once;
+    the workers fill the persistent compilation cache."""
+    distributed = pytest.importorskip("distributed")
+    import jax
+    import jax.numpy as jnp
+    import rotorjax.uq as uq
+
+    shipped = []
+
+    class Model:                     # the "nominal model": counts how often it is serialised
+        def __init__(self, scale):
+            self.scale = scale
+
+        def __reduce__(self):
+            shipped.append(1)
+            return (Model, (self.scale,))
+
+    model = Model(5.0)
+    marker = str(tmp_path / "killed-once")
+
+    def fn(p):
+        if not os.path.exists(marker):    # runs at trace time on a worker: kill that worker once
+            open(marker, "w").close()
+            os._exit(1)
+        return jnp.sqrt(p["k"] / (model.scale * p["m"]))
+
+    d = {"k": uq.LogNormal(1e6, 0.2), "m": uq.Normal(1.0, 0.05)}
+    key = jax.random.key(7)
+    cache = tmp_path / "xla"
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        res = uq.monte_carlo(fn, d, 1000, key, chunk_size=128, batch_size=32, executor=client,
+                             cache_dir=str(cache))
+        n_shipped = len(shipped)
+        assert os.path.exists(marker)
+        # one worker: the same result (the samples do not depend on the worker count)
+        client.retire_workers([list(client.scheduler_info()["workers"])[0]])
+        res1 = uq.monte_carlo(fn, d, 1000, key, chunk_size=128, batch_size=32, executor=client.get_executor())
+    local = uq.monte_carlo(fn, d, 1000, key, chunk_size=128, batch_size=32)
+    assert res.n == 1000 and res.n_failed == 0
+    np.testing.assert_array_equal(res.outputs, local.outputs)
+    np.testing.assert_array_equal(res1.outputs, local.outputs)
+    assert n_shipped == 1, n_shipped          # 8 chunks, one serialisation of the model (scatter)
+    assert cache.is_dir() and any(cache.iterdir())

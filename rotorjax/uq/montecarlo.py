@@ -224,7 +224,7 @@ class _Meter:
 
 
 def monte_carlo(fn, distributions, n, key, *, method="mc", batch_size=64, chunk_size=1024, has_result=False,
-                devices="auto", executor=None, progress=False):
+                devices="auto", executor=None, cache_dir=None, progress=False):
     """Monte Carlo propagation of parameter uncertainty through ``fn``.
 
     Parameters
@@ -253,6 +253,9 @@ def monte_carlo(fn, distributions, n, key, *, method="mc", batch_size=64, chunk_
     executor : concurrent.futures.Executor or dask.distributed.Client, optional
         Run chunks as tasks on it (see :func:`rotorjax.uq.executors.run_chunks`); ``fn`` and the
         distributions are shipped once (scattered, for Dask).
+    cache_dir : str, optional
+        Persistent compilation cache of the executor's workers (default: this process's
+        ``jax_compilation_cache_dir``, else ``$ROTORJAX_CACHE_DIR``).
     progress : bool
         Show a progress bar (tqdm, else a text meter).
 
@@ -279,7 +282,8 @@ def monte_carlo(fn, distributions, n, key, *, method="mc", batch_size=64, chunk_
         else:
             from .executors import run_chunks
             parts = run_chunks(executor, fn, joint, chunks, batch_size=batch_size, has_result=has_result,
-                               devices=devices, pad_to=min(n, chunk_size), on_done=meter.update)
+                               devices=devices, pad_to=min(n, chunk_size), on_done=meter.update,
+                               cache_dir=cache_dir)
     finally:
         meter.close()
     cat = lambda *a: np.concatenate(a, axis=0)   # noqa: E731
