@@ -1,0 +1,100 @@
+"""Differentiable statistics for design under uncertainty, and reliability-based design.
+
+With the samples held fixed (common random numbers), a Monte Carlo mean ``(1/n) sum_i f(d, x_i)`` is a
+smooth function of the design ``d`` and ``jax.grad`` differentiates it exactly.  A failure probability
+``P(g(d, X) < 0)`` is a mean of an indicator, whose derivative is zero almost everywhere; it is replaced
+by a logistic smoothing ``sigma(-g / h)`` of width ``h`` (e.g. Wang, Wang & Zhang 2014, eq. 6, or the
+sigmoid form of Taflanidis & Beck 2008), which tends to the indicator as ``h -> 0``.
+
+:func:`rbdo` minimises a cost subject to ``P(g < 0) <= p_max`` with these exact gradients and scipy's
+SLSQP (Kraft 1988; scipy is an optional dependency: ``pip install rotorjax[uq]``).
+"""
+from __future__ import annotations
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from .._pytree import pytree_dataclass
+
+__all__ = ["smooth_indicator", "expectation", "failure_probability", "RBDOResult", "rbdo"]
+
+
+def smooth_indicator(g, width):
+    """Logistic approximation of the indicator of failure ``1[g < 0]``: ``1 / (1 + exp(g / width))``."""
+    return jax.nn.sigmoid(-jnp.asarray(g) / width)
+
+
+def _map(f, samples, batch_size):
+    n = jax.tree_util.tree_leaves(samples)[0].shape[0]
+    return jax.lax.map(f, samples, batch_size=min(batch_size, n))
+
+
+def expectation(fn, design, samples, batch_size=64):
+    """Sample mean of ``fn(design, params)`` over fixed ``samples`` (a pytree with a leading sample axis).
+
+    Differentiable in ``design``; ``lax.map`` over batches bounds memory.
+    """
+    return jnp.mean(_map(lambda p: fn(design, p), samples, batch_size), axis=0)
+
+
+def failure_probability(limit_state, design, samples, width, batch_size=64):
+    """Smoothed ``P(limit_state(design, params) < 0)`` over fixed ``samples`` (differentiable in ``design``)."""
+    return expectation(lambda d, p: smooth_indicator(limit_state(d, p), width), design, samples, batch_size)
+
+
+@pytree_dataclass(static=("success", "message", "iterations"))
+class RBDOResult:
+    """Outcome of :func:`rbdo`: the design, its cost, smoothed and plain failure probabilities."""
+
+    design: object
+    cost: object
+    probability: object
+    probability_indicator: object
+    success: bool
+    message: str
+    iterations: int
+
+
+def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_size=64, maxiter=50):
+    """Minimise ``cost(design)`` subject to smoothed ``P(limit_state(design, X) < 0) <= p_max``.
+
+    Parameters
+    ----------
+    cost : callable
+        ``cost(design) -> scalar`` (e.g. the shaft mass), traceable.
+    limit_state : callable
+        ``limit_state(design, params) -> scalar``; failure where negative (e.g. a separation margin minus
+        its requirement).
+    design0 : (m,) array
+    samples : pytree
+        Fixed samples of the uncertain parameters (common random numbers for every design).
+    p_max : float
+        Bound on the failure probability.
+    width : float
+        Smoothing width of the indicator, in units of ``limit_state``.
+    bounds : sequence of (low, high), optional
+
+    Returns
+    -------
+    RBDOResult
+    """
+    try:
+        from scipy.optimize import minimize
+    except ImportError:       # pragma: no cover
+        raise ImportError("rbdo needs scipy (pip install rotorjax[uq])") from None
+    d0 = np.asarray(design0, dtype=float)
+    c_vg = jax.jit(jax.value_and_grad(lambda d: cost(d)))
+    p_of = lambda d: failure_probability(limit_state, d, samples, width, batch_size)   # noqa: E731
+    p_vg = jax.jit(jax.value_and_grad(p_of))
+    # the constraint scaled by p_max so that SLSQP sees numbers of order one
+    cons = dict(type="ineq", fun=lambda d: float(1 - p_vg(jnp.asarray(d))[0] / p_max),
+                jac=lambda d: -np.asarray(p_vg(jnp.asarray(d))[1]) / p_max)
+    c0 = abs(float(c_vg(jnp.asarray(d0))[0])) or 1.0
+    r = minimize(lambda d: float(c_vg(jnp.asarray(d))[0]) / c0, d0,
+                 jac=lambda d: np.asarray(c_vg(jnp.asarray(d))[1]) / c0, method="SLSQP",
+                 constraints=[cons], bounds=bounds, options=dict(maxiter=maxiter, ftol=1e-9))
+    d = jnp.asarray(r.x)
+    g = _map(lambda p: limit_state(d, p), samples, batch_size)
+    return RBDOResult(design=d, cost=c_vg(d)[0], probability=p_of(d), probability_indicator=jnp.mean(g < 0),
+                      success=bool(r.success), message=str(r.message), iterations=int(r.nit))
