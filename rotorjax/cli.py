@@ -287,6 +287,7 @@ def build_parser():
     u.add_argument("--bearings", default=None, help="indices of the bearings to vary, comma separated (default: all)")
     u.add_argument("-o", "--output", metavar="FILE.png", help="write the map to this file")
     u.set_defaults(func=_cmd_ucs)
+    _add_montecarlo(sub)
     return p
 
 
@@ -333,6 +334,79 @@ def main(argv=None):
         msg = " ".join(str(e).split()) or type(e).__name__
         print(f"rotorjax: error: {msg}", file=sys.stderr)
         return 2
+
+
+
+# ---------------------------------------------------------------------------------------------- montecarlo
+# `rotorjax montecarlo MODEL --spec uncertain.toml -n N [--workers W]`: Monte Carlo of the Campbell diagram
+# over the uncertain parameters of a TOML spec (rotorjax.uq.spec; docs/uq.md), with a progress bar and a
+# summary table.  Self-contained: build_parser calls _add_montecarlo(sub).
+
+def _cmd_montecarlo(args):
+    import jax
+    from .units import from_rads, to_rads
+    from . import uq
+    from .uq.spec import load_spec
+    if args.samples < 1:
+        raise ValueError(f"-n: expected a positive number of samples, got {args.samples}")
+    if args.workers < 1:
+        raise ValueError(f"--workers: expected a positive number, got {args.workers}")
+    rotor = _load(args.model)
+    spec = load_spec(args.spec, rotor)
+    a = spec.analysis
+    unit = a.get("unit", "rpm")
+    if unit not in _UNITS:
+        raise ValueError(f"{args.spec} [analysis] unit: one of {_UNITS}, got {unit!r}")
+    sp = a.get("speeds", "0:10000:20")
+    speeds = _nonnegative_speeds(parse_range(sp if isinstance(sp, str) else ",".join(map(str, sp)),
+                                             f"{args.spec} [analysis] speeds"), "speeds")
+    n_modes = int(a.get("modes", min(8, rotor.n_dof)))
+    basis = None
+    if a.get("basis"):
+        from .reduction import modal_basis
+        basis = modal_basis(rotor, int(a["basis"]))
+    fn = spec.function(rotor, jax.numpy.asarray(to_rads(speeds, unit)), n_modes, basis)
+    key = jax.random.key(int(a.get("seed", 0)))
+    method = a.get("method", "lhs")
+    kw = dict(method=method, batch_size=int(a.get("batch_size", 32)), chunk_size=int(a.get("chunk_size", 512)),
+              progress=not args.no_progress)
+    print(f"{args.samples} samples ({method}) of {len(spec.parameters)} uncertain parameters: "
+          + ", ".join(spec.distributions))
+    if args.workers > 1:
+        from distributed import Client, LocalCluster
+        with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster, Client(cluster) as client:
+            res = uq.monte_carlo(fn, spec.distributions, args.samples, key, executor=client, **kw)
+    else:
+        res = uq.monte_carlo(fn, spec.distributions, args.samples, key, **kw)
+    wd = np.asarray(from_rads(np.asarray(res.outputs["wd"])[:, -1, :], "Hz"))
+    ld_min = np.min(np.asarray(res.outputs["log_dec"]), axis=1)
+    thr = float(a.get("log_dec_min", 0.1))
+    print(uq.summary_table({f"mode {j} wd at {speeds[-1]:g} {unit} [Hz]": wd[:, j] for j in range(n_modes)},
+                           res.result))
+    print(uq.summary_table({f"mode {j} min log dec": ld_min[:, j] for j in range(n_modes)}, res.result,
+                           threshold=thr))
+    if args.output:
+        np.savez(args.output, wd=np.asarray(res.outputs["wd"]), log_dec=np.asarray(res.outputs["log_dec"]),
+                 result=res.result, speeds=to_rads(speeds, unit),
+                 **{f"param_{k}": np.asarray(v) for k, v in res.samples.items()})
+        print(f"wrote {args.output}")
+    return 0
+
+
+def _add_montecarlo(sub):
+    mc = sub.add_parser("montecarlo", help="Monte Carlo of the Campbell diagram over uncertain parameters",
+                        description="Sample the uncertain parameters of a TOML spec (docs/uq.md), run the "
+                                    "Campbell diagram of every sample in one compiled batched program, print "
+                                    "statistics of the top-speed frequencies and minimum log decs.")
+    mc.add_argument("model", metavar="MODEL.toml", help="model file")
+    mc.add_argument("--spec", required=True, metavar="UNCERTAIN.toml", help="uncertain parameters (docs/uq.md)")
+    mc.add_argument("-n", "--samples", type=int, default=1000, help="number of samples (default: 1000)")
+    mc.add_argument("--workers", type=int, default=1,
+                    help="Dask worker processes on this machine (default 1: in-process; needs rotorjax[dask])")
+    mc.add_argument("--no-progress", action="store_true", help="no progress bar")
+    mc.add_argument("-o", "--output", metavar="FILE.npz", help="write samples and outputs to this file")
+    mc.set_defaults(func=_cmd_montecarlo)
 
 
 if __name__ == "__main__":
