@@ -50,3 +50,8 @@ from .analysis.seismic import (RigidRotor, SeismicResult, bearing_response, mass
 
 __all__ += ["RigidRotor", "SeismicResult", "bearing_response", "mass_properties", "rigid_basis", "rigid_rotor",
             "rocking_from_translation", "seismic_response"]
+
+# uncertainty quantification: distributions, batched Monte Carlo, statistics, polynomial chaos, Dask executor
+from . import uq  # noqa: E402
+
+__all__ += ["uq"]

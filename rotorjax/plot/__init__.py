@@ -36,3 +36,8 @@ from .transient import (plot_bifurcation, plot_poincare, plot_spectrum, plot_tim
 
 __all__ += ["plot_time", "plot_transient_orbit", "plot_spectrum", "plot_waterfall", "plot_poincare",
             "plot_bifurcation"]
+
+# uncertainty (rotorjax.uq): Campbell and Bode with percentile bands, histograms, Sobol' indices
+from .uq import plot_bode_bands, plot_campbell_bands, plot_histogram, plot_sobol  # noqa: E402
+
+__all__ += ["plot_campbell_bands", "plot_bode_bands", "plot_histogram", "plot_sobol"]

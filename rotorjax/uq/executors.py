@@ -19,6 +19,8 @@ import os
 
 import numpy as np
 
+from ._batch import evaluate
+
 __all__ = ["run_chunks", "dask_client_of", "enable_compilation_cache"]
 
 
@@ -58,7 +60,6 @@ def _task(payload, xi):
     """One chunk on a worker: ``(params, outputs, codes)`` as numpy arrays."""
     enable_compilation_cache(payload.cache_dir)
     import jax.numpy as jnp
-    from .montecarlo import evaluate
     return evaluate(payload.fn, payload.joint, jnp.asarray(xi), payload.batch_size, payload.has_result,
                     payload.devices, pad_to=payload.pad_to)
 
