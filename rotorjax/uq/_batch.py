@@ -30,7 +30,7 @@ _PROGRAMS = {}
 
 def _program(fn, has_result, batch_size, devices):
     """The jitted chunk program ``(joint, germs) -> (params, outputs, codes)`` (cached per fn)."""
-    key = (fn, has_result, batch_size, tuple(d.id for d in devices) if devices else None)
+    key = (fn, has_result, batch_size)
     prog = _PROGRAMS.get(key)
     if prog is not None:
         return prog

@@ -3,8 +3,8 @@
 ``monte_carlo(fn, distributions, n, key)`` draws ``n`` samples of the parameters, splits them into
 chunks of ``chunk_size`` (the last one padded), and runs each chunk through one jitted program that
 maps ``jax.vmap(fn)`` over batches of ``batch_size`` samples with ``lax.map`` (memory bounded by one
-batch).  The chunk's sample axis is sharded over the local devices (a 1-D ``NamedSharding`` mesh,
-``shard_map``), and chunks can be handed to any ``concurrent.futures.Executor`` (Dask:
+batch).  The chunk's sample axis is laid out over the local devices (a 1-D mesh, ``NamedSharding``; each
+device runs the one-device program on its share, see :mod:`rotorjax.uq._batch`), and chunks can be handed to any ``concurrent.futures.Executor`` (Dask:
 ``client.get_executor()``; see :mod:`rotorjax.uq.executors`).
 
 The samples depend only on ``key``, ``method`` and ``chunk_size`` (plain Monte Carlo draws chunk ``c``
