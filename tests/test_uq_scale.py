@@ -75,3 +75,17 @@ def test_dask_local_cluster(tmp_path):
     np.testing.assert_array_equal(res1.outputs, local.outputs)
     assert n_shipped == 1, n_shipped          # 8 chunks, one serialisation of the model (scatter)
     assert cache.is_dir() and any(cache.iterdir())
+
+
+def test_rotor_pickles_for_worker_processes():
+    """Executors ship fn with the nominal model inside: a Rotor must survive (cloud)pickle."""
+    import pickle
+    import rotorjax as rj
+    import rotorjax.uq.executors  # noqa: F401  (registers the pickling of Rotor)
+    steel = rj.Material(E=211e9, rho=7810.0, nu=0.3)
+    rot = rj.Rotor([rj.ShaftElement(L=0.25, outer_diameter=0.05, inner_diameter=0.0, material=steel)] * 2,
+                   [rj.Disk(node=1, m=5.0, Id=0.02, Ip=0.04)], [rj.Bearing(node=0, kxx=1e6), rj.Bearing(node=2, kxx=1e6)])
+    back = pickle.loads(pickle.dumps(rot))
+    assert back.topology == rot.topology and back.names == rot.names
+    np.testing.assert_array_equal(back.shaft.outer_diameter, rot.shaft.outer_diameter)
+    np.testing.assert_array_equal(back.disks.m, rot.disks.m)
