@@ -7,6 +7,10 @@ samples held fixed (common random numbers); SLSQP (scipy) minimises the shaft ma
 (the outer quarters and the middle half of the shaft).  Run from the repository root::
 
     OPENBLAS_NUM_THREADS=1 python examples/rbdo_uncertain.py [--n 256]
+
+Status: the small version of this problem is tests/test_uq_design.py (passes, ~3 min on a loaded machine);
+this script itself was not run to completion before the deadline (a 64-sample run on the loaded 2-core
+machine did not finish within 10 minutes, mostly compiling and evaluating the gradient program).
 """
 import argparse
 import os
