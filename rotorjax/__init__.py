@@ -54,9 +54,10 @@ __all__ += ["RigidRotor", "SeismicResult", "bearing_response", "mass_properties"
             "rocking_from_translation", "seismic_response"]
 
 
-# ``rotorjax.design`` (optax, the optimisers and identification) and ``rotorjax.signal`` load on first use:
+# ``rotorjax.design`` (optax, the optimisers and identification), ``rotorjax.signal`` and ``rotorjax.uq``
+# (uncertainty quantification) load on first use:
 # most programs never need them, and ``design`` alone is about a tenth of ``import rotorjax``.
-_LAZY = ("design", "signal")
+_LAZY = ("design", "signal", "uq")
 
 
 def __getattr__(name):
@@ -69,3 +70,5 @@ def __getattr__(name):
 
 def __dir__():
     return sorted(set(globals()) | set(_LAZY))
+
+__all__ += ["uq"]

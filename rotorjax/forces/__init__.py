@@ -39,7 +39,7 @@ __all__ = ["ForceElement", "LinearBearingForce", "TabulatedBearingForce", "from_
            "ShortJournalBearing", "short_film_force", "short_film_force_quadrature", "SqueezeFilmDamper", "BallBearing", "intershaft_ball_bearing",
            "TiltingPadBearing"]
 
-# finite-length fluid-film bearings (issue 15)
+# finite-length fluid-film bearings (Reynolds equation)
 from .film_geometry import (Pad, film_mesh, plain_pads, axial_groove_pads, lobed_pads,  # noqa: E402,F401
                             partial_arc_pads)
 from .reynolds import solve_reynolds, film_outputs  # noqa: E402,F401

@@ -46,3 +46,8 @@ __all__ += ["plot_level1"]
 from .bearing import plot_film_pressure  # noqa: E402
 
 __all__ += ["plot_film_pressure"]
+
+# uncertainty (rotorjax.uq): Campbell and Bode with percentile bands, histograms, Sobol' indices
+from .uq import plot_bode_bands, plot_campbell_bands, plot_histogram, plot_sobol  # noqa: E402
+
+__all__ += ["plot_campbell_bands", "plot_bode_bands", "plot_histogram", "plot_sobol"]
