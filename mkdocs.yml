@@ -56,6 +56,7 @@ nav:
       - Dual rotors: guide/dual_rotors.md
       - Design and identification: guide/design_identification.md
       - Progress meters: guide/progress.md
+      - Uncertainty quantification: uq.md
   - Notebooks:
       - Getting started: notebooks/getting_started.ipynb
       - Forced response: notebooks/forced_response.ipynb

@@ -11,13 +11,17 @@ from .model import (Bearing, Disk, Material, NodalElement, Rotor, ShaftElement, 
 from .reduction import guyan, modal_basis
 from .units import hz_to_rads, rads_to_hz, rads_to_rpm, rpm_to_rads
 
+from ._results import RESULTS, ResultError, ResultWarning
+from .analysis.modal import STABILITY_TOL
+
 __version__ = "0.1.0"
 
 __all__ = ["design", "io", "BACKWARD", "FORWARD", "MIXED", "CampbellResult", "CriticalSpeed", "CriticalSpeedMap", "ModalResult",
            "ThresholdResult", "campbell", "critical_speed_map", "critical_speeds", "linear_model", "modal",
            "stability_threshold", "synchronous_critical_speeds", "Bearing", "Disk", "Material", "NodalElement",
            "Rotor", "ShaftElement", "Support", "System", "assemble", "magnetic_pull", "magnetic_stiffness",
-           "point_mass", "guyan", "modal_basis", "hz_to_rads", "rads_to_hz", "rads_to_rpm", "rpm_to_rads"]
+           "point_mass", "guyan", "modal_basis", "hz_to_rads", "rads_to_hz", "rads_to_rpm", "rpm_to_rads",
+           "RESULTS", "ResultError", "ResultWarning", "STABILITY_TOL"]
 
 # forced response (unbalance, harmonic forces, FRFs) and API 684 peaks
 from .analysis import (FRFResult, ForcedResponse, Peak, Unbalance, frequency_response, harmonic_response,  # noqa: E402
