@@ -16,6 +16,7 @@ from __future__ import annotations
 import os
 
 import jax
+from jax.core import Tracer  # type: ignore[attr-defined]
 
 __all__ = ["require_x64", "enable_compilation_cache", "cache_dir", "CPU_COMPILE_OPTIONS", "fast_compile_jit",
            "use_fast_cpu_compile"]
@@ -60,7 +61,7 @@ def enable_compilation_cache():
     options and JAX/XLA versions, written once, and an entry that cannot be read (e.g. one being written by
     another process) is recompiled with a warning, never used. Returns the folder in use, or None.
     """
-    current = jax.config.jax_compilation_cache_dir
+    current = jax.config.jax_compilation_cache_dir  # type: ignore[attr-defined]
     if current:
         return current
     path = cache_dir()
@@ -71,8 +72,9 @@ def enable_compilation_cache():
     except OSError:
         return None
     jax.config.update("jax_compilation_cache_dir", path)
+    # 1.0 s is JAX's default threshold: left alone only when the user chose it (environment or config)
     if "JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS" not in os.environ \
-            and jax.config.jax_persistent_cache_min_compile_time_secs == 1.0:      # JAX's default: not the user's
+            and jax.config.jax_persistent_cache_min_compile_time_secs == 1.0:  # type: ignore[attr-defined]
         jax.config.update("jax_persistent_cache_min_compile_time_secs", CACHE_MIN_COMPILE_SECS)
     return path
 
@@ -100,7 +102,9 @@ def fast_compile_jit(fun, **jit_kwargs):
     nested = jax.jit(fun, **jit_kwargs)
 
     def call(*args, **kwargs):
-        if any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((args, kwargs))):
+        # the options are XLA:CPU's; on an accelerator (or inside a transformation) the plain jit applies
+        traced = any(isinstance(x, Tracer) for x in jax.tree_util.tree_leaves((args, kwargs)))
+        if traced or jax.default_backend() != "cpu":
             return nested(*args, **kwargs)
         try:
             return top(*args, **kwargs)
@@ -111,7 +115,7 @@ def fast_compile_jit(fun, **jit_kwargs):
 
     call.__wrapped__ = fun
     call.__doc__ = fun.__doc__
-    call._cache_size = lambda: top._cache_size() + nested._cache_size()      # compiled programs (tests)
+    call._cache_size = lambda: top._cache_size() + nested._cache_size()  # type: ignore[attr-defined]  (tests)
     return call
 
 
