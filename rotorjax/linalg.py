@@ -126,10 +126,18 @@ def _split_impl(P, w):
 
 # The correction from the cluster mean to the one-sided derivatives is direction dependent (not linear in
 # dA), so it is a primitive whose transpose is zero: forward mode evaluates it, reverse mode sees the mean.
+def _split_any(P, w):
+    """:func:`_split_impl` over any leading batch axes of ``P`` (..., n, n) and ``w`` (..., n)."""
+    f = _split_impl
+    for _ in range(w.ndim - 1):
+        f = jax.vmap(f)
+    return f(P, w)
+
+
 _split_p = Primitive("rotorjax_degenerate_eig_split")
-_split_p.def_impl(_split_impl)
+_split_p.def_impl(_split_any)
 _split_p.def_abstract_eval(lambda P, w: jax.core.ShapedArray(w.shape, P.dtype))
-mlir.register_lowering(_split_p, mlir.lower_fun(_split_impl, multiple_results=False))
+mlir.register_lowering(_split_p, mlir.lower_fun(_split_any, multiple_results=False))
 
 
 def _split_transpose(ct, P, w):
@@ -144,18 +152,21 @@ def _split_jvp(primals, tangents):
 def _split_batch(args, dims):
     P, w = args
     dP, dw = dims
-    n = P.shape[-1]
     if dw is None:
         # only the tangents are batched (jacfwd): the clusters are shared, and the eigenvalue solve runs only
         # when a cluster exists (the predicate is not batched, so the cond stays a cond)
         P = jnp.moveaxis(P, dP, 0)
-        deg = jnp.any(jnp.sum(_clusters(w), axis=1) > 1)
-        return jax.lax.cond(deg, lambda p: jax.vmap(_split_impl, in_axes=(0, None))(p, w),
-                            lambda p: jnp.zeros(p.shape[:2], dtype=p.dtype), P), 0
+        if w.ndim == 1:
+            deg = jnp.any(jnp.sum(_clusters(w), axis=1) > 1)
+            return jax.lax.cond(deg, lambda p: jax.vmap(_split_impl, in_axes=(0, None))(p, w),
+                                lambda p: jnp.zeros(p.shape[:2], dtype=p.dtype), P), 0
+        return _split_p.bind(P, jnp.broadcast_to(w, P.shape[:1] + w.shape)), 0       # w batched already (vmap)
+    # batched eigenvalues (vmap over speeds, say): the primitive itself on the batch, so that a reverse pass
+    # still sees one primitive with a zero transpose, not the inlined scatters of its implementation
     size = w.shape[dw]
-    P = jnp.moveaxis(P, dP, 0) if dP is not None else jnp.broadcast_to(P, (size, n, n))
+    P = jnp.moveaxis(P, dP, 0) if dP is not None else jnp.broadcast_to(P, (size,) + P.shape)
     w = jnp.moveaxis(w, dw, 0)
-    return jax.vmap(_split_impl)(P, w), 0
+    return _split_p.bind(P, w), 0
 
 
 ad.primitive_transposes[_split_p] = _split_transpose
