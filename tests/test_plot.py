@@ -228,7 +228,7 @@ def test_mode_shape_orbits_match_shape(rotor, modal):
     j = 3
     ax = plot_mode_shape(modal, j, n_points=n_pts, normalize=False)
     v = np.asarray(modal.modes)[:, j]
-    z = rotor.nodes_pos
+    z = np.asarray(rotor.nodes_pos)
     for k in range(rotor.n_nodes):
         X, Y = v[rotor.dof_index(k, "x")], v[rotor.dof_index(k, "y")]
         (orb,) = lines(ax, f"orbit{k}")

@@ -80,7 +80,7 @@ def test_bode_single_axes_linear_probe_and_singular_marks(rotor):
     M, G, K = (np.asarray(a) for a in (sy.M, sy.G, sy.K))
     nu = scipy.linalg.eigh(M - 1j * G, K, eigvals_only=True)       # nu = 1 / W^2 (K positive definite)
     s = np.sort(1.0 / np.sqrt(nu[nu > 0]))
-    res0 = unbalance_response(r0, np.array([100.0, float(s[0]), 500.0]), Unbalance(node=2, amount=1e-4))
+    res0 = unbalance_response(r0, np.array([0.5 * float(s[0]), float(s[0]), 500.0]), Unbalance(node=2, amount=1e-4))
     assert bool(res0.singular[1])
     out = plot_bode(res0, 2, math.pi / 4, ax=ax, log=False, length_unit="mm")
     assert out == (ax, None)

@@ -18,15 +18,19 @@ T = np.linspace(0.0, 0.05, 41)
 
 
 def _jaxpr_text(progress):
-    f = lambda q0: transient(R, T, speed=300.0, q0=q0, progress=progress).q      # noqa: E731
-    return str(jax.make_jaxpr(f)(jnp.zeros(R.n_dof)))
+    # concrete inputs: a traced q0 would add the run-time input check of traced values
+    # (rotorjax._validate.error_if, one debug callback outside the scan), which is not the meter's
+    f = lambda: transient(R, T, speed=300.0, q0=jnp.zeros(R.n_dof), progress=progress).q      # noqa: E731
+    return str(jax.make_jaxpr(f)())
 
 
 def test_no_progress_traces_no_callback_and_text_progress_does():
+    # traced through make_jaxpr, transient's input checks of the (now traced) inputs are run-time checks
+    # (rotorjax._validate.error_if: debug callbacks outside the scan); the meter adds its own only when on
     off = _jaxpr_text(None)
-    assert "callback" not in off
     assert off == _jaxpr_text(NoProgress())          # the default is NoProgress: the same program
-    assert "callback" in _jaxpr_text(TextProgress(updates=4))
+    on = _jaxpr_text(TextProgress(updates=4))
+    assert on.count("debug_callback") > off.count("debug_callback")
 
 
 def test_text_progress_reports_from_inside_the_scan_and_results_are_unchanged():
@@ -75,9 +79,9 @@ def test_least_squares_reports_loss_and_gradient_norm_per_iteration():
         def _show(self, h):
             calls.append((h.n, dict(h.info)))
 
-    x, r, cost, it = solve_least_squares(res, jac, None, jnp.zeros(2), "lm", 20, None, 1e-14, "fit",
-                                         progress=Recorder())
-    assert it >= 2 and len(calls) == it + 1
+    x, r, cost, it, code = solve_least_squares(res, jac, None, jnp.zeros(2), "lm", 20, None, 1e-14, "fit",
+                                               progress=Recorder())
+    assert it >= 2 and len(calls) == it + 1 and code == 0
     assert [c[0] for c in calls] == list(range(it)) + [it]
     losses = [c[1]["loss"] for c in calls]
     assert all(a > b for a, b in zip(losses, losses[1:]))        # LM accepts only decreasing steps
