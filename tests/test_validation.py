@@ -76,9 +76,9 @@ def test_bearing_table_errors():
 
 def test_speed_errors():
     r = compressor(6)
-    with pytest.raises(ValueError, match=r"campbell\.speeds: speeds must be non-negative, got min -10\.0"):
+    with pytest.raises(ValueError, match=r"campbell\.speeds: must be non-negative, got min -10\.0"):
         rj.campbell(r, np.array([-10.0, 0.0, 10.0]))
-    with pytest.raises(ValueError, match=r"campbell\.speeds: speeds must be finite"):
+    with pytest.raises(ValueError, match=r"campbell\.speeds: must be finite"):
         rj.campbell(r, np.array([0.0, np.nan]))
     with pytest.raises(ValueError, match=r"modal\.speed: must be non-negative, got -5\.0"):
         rj.modal(r, -5.0)

@@ -218,6 +218,13 @@ def _unbalance_force(pl, prof, t, th):
     return jnp.real(pl["Fu"] @ c)
 
 
+def _strong(x):
+    """A float leaf as a float64 array (strongly typed); other leaves unchanged."""
+    if isinstance(x, (float, np.floating)) or (isinstance(x, np.ndarray) and x.dtype.kind == "f"):
+        return jnp.asarray(x, dtype=jnp.float64)
+    return x
+
+
 def _result_code(status, inaccurate):
     """RESULTS code of a run from its status (0 ok, 1 diverged, 2 clearance) and the step check."""
     ok = RESULTS.inaccurate_step if inaccurate else RESULTS.successful
@@ -558,7 +565,9 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     U = port_matrix(rotor, elements)
     gvec = gravity_vector(gravity)
     md = jnp.inf if max_displacement is None else jnp.asarray(max_displacement, float)
-    bound = tuple(e.bind(rotor) for e in elements)
+    # numbers as float64 arrays: a Python float put in by ``replace`` (weakly typed) would otherwise change the
+    # compiled program's signature and recompile it
+    bound = jax.tree_util.tree_map(_strong, tuple(e.bind(rotor) for e in elements))
     base_coef = None
     if base is not None and len(base) > 3:
         base, base_coef = tuple(base[:5]), base[5]
