@@ -15,9 +15,10 @@ from __future__ import annotations
 import dataclasses
 from typing import Any, dataclass_transform
 
+import numpy as np
 import jax
 
-__all__ = ["pytree_dataclass", "static_field", "Leaf", "PyTree"]
+__all__ = ["StaticArray", "pytree_dataclass", "static_field", "Leaf", "PyTree"]
 
 #: annotation of a traced numeric field: a float, a numpy array or a ``jax.Array`` (its shape is
 #: documented on the field); converted to float64 at build time
@@ -101,3 +102,24 @@ def pytree_dataclass(cls: Any = None, *, static: tuple = ()) -> Any:
     if cls is not None:
         return wrap(cls)
     return wrap
+
+
+class StaticArray:
+    """Hashable wrapper of a numpy array, for static (compile-time) arguments of ``jax.jit``.
+
+    Two wrappers are equal when their arrays have the same shape and values; ``np.asarray(key)`` gives the
+    array back.
+    """
+
+    def __init__(self, a):
+        self.a = np.asarray(a)
+        self._h = hash((self.a.shape, self.a.tobytes()))
+
+    def __hash__(self):
+        return self._h
+
+    def __eq__(self, other):
+        return isinstance(other, StaticArray) and self.a.shape == other.a.shape and np.array_equal(self.a, other.a)
+
+    def __array__(self, dtype=None, copy=None):
+        return self.a if dtype is None else self.a.astype(dtype)

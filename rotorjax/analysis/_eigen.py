@@ -32,7 +32,7 @@ import jax
 import jax.numpy as jnp
 
 from .. import _blocktri
-from .._pytree import pytree_dataclass
+from .._pytree import StaticArray, pytree_dataclass
 from ..model.assembly import _bearing_blocks, _index_maps
 from .linear import _port_matrix, reduced_parts
 
@@ -104,18 +104,7 @@ class FullModel:
     bpos: object
 
 
-class _Static:
-    """Hashable wrapper of a static numpy array."""
-
-    def __init__(self, a):
-        self.a = np.asarray(a)
-        self._h = hash(self.a.tobytes())
-
-    def __hash__(self):
-        return self._h
-
-    def __eq__(self, o):
-        return isinstance(o, _Static) and np.array_equal(self.a, o.a)
+_Static = StaticArray      # hashable static array (rotorjax._pytree.StaticArray)
 
 
 def _flat(X, lay):

@@ -14,7 +14,7 @@ import jax
 import jax.numpy as jnp
 
 from .._config import require_x64
-from .._pytree import pytree_dataclass
+from .._pytree import StaticArray, pytree_dataclass
 from .._results import RESULTS
 from .._validate import speeds_array
 from .linear import linear_model, node_xy_index, require_mass
@@ -380,21 +380,7 @@ def _campbell_refined(rotor, speeds, n_modes, ix, iy, batch):
     return out
 
 
-class _Key:
-    """Hashable wrapper of a static index array (for jit static arguments)."""
-
-    def __init__(self, a):
-        self.a = np.asarray(a)
-        self._h = hash(self.a.tobytes())
-
-    def __hash__(self):
-        return self._h
-
-    def __eq__(self, o):
-        return isinstance(o, _Key) and np.array_equal(self.a, o.a)
-
-    def __array__(self, dtype=None, copy=None):
-        return self.a if dtype is None else self.a.astype(dtype)
+_Key = StaticArray      # hashable static array (rotorjax._pytree.StaticArray)
 
 
 _MEMORY_BUDGET = 512 * 2**20      # bytes of eigen-workspace held at once by a sweep

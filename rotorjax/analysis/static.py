@@ -34,7 +34,7 @@ import jax
 import jax.numpy as jnp
 
 from .._config import require_x64
-from .._pytree import pytree_dataclass
+from .._pytree import StaticArray, pytree_dataclass
 from .._results import RESULTS, HasResult
 from .._validate import speeds_array
 from ..forces.linear import ForceElement
@@ -310,18 +310,7 @@ def _equilibrium(rotor, elements, speed, K, f0, t, q0, use_q0, tol, maxiter, U_n
                        residual=jnp.max(jnp.abs(R_of(q))))
 
 
-class _Key:
-    """Hashable wrapper of a numpy array, for static (compile-time) arguments."""
-
-    def __init__(self, a):
-        self.a = np.asarray(a)
-        self._h = hash((self.a.shape, self.a.tobytes()))
-
-    def __hash__(self):
-        return self._h
-
-    def __eq__(self, other):
-        return isinstance(other, _Key) and self.a.shape == other.a.shape and np.array_equal(self.a, other.a)
+_Key = StaticArray      # hashable static array (rotorjax._pytree.StaticArray)
 
 
 def _key(U):
