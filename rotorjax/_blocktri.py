@@ -241,13 +241,7 @@ def solve_once(blocks, rhs, lay, pivot=False):
     W = jnp.concatenate([W0[None], Ws[:-1]])
     z = jnp.concatenate([z0[None], zs])
 
-    def bwd(nxt, inp):
-        Wk, zk = inp
-        xk = zk - _mm(Wk, nxt)
-        return xk, xk
-
-    _, xs = jax.lax.scan(bwd, z[-1], (W, z[:-1]), reverse=True)
-    return _from_bvec(jnp.concatenate([xs, z[-1:]]), lay)
+    return _back_substitute(W, z, lay)
 
 
 def factor(blocks):
@@ -271,6 +265,17 @@ def factor(blocks):
     return jnp.concatenate([S0i[None], Sis]), jnp.concatenate([(_mm(S0i, U[0]))[None], Ws[:-1]]), L
 
 
+def _back_substitute(W, z, lay):
+    """Backward sweep of the block Thomas algorithm: ``x_{N-1} = z_{N-1}``, ``x_k = z_k - W_k x_{k+1}``."""
+    def bwd(nxt, inp):
+        Wk, zk = inp
+        xk = zk - _mm(Wk, nxt)
+        return xk, xk
+
+    _, xs = jax.lax.scan(bwd, z[-1], (W, z[:-1]), reverse=True)
+    return _from_bvec(jnp.concatenate([xs, z[-1:]]), lay)
+
+
 def solve(fac, rhs, lay):
     """``A^-1 rhs`` for the factors of :func:`factor`; ``rhs`` of length ``n`` (original ordering)."""
     Sinv, W, L = fac
@@ -288,11 +293,4 @@ def solve(fac, rhs, lay):
     _, zs = jax.lax.scan(fwd, z0, (Sinv[1:], L, r[1:]))
     z = jnp.concatenate([z0[None], zs])
 
-    # backward: x_{N-1} = z_{N-1}, x_k = z_k - W_k x_{k+1}
-    def bwd(nxt, inp):
-        Wk, zk = inp
-        xk = zk - _mm(Wk, nxt)
-        return xk, xk
-
-    _, xs = jax.lax.scan(bwd, z[-1], (W, z[:-1]), reverse=True)
-    return _from_bvec(jnp.concatenate([xs, z[-1:]]), lay)
+    return _back_substitute(W, z, lay)
