@@ -21,19 +21,39 @@ jax.config.update("jax_enable_x64", True)
 import rotorjax  # noqa: E402,F401
 
 
+#: clear JAX's in-memory compiled programs after a test module only above these (see below)
+_MAX_MAPPINGS = 30_000
+_MAX_RSS_BYTES = 1_500_000_000
+
+
+def _mappings_and_rss():
+    """(memory mappings, resident bytes) of this process; (0, 0) where /proc is not there."""
+    try:
+        with open("/proc/self/maps") as f:
+            maps = sum(1 for _ in f)
+        with open("/proc/self/statm") as f:
+            rss = int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except OSError:
+        return 0, 0
+    return maps, rss
+
+
 @pytest.fixture(autouse=True, scope="module")
 def _release_compiled_programs():
-    """Drop JAX's in-memory compiled programs after each test module.
+    """Drop JAX's in-memory compiled programs after a test module when the process holds too many.
 
     Every XLA CPU executable keeps its own memory mappings for as long as a jit cache holds it; the whole
     suite in one process compiles enough programs to pass the kernel's limit of 65,530 mappings per process
     (measured: 30,000 mappings a quarter of the way through), after which XLA crashes (an abort or a
-    segmentation fault inside the compilation cache). The persistent cache on disk is kept, so a module's
-    programs that another module needs again are reloaded, not recompiled.
+    segmentation fault inside the compilation cache). Clearing after every module made later modules
+    recompile the programs they share with earlier ones (the same example rotors, the same analyses), so the
+    caches are cleared only above ``_MAX_MAPPINGS`` mappings or ``_MAX_RSS_BYTES`` resident memory.
     """
     yield
-    jax.clear_caches()
-    gc.collect()
+    maps, rss = _mappings_and_rss()
+    if maps > _MAX_MAPPINGS or rss > _MAX_RSS_BYTES:
+        jax.clear_caches()
+        gc.collect()
 
 
 @pytest.fixture(autouse=True)

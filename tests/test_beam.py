@@ -22,6 +22,21 @@ def planar_frequencies(rotor, k):
     return wn[0::2]
 
 
+def element_frequencies(rotor, k):
+    """The same from the assembled ``M``, ``K`` alone (``K phi = w^2 M phi``, scipy's symmetric solver).
+
+    The convergence studies test the shaft element, not the eigensolver (``rj.modal`` on these beams is
+    used by the axial-load and torque tests below, and checked against the dense eig in
+    test_default_exact.py): one assembly per mesh, no modal program per mesh.
+    """
+    from scipy.linalg import eigh
+    s = rj.assemble(rotor, 0.0)
+    M, K = np.asarray(s.M), np.asarray(s.K)
+    np.testing.assert_allclose(K, K.T, rtol=0, atol=1e-12 * np.abs(K).max())
+    w2 = eigh(0.5 * (K + K.T), 0.5 * (M + M.T), eigvals_only=True, subset_by_index=[0, 2 * k - 1])
+    return np.sqrt(w2)[0::2]
+
+
 def euler_bernoulli(L, d, k, P=0.0):
     A, I = np.pi * d**2 / 4, np.pi * d**4 / 64
     b = np.arange(1, k + 1) * np.pi / L
@@ -49,7 +64,7 @@ def test_euler_bernoulli_fourth_order_convergence():
     L, d = 1.0, 0.02
     exact = euler_bernoulli(L, d, 3)
     ns = [4, 8, 16]
-    errs = np.array([np.abs(planar_frequencies(pinned_beam(n, L, d, shear=False, rotary_inertia=False), 3) - exact)
+    errs = np.array([np.abs(element_frequencies(pinned_beam(n, L, d, shear=False, rotary_inertia=False), 3) - exact)
                      / exact for n in ns])
     # cubic Hermite elements: frequency error O(h^4)
     slope = np.polyfit(np.log(ns), np.log(errs[:, 0]), 1)[0]
@@ -63,7 +78,7 @@ def test_timoshenko_frequency_equation_thick_beam():
     eb = euler_bernoulli(L, d, 3)
     assert np.min(np.abs(eb - exact) / exact) > 0.03    # the check can tell the theories apart
     ns = [20, 40, 80]
-    fe = np.array([planar_frequencies(pinned_beam(n, L, d), 3) for n in ns])
+    fe = np.array([element_frequencies(pinned_beam(n, L, d), 3) for n in ns])
     errs = np.abs(fe - exact) / exact
     # with constant shear strain per element (Nelson's interpolation) the frequency error is O(h^2)
     # once shear matters; measured slope and the Richardson extrapolation both check the limit

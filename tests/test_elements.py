@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 import rotorjax as rj
-from rotorjax.model.shaft import shaft_element_matrices, shear_coefficient
+from rotorjax.model.shaft import element_matrices, shaft_element_matrices, shear_coefficient, tapered_element_matrices
 
 from helpers import STEEL, compressor
 
@@ -31,6 +31,20 @@ def test_stiffness_matches_nelson_closed_form(di):
     phi = 12 * E * I / (kappa * G * A * L**2)
     K = nelson_stiffness(L, E * I, phi)
     np.testing.assert_allclose(m["K"], K, rtol=1e-12, atol=1e-12 * np.abs(K).max())
+
+
+@pytest.mark.parametrize("flags", [(1.0, 1.0, 1.0, 1.0, 0.0), (0.0, 1.0, 1.0, 1.0, 1.0), (1.0, 0.0, 0.0, 1.0, 1.0)])
+def test_quadrature_kernel_is_genta_gugliotta_conical_element(flags):
+    """The assembled kernel (5-point Gauss quadrature of the varying section) against Genta & Gugliotta's
+    (1988) closed-form conical element, for a hollow cone, a solid cone, and a uniform section (to rounding)."""
+    E, G, rho, added = 2.1e11, 8.1e10, 7800.0, 1.5
+    for L, dol, dil, dor, dir_ in [(0.3, 0.08, 0.02, 0.05, 0.01), (0.2, 0.05, 0.0, 0.09, 0.0),
+                                   (0.4, 0.06, 0.03, 0.06, 0.03)]:
+        q = element_matrices(L, dol, dil, dor, dir_, E, G, rho, added, 0.0, 0.0, *flags)
+        t = tapered_element_matrices(L, dol, dil, dor, dir_, E, G, rho, added, *flags)
+        for key in ("M", "G", "Kbs"):
+            ref = np.asarray(t[key])
+            np.testing.assert_allclose(q[key], ref, rtol=0, atol=1e-13 * np.abs(ref).max(), err_msg=key)
 
 
 def test_mass_matrix_closed_form_entries():

@@ -266,9 +266,9 @@ def _n_candidates(m, n_modes):
     return min(m, n_modes + max(4, n_modes // 2))
 
 
-def _campbell_arrays(rotor, speeds, n_modes, basis, ix, iy, batch):
+def _campbell_arrays(lm, speeds, n_modes, ix, iy, batch):
+    """The sweep on a built :class:`~rotorjax.analysis.linear.LinearModel` (its program is shared)."""
     ix, iy = np.asarray(ix), np.asarray(iy)
-    lm = linear_model(rotor, basis)
     n_cand = _n_candidates(lm.n, n_modes)
     f = lambda s: modal_core(lm, s, n_cand, ix, iy)
     if batch is None or batch >= speeds.shape[0]:
@@ -276,7 +276,7 @@ def _campbell_arrays(rotor, speeds, n_modes, basis, ix, iy, batch):
     else:
         r = jax.lax.map(f, speeds, batch_size=batch)
     # track in generalised coordinates: the reduced shapes are much shorter than the physical ones
-    order, mmin = track_modes(r["shapes"] if basis is None else r["zshapes"], n_modes, r["rigid"])
+    order, mmin = track_modes(r["shapes"] if lm.T is None else r["zshapes"], n_modes, r["rigid"])
     take = lambda a: jnp.take_along_axis(a, order, axis=1)
     lam = take(r["eigenvalues"])
     rigid = take(r["rigid"])
@@ -286,7 +286,7 @@ def _campbell_arrays(rotor, speeds, n_modes, basis, ix, iy, batch):
                 whirl=take(r["whirl"]), whirl_ratio=take(r["whirl_ratio"]), modes=shapes, mac_min=mmin)
 
 
-_campbell_jit = jax.jit(_campbell_arrays, static_argnums=(2, 4, 5, 6))
+_campbell_jit = jax.jit(_campbell_arrays, static_argnums=(2, 3, 4, 5))
 
 
 _DENSE_MAX = 64          # models with at most this many DOFs keep the dense eig (measured, benchmarks/campbell.py)
@@ -336,8 +336,7 @@ def _refined_impl(rotor, speeds, lam0, x0, ix, iy):
 _refined_jit = jax.jit(_refined_impl, static_argnums=(4, 5))
 
 
-def _dense_start_impl(rotor, speeds, n_cand, ix, iy):
-    lm = linear_model(rotor)
+def _dense_start_impl(lm, speeds, n_cand, ix, iy):
     r = jax.vmap(lambda s: modal_core(lm, s, n_cand, np.asarray(ix), np.asarray(iy)))(speeds)
     return r["eigenvalues"], r["shapes"]
 
@@ -354,7 +353,7 @@ def _fallback(rotor, speeds, out, x0, ix, iy):
     k = res.shape[1]
     pad = np.concatenate([bad, np.repeat(bad[-1:], -bad.size % 8)])
     n_cand = _n_candidates(rotor.n_dof, k)
-    lam_d, x_d = _dense_start_jit(rotor, speeds[pad], n_cand, ix, iy)
+    lam_d, x_d = _dense_start_jit(linear_model(rotor), speeds[pad], n_cand, ix, iy)
     S = np.asarray(jax.vmap(mac)(jnp.asarray(x0)[pad], x_d))                        # (nb, k, n_cand)
     pick = np.asarray(jax.vmap(lambda Si: _greedy_assign(Si, k))(jnp.asarray(S)))[:, :k]
     lam_s = np.take_along_axis(np.asarray(lam_d), pick, axis=1)
@@ -370,7 +369,7 @@ def _campbell_refined(rotor, speeds, n_modes, ix, iy, batch):
     """Default path above ``_DENSE_MAX`` DOFs: reduced sweep (Ritz basis) for starts and tracking,
     Newton refinement of the tracked pairs on the full banded model, dense fallback where needed."""
     T = ritz_basis(rotor, n_modes)
-    start = _campbell_jit(rotor, speeds, n_modes, T, ix, iy, batch)
+    start = _campbell_jit(linear_model(rotor, T), speeds, n_modes, ix, iy, batch)
     out = _refined_jit(rotor, speeds, start["eigenvalues"], start["modes"], ix, iy)
     traced = any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((rotor, speeds)))
     if not traced:
@@ -464,8 +463,8 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None, 
     m = rotor.n_dof if basis is None else basis.shape[1]
     if not 1 <= int(n_modes) <= m:
         raise ValueError(f"campbell.n_modes: must be between 1 and {m}, got {n_modes}")
-    require_mass(rotor, basis)
     how = resolve_method("campbell.method", method, rotor, basis)
+    require_mass(rotor, basis, mass=how == "refine")     # the dense and basis paths: linear_model checks it
     ix, iy = node_xy_index(rotor)
     if how == "refine":
         if batch is None:
@@ -474,7 +473,7 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None, 
     else:
         if batch is None:
             batch = _auto_batch(m, speeds.shape[0])
-        out = _campbell_jit(rotor, speeds, int(n_modes), basis, _Key(ix), _Key(iy), batch)
+        out = _campbell_jit(linear_model(rotor, basis), speeds, int(n_modes), _Key(ix), _Key(iy), batch)
     res = CampbellResult(topology=rotor.topology, speed_ratios=rotor.speed_ratios, method=how,
                          fingerprint=fingerprint(rotor, basis), **out)
     res = res.replace(result=_result_code(res))

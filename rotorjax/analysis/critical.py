@@ -27,8 +27,8 @@ from .._config import require_x64
 from .._pytree import pytree_dataclass
 from .._results import RESULTS, HasResult, ResultError, check_result
 from .._validate import grid, positive
-from .linear import linear_model, node_xy_index
-from .modal import STABILITY_TOL, modal_core, modal_quantities, whirl_of
+from .linear import linear_model, node_xy_index, state_matrix
+from .modal import STABILITY_TOL, _normalise, _select, modal_core, modal_quantities, whirl_of
 
 __all__ = ["CriticalSpeed", "critical_speeds", "excitations", "excitation_label", "ThresholdResult",
            "stability_threshold",
@@ -164,23 +164,38 @@ def excitations(harmonics, speed_ratios, where="critical_speeds.harmonics"):
 
 
 def _refine(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
-    """Safeguarded Newton on ``g = a Re(lambda) + b Im(lambda) - k Omega`` in [lo, hi]."""
+    """Safeguarded Newton on ``g = a Re(lambda) + b Im(lambda) - k Omega`` in [lo, hi].
 
-    def lam_of(s, ref):
-        r = modal_core(lm, s, n_cand, ix, iy)
-        from .campbell import mac
-        j = jnp.argmax(mac(ref[:, None], jax.lax.stop_gradient(r["shapes"]))[0])
-        return r["eigenvalues"][j], (r["shapes"][:, j], r["rigid"][j], r["whirl"][j])
+    The slope comes from first-order eigenvalue perturbation, ``d lambda_j / d Omega = (V^{-1} A'(Omega) V)_jj``
+    (Lancaster 1964; Wilkinson 1965, section 2.8) with one LU solve per step, instead of differentiating the
+    eigendecomposition: the refined roots are returned as numbers (never differentiated; the differentiable
+    roots are :mod:`rotorjax.design.sensitivity`), and a Newton loop without the eig derivative rule compiles
+    in a fraction of the time. ``a, b, k`` are traced, so critical speeds of every order and the threshold
+    speed share one compiled program.
+    """
+    from .campbell import mac
+    ixj, iyj = jnp.asarray(ix), jnp.asarray(iy)
+
+    def pick(s, ref):
+        A, dA = jax.jvp(lambda t: state_matrix(lm, t), (s,), (jnp.ones_like(s),))
+        w, V = jnp.linalg.eig(A)
+        idx, _ = _select(w, n_cand)
+        q = V[:lm.n, idx]
+        q = _normalise(q if lm.T is None else lm.T.astype(q.dtype) @ q)
+        j = jnp.argmax(mac(ref[:, None], q)[0])
+        col = idx[j]
+        dlam = jnp.linalg.solve(V, dA.astype(V.dtype) @ V[:, col])[col]
+        return w[col], dlam, q[:, j]
 
     def g_of(s, ref):
-        lam, aux = lam_of(s, ref)
-        return a * jnp.real(lam) + b * jnp.imag(lam) - k * s, (lam, aux)
+        lam, dlam, shape = pick(s, ref)
+        return a * jnp.real(lam) + b * jnp.imag(lam) - k * s, a * jnp.real(dlam) + b * jnp.imag(dlam) - k, shape
 
     g_lo = g_of(lo, ref)[0]
 
     def body(_, c):
         s, lo, hi, g_lo, ref = c
-        (g, (lam, (shape, _, _))), (dg, _) = _jvp(g_of, s, ref)
+        g, dg, shape = g_of(s, ref)
         same = jnp.sign(g) == jnp.sign(g_lo)
         lo2 = jnp.where(same, s, lo)
         hi2 = jnp.where(same, hi, s)
@@ -191,24 +206,18 @@ def _refine(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
         return s_new, lo2, hi2, g_lo2, shape
 
     s, lo, hi, _, ref = jax.lax.fori_loop(0, _NEWTON_ITERS, body, (s0, lo, hi, g_lo, ref))
-    lam, (shape, rigid, whirl) = lam_of(s, ref)
-    return s, lam, rigid, whirl
+    r = modal_core(lm, s, n_cand, ixj, iyj)
+    j = jnp.argmax(mac(ref[:, None], r["shapes"])[0])
+    return s, r["eigenvalues"][j], r["rigid"][j], r["whirl"][j]
 
 
-def _jvp(g_of, s, ref):
-    f = lambda t: g_of(t, ref)
-    (g, aux), (dg, _) = jax.jvp(f, (s,), (jnp.ones_like(s),))
-    return (g, aux), (dg, None)
-
-
-def _refine_all(rotor, basis, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
-    lm = linear_model(rotor, basis)
+def _refine_all(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
     ix, iy = np.asarray(ix), np.asarray(iy)
     f = jax.vmap(_refine, in_axes=(None, 0, 0, 0, 1, None, None, None, None, None, None))
     return f(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy)
 
 
-_refine_v = jax.jit(_refine_all, static_argnums=(6, 7, 9, 10, 11))
+_refine_v = jax.jit(_refine_all, static_argnums=(8, 9, 10))
 _PAD = 8      # brackets are padded to a multiple of this to limit recompilation
 
 
@@ -242,8 +251,8 @@ def _solve_brackets(rotor, res, basis, brackets, a, b, k):
     nb = len(brackets)
     npad = -nb % _PAD
     pad = lambda x: np.concatenate([x, np.repeat(x[-1:], npad, axis=0)], axis=0)
-    s, lam, rigid, whirl = _refine_v(rotor, basis, jnp.asarray(pad(lo)), jnp.asarray(pad(hi)), jnp.asarray(pad(s0)),
-                                     jnp.asarray(pad(ref.T).T), float(a), float(b), float(k), n_cand,
+    s, lam, rigid, whirl = _refine_v(linear_model(rotor, basis), jnp.asarray(pad(lo)), jnp.asarray(pad(hi)), jnp.asarray(pad(s0)),
+                                     jnp.asarray(pad(ref.T).T), jnp.float64(a), jnp.float64(b), jnp.float64(k), n_cand,
                                      _Key(ix), _Key(iy))
     return np.asarray(s)[:nb], np.asarray(lam)[:nb], np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j
 

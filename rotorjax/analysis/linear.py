@@ -68,6 +68,10 @@ def reduced_parts(rotor):
 def linear_model(rotor, basis=None):
     """Build the :class:`LinearModel` of a rotor, full or projected on ``basis``.
 
+    One compiled program per topology (and basis shape), shared by every analysis that starts from the
+    linear model (Campbell sweeps, modal analysis, critical speeds, the threshold speed and their
+    sensitivities), so a first call of each pays the assembly's compilation once between them.
+
     Parameters
     ----------
     rotor : Rotor
@@ -81,6 +85,12 @@ def linear_model(rotor, basis=None):
         condense them first (:func:`rotorjax.reduction.guyan`).
     """
     require_x64()
+    lm, mass_diag = _linear_model_jit(rotor, basis)
+    _check_mass(mass_diag)
+    return lm
+
+
+def _linear_model_impl(rotor, basis):
     d = reduced_parts(rotor)
     M, K, C, G, Kc1, P = d["M"], d["K"], d["C"], d["G"], d["Kc1"], d["P"]
     if basis is not None:
@@ -89,34 +99,38 @@ def linear_model(rotor, basis=None):
         P = P @ T
     else:
         T = None
-    _check_mass(M)
     lu = jax.scipy.linalg.lu_factor(M)
     solve = lambda X: jax.scipy.linalg.lu_solve(lu, X)
     m = M.shape[0]
     stacked = solve(jnp.concatenate([K, Kc1, C, G, P.T], axis=1))
     MiK, MiKc1, MiC, MiG, MiP = jnp.split(stacked, np.cumsum([m, m, m, m]), axis=1)
     return LinearModel(MiK=MiK, MiKc1=MiKc1, MiC=MiC, MiG=MiG, MiP=MiP, P=P, bearings=rotor.bearings,
-                       T=T, n_full=rotor.n_dof)
+                       T=T, n_full=rotor.n_dof), jnp.diagonal(M)
 
 
-def require_mass(rotor, basis=None):
+_linear_model_jit = jax.jit(_linear_model_impl)
+
+
+def require_mass(rotor, basis=None, mass=True):
     """Raise ``ValueError`` (outside jit) if the model's mass matrix has massless coordinates.
 
+    Also refuses a model too large for the dense analysis (:func:`rotorjax._limits.check_memory`).
+    ``mass=False`` skips the mass check, for callers that build :func:`linear_model` (which checks it).
     Does nothing when called under a JAX transformation (traced parameters).
     """
     from ..model.assembly import assemble
     check_memory("modal analysis", rotor.n_dof, "modal", None if basis is None else np.shape(basis)[-1])
-    if any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((rotor, basis))):
+    if not mass or any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((rotor, basis))):
         return
     M = assemble(rotor, 0.0).M
-    _check_mass(M if basis is None else basis.T @ M @ basis)
+    _check_mass(jnp.diagonal(M if basis is None else basis.T @ M @ basis))
 
 
-def _check_mass(M):
-    if isinstance(M, jax.core.Tracer):
+def _check_mass(mass_diag):
+    """Refuse massless generalised coordinates from the mass matrix's diagonal (concrete values only)."""
+    if isinstance(mass_diag, jax.core.Tracer):
         return
-    Mn = np.asarray(M)
-    d = np.diag(Mn)
+    d = np.asarray(mass_diag)
     if np.any(d <= 0):
         bad = np.nonzero(d <= 0)[0][:6].tolist()
         raise ValueError(

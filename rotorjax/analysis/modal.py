@@ -236,28 +236,27 @@ def modal(rotor, speed=0.0, n_modes=None, basis=None, method="auto"):
     n_modes = m if n_modes is None else int(n_modes)
     if not 1 <= n_modes <= m:
         raise ValueError(f"modal.n_modes: must be between 1 and {m}, got {n_modes}")
-    require_mass(rotor, basis)
     from .campbell import _Key, _campbell_refined, resolve_method
     how = resolve_method("modal.method", method, rotor, basis)
     if how == "refine" and n_modes == m and method == "auto":
         how = "dense"                       # all modes: the dense eig is the way
+    require_mass(rotor, basis, mass=how == "refine")     # the dense and basis paths: linear_model checks it
     ix, iy = node_xy_index(rotor)
     if how == "refine":
         sp = jnp.asarray(speed, dtype=float)
         out = _campbell_refined(rotor, sp[None], n_modes, _Key(ix), _Key(iy), None)
         one = {k: v[0] for k, v in out.items() if k not in ("speeds", "mac_min")}
         return ModalResult(topology=rotor.topology, speed=sp, valid=jnp.ones(n_modes, bool), method=how, **one)
-    out = _modal_jit(rotor, jnp.asarray(speed, dtype=float), n_modes, basis, _Key(ix), _Key(iy))
+    out = _modal_jit(linear_model(rotor, basis), jnp.asarray(speed, dtype=float), n_modes, _Key(ix), _Key(iy))
     return ModalResult(topology=rotor.topology, method="basis" if basis is not None else "dense", **out)
 
 
-def _modal_impl(rotor, speed, n_modes, basis, ix, iy):
+def _modal_impl(lm, speed, n_modes, ix, iy):
     ix, iy = np.asarray(ix), np.asarray(iy)
-    lm = linear_model(rotor, basis)
     r = modal_core(lm, speed, n_modes, ix, iy)
     wd, wn, zeta, ld = modal_quantities(r["eigenvalues"], r["rigid"])
     return dict(speed=speed, eigenvalues=r["eigenvalues"], wd=wd, wn=wn, damping_ratio=zeta, log_dec=ld,
                 whirl=r["whirl"], whirl_ratio=r["whirl_ratio"], modes=r["shapes"], valid=r["valid"])
 
 
-_modal_jit = jax.jit(_modal_impl, static_argnums=(2, 4, 5))
+_modal_jit = jax.jit(_modal_impl, static_argnums=(2, 3, 4))

@@ -82,9 +82,24 @@ def _g(rotor, speed, basis, target, a, b, k):
 
 
 def _newton(rotor, s0, lam0, basis, a, b, k):
+    """Newton on ``g(Omega) = a Re(lambda) + b Im(lambda) - k Omega`` following the eigenvalue nearest the last.
+
+    The primal only: the slope is first-order eigenvalue perturbation, ``d lambda_j / d Omega =
+    (V^{-1} A'(Omega) V)_jj`` (Lancaster 1964; Wilkinson 1965, section 2.8), one LU solve per step on the plain
+    LAPACK eigendecomposition, and the linear model is formed once, outside the loop; derivatives of the
+    root come from the implicit rule of :func:`_root`.
+    """
+    lm = linear_model(rotor, basis)
+
     def body(_, c):
         s, lam = c
-        (g, lam_new), (dg, _) = jax.jvp(lambda t: _g(rotor, t, basis, lam, a, b, k), (s,), (jnp.ones_like(s),))
+        A, dA = jax.jvp(lambda t: state_matrix(lm, t), (s,), (jnp.ones_like(s),))
+        w, V = jnp.linalg.eig(A)
+        j = _pick(w, lam)
+        lam_new = w[j]
+        dlam = jnp.linalg.solve(V, dA.astype(V.dtype) @ V[:, j])[j]
+        g = a * jnp.real(lam_new) + b * jnp.imag(lam_new) - k * s
+        dg = a * jnp.real(dlam) + b * jnp.imag(dlam) - k
         # guarded step: a zero or non-finite slope (or a non-finite residual) keeps the iterate instead
         # of producing NaN; the root is then checked by _checked_root
         ok = jnp.isfinite(g) & jnp.isfinite(dg) & (dg != 0)
@@ -92,7 +107,8 @@ def _newton(rotor, s0, lam0, basis, a, b, k):
         return s - step, jnp.where(jnp.isfinite(lam_new), lam_new, lam)
 
     s, lam = jax.lax.fori_loop(0, _ITERS, body, (s0, lam0))
-    return s, _g(rotor, s, basis, lam, a, b, k)[1]
+    w = jnp.linalg.eigvals(state_matrix(lm, s))
+    return s, w[_pick(w, lam)]
 
 
 @functools.partial(jax.custom_jvp, nondiff_argnums=(4, 5, 6))
@@ -103,17 +119,37 @@ def _root(rotor, basis, s0, lam0, a, b, k):
 
 @_root.defjvp
 def _root_jvp(a, b, k, primals, tangents):
+    """Implicit derivative of the root: ``d Omega = -(dg/dp . dp) / (dg/dOmega)``.
+
+    ``d lambda_j`` comes from first-order perturbation with the biorthogonal left and right eigenvectors of
+    the converged eigenvalue, ``d lambda_j = u_j^T dA v_j`` with ``u_j^T`` row ``j`` of ``V^{-1}`` (Lancaster
+    1964; the rule of :func:`rotorjax.linalg.eig` for a simple eigenvalue), so only the state matrix is
+    differentiated, not the eigendecomposition. For a repeated eigenvalue it is the diagonal of
+    ``V^{-1} dA V`` in LAPACK's basis: exact for perturbations that keep the eigenvalue repeated (see
+    :func:`eigenvalues_at`).
+    """
     rotor, basis, s0, lam0 = primals
     drotor, dbasis, _, _ = tangents
     s, lam = _root(rotor, basis, s0, lam0, a, b, k)
+    A = state_matrix(linear_model(rotor, basis), s)
+    w, V = jnp.linalg.eig(A)
+    j = _pick(w, lam)
+    v = V[:, j]
+    u = jnp.linalg.solve(V.T, jnp.zeros(w.shape, V.dtype).at[j].set(1.0))    # row j of V^{-1}
 
     def g_of(r, bs, t):
-        return _g(r, t, bs, lam, a, b, k)
+        dlam = u @ (state_matrix(linear_model(r, bs), t).astype(V.dtype) @ v)
+        return a * jnp.real(dlam) + b * jnp.imag(dlam) - k * t, dlam
 
     (_, _), (dg_p, dlam_p) = jax.jvp(lambda r, bs: g_of(r, bs, s), (rotor, basis), (drotor, dbasis))
     (_, _), (dg_s, dlam_s) = jax.jvp(lambda t: g_of(rotor, basis, t), (s,), (jnp.ones_like(s),))
     ds = -dg_p / dg_s
     return (s, lam), (ds, dlam_p + dlam_s * ds)
+
+
+# one compiled program per topology and line (a, b, k), reused by every later call (a Python loop over designs,
+# central differences) and by the transformations of it (the JVP and transpose of a jitted call are cached)
+_root_jit = jax.jit(_root, static_argnums=(4, 5, 6))
 
 
 def critical_speed(rotor, seed, basis=None, throw=True):
@@ -151,7 +187,7 @@ def critical_speed(rotor, seed, basis=None, throw=True):
     s0 = jnp.asarray(seed.speed, dtype=float)
     lam0 = jnp.asarray(-seed.damping_ratio * seed.frequency + 1j * seed.frequency)
     k = float(getattr(seed, "order", seed.harmonic))
-    s, lam = _root(rotor, basis, s0, lam0, 0.0, 1.0, k)
+    s, lam = _root_jit(rotor, basis, s0, lam0, 0.0, 1.0, k)
     return _checked_root(s, lam, 0.0, 1.0, k, "critical_speed", throw)[0]
 
 
@@ -208,7 +244,7 @@ def track_critical_speed(rotor, speed0, eigenvalue0, harmonic=1.0, basis=None, t
     require_x64()
     s0 = jnp.asarray(speed0, dtype=float)
     lam0 = jnp.asarray(eigenvalue0, dtype=complex)
-    return _checked_root(*_root(rotor, basis, s0, lam0, 0.0, 1.0, float(harmonic)), 0.0, 1.0, float(harmonic),
+    return _checked_root(*_root_jit(rotor, basis, s0, lam0, 0.0, 1.0, float(harmonic)), 0.0, 1.0, float(harmonic),
                          "track_critical_speed", throw)
 
 
@@ -231,4 +267,4 @@ def threshold_speed(rotor, seed, basis=None, throw=True):
         raise ValueError(f"threshold_speed.seed: needs a found threshold, got status {seed.status!r}")
     s0 = jnp.asarray(seed.speed, dtype=float)
     lam0 = jnp.asarray(1j * seed.whirl_frequency)
-    return _checked_root(*_root(rotor, basis, s0, lam0, 1.0, 0.0, 0.0), 1.0, 0.0, 0.0, "threshold_speed", throw)[0]
+    return _checked_root(*_root_jit(rotor, basis, s0, lam0, 1.0, 0.0, 0.0), 1.0, 0.0, 0.0, "threshold_speed", throw)[0]

@@ -22,7 +22,7 @@ from .._config import require_x64
 from .._pytree import Leaf, PyTree, pytree_dataclass
 from .bearing import bearing_blocks
 from .disk import disk_matrices
-from .shaft import shaft_element_matrices, tapered_element_matrices
+from .shaft import element_matrices
 
 from typing import TYPE_CHECKING
 
@@ -124,24 +124,12 @@ def _bearing_ports(idx):
 
 
 def _element_matrices(s):
-    """Element matrices of all shaft elements (vmapped kernels); tapered ones from the conical kernel.
-
-    The uniform kernel runs on the mid-length diameters (equal to the end ones for a
-    uniform element); where an element is tapered its ``M``, ``G`` and bending/shear
-    stiffness come from :func:`tapered_element_matrices` (Genta & Gugliotta 1988) and
-    its axial-load and torque terms from the uniform kernel.
-    """
-    do, di = s.outer_diameter + 0.5 * s.outer_taper, s.inner_diameter + 0.5 * s.inner_taper
-    u = jax.vmap(shaft_element_matrices)(
-        s.L, do, di, s.E, s.G, s.rho, s.added_mass, s.axial_force, s.torque,
-        s.shear, s.rotary_inertia, s.gyroscopic, s.inertia, s.hutchinson)
-    t = jax.vmap(tapered_element_matrices)(
+    """Element matrices of all shaft elements: one vmapped kernel, uniform and tapered alike
+    (:func:`rotorjax.model.shaft.element_matrices`, exact Gauss quadrature of the varying section)."""
+    return jax.vmap(element_matrices)(
         s.L, s.outer_diameter, s.inner_diameter, s.outer_diameter + s.outer_taper, s.inner_diameter + s.inner_taper,
-        s.E, s.G, s.rho, s.added_mass, s.shear, s.rotary_inertia, s.gyroscopic, s.inertia, s.hutchinson)
-    tap = ((s.outer_taper != 0) | (s.inner_taper != 0))[:, None, None]
-    return dict(M=jnp.where(tap, t["M"], u["M"]), G=jnp.where(tap, t["G"], u["G"]),
-                K=jnp.where(tap, t["Kbs"] + u["K"] - u["Kbs"], u["K"]), Kbs=jnp.where(tap, t["Kbs"], u["Kbs"]),
-                Kskew=u["Kskew"])
+        s.E, s.G, s.rho, s.added_mass, s.axial_force, s.torque,
+        s.shear, s.rotary_inertia, s.gyroscopic, s.inertia, s.hutchinson)
 
 
 def assemble_parts(rotor: "Rotor", speed: float | jax.Array | None = None) -> dict[str, jax.Array]:

@@ -25,7 +25,8 @@ from .._pytree import Leaf, PyTree, pytree_dataclass, static_field
 from .._validate import check, finite, integer, is_traced, nonnegative, positive, show
 from .material import Material
 
-__all__ = ["ShaftElement", "shaft_element_matrices", "shear_coefficient", "tapered_element_matrices"]
+__all__ = ["ShaftElement", "element_matrices", "shaft_element_matrices", "shear_coefficient",
+           "tapered_element_matrices"]
 
 # 5-point Gauss-Legendre on [0, 1]: exact for polynomials up to degree 9; the
 # products of the cubic shape functions are of degree 6 at most.
@@ -150,14 +151,37 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
         that internal damping adds ``eta_v Kbs`` to C and
         ``(eta_v Omega + eta_h') Kskew`` to K (thesis 000 eq. 3.48, 3.55).
     """
+    return element_matrices(L, do, di, do, di, E, G, rho, added_mass, axial_force, torque, shear, rotary_inertia,
+                            gyroscopic, inertia, hutchinson)
+
+
+def element_matrices(L, dol, dil, dor, dir_, E, G, rho, added_mass=0.0, axial_force=0.0, torque=0.0,
+                     shear=1.0, rotary_inertia=1.0, gyroscopic=1.0, inertia=1.0, hutchinson=0.0):
+    """Matrices of one uniform or linearly tapered Timoshenko element, by 5-point Gauss quadrature.
+
+    The section varies linearly in diameter from ``(dol, dil)`` to ``(dor, dir_)``, so ``A(s)`` is quadratic
+    and ``I(s)`` quartic in ``s``, and every integrand below (section property times two Nelson shape
+    functions, cubic at most) is a polynomial of degree 9 or less: 5-point Gauss-Legendre integrates the
+    matrices exactly. With the shear parameter ``phi`` of the mid-length section in the shape functions this
+    is Genta & Gugliotta's (1988) conical element (:func:`tapered_element_matrices`, their closed forms; the
+    tests check one against the other to rounding), and for ``dol == dor, dil == dir_`` Nelson's (1980)
+    uniform element. One kernel for both keeps the assembled program small (it compiles in about half the
+    time of a uniform and a tapered kernel side by side). Arguments and returns as in
+    :func:`shaft_element_matrices`; internal damping (``Kskew``) integrates the varying section too.
+    """
     nu = E / (2.0 * G) - 1.0
+    do, di = 0.5 * (dol + dor), 0.5 * (dil + dir_)                 # mid-length section: phi and kappa
     A = math.pi / 4.0 * (do**2 - di**2)
     I = math.pi / 64.0 * (do**4 - di**4)
     kappa = _kappa(nu, di / do, hutchinson)
     phi = shear * 12.0 * E * I / (kappa * G * A * L**2)
+    xi = jnp.asarray(_XI)
+    dog, dig = dol + xi * (dor - dol), dil + xi * (dir_ - dil)       # diameters at the Gauss points
+    Ag = math.pi / 4.0 * (dog**2 - dig**2)
+    Ig = math.pi / 64.0 * (dog**4 - dig**4)
 
     # shape functions at all Gauss points at once: each (4, n_gauss) -> interpolation rows (n_gauss, 8)
-    Nt, dNt, Nr, dNr = _shape(jnp.asarray(_XI), L, phi)
+    Nt, dNt, Nr, dNr = _shape(xi, L, phi)
     X, Y = Nt.T @ _SX, Nt.T @ _SY                  # x(s), y(s)
     dX, dY = dNt.T @ _SX, dNt.T @ _SY
     B, dB = Nr.T @ _SX, dNr.T @ _SX               # beta(s) and its derivative
@@ -165,23 +189,23 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
     w = jnp.asarray(_W) * L                        # quadrature weights on [0, L]
 
     def integ(c, P, Q):
-        """sum_g w_g c P_g^T Q_g for rows P, Q (n_gauss, 8)."""
-        return c * jnp.einsum("g,gi,gj->ij", w, P, Q)
+        """sum_g w_g c_g P_g^T Q_g for rows P, Q (n_gauss, 8) and a coefficient (scalar or per point)."""
+        return jnp.einsum("g,gi,gj->ij", w * c, P, Q)
 
     # kinetic energy, thesis 000 eq. 3.31-3.33
-    M = (integ(rho * A + added_mass, X, X) + integ(rho * A + added_mass, Y, Y)
-         + integ(rotary_inertia * rho * I, A_, A_) + integ(rotary_inertia * rho * I, B, B))
+    mt, mr = rho * Ag + added_mass, rotary_inertia * rho * Ig
+    M = integ(mt, X, X) + integ(mt, Y, Y) + integ(mr, A_, A_) + integ(mr, B, B)
     # gyroscopic: G = R - R^T with R = Ip int Nr_alpha^T Nr_beta (eq. 3.33, 3.48); Ip = 2 rho I per length
-    R = integ(gyroscopic * 2.0 * rho * I, A_, B)
+    R = integ(gyroscopic * 2.0 * rho * Ig, A_, B)
     Gy = R - R.T
     # bending: curvature vector (x'', y'') = (beta', -alpha');  shear strain (x' - beta, y' + alpha)  (eq. 3.38-3.42)
-    Kb = integ(E * I, dB, dB) + integ(E * I, dA, dA)
+    EI, kGA = E * Ig, kappa * G * Ag
+    Kb = integ(EI, dB, dB) + integ(EI, dA, dA)
     Sx, Sy = dX - B, dY + A_
-    Ks = integ(kappa * G * A, Sx, Sx) + integ(kappa * G * A, Sy, Sy)
+    Ks = integ(kGA, Sx, Sx) + integ(kGA, Sy, Sy)
     # internal damping in the rotating frame: stress rate ~ (k' - Omega J k), J = [[0, -1], [1, 0]]
     # (eq. 3.36-3.48): -int D^T J D = int (D1^T D2 - D2^T D1) for D = (D1, D2)
-    Kskew = (integ(E * I, dB, -dA) - integ(E * I, -dA, dB)
-             + integ(kappa * G * A, Sx, Sy) - integ(kappa * G * A, Sy, Sx))
+    Kskew = integ(EI, dB, -dA) - integ(EI, -dA, dB) + integ(kGA, Sx, Sy) - integ(kGA, Sy, Sx)
     # axial load P (tension positive): 1/2 P int (x'^2 + y'^2)  (eq. 3.49-3.51)
     Kp = integ(axial_force, dX, dX) + integ(axial_force, dY, dY)
     # axial torque: 1/2 T int (x' y'' - y' x'') with x'' ~ beta', y'' ~ -alpha'  (eq. 3.52-3.53)
@@ -432,25 +456,13 @@ class ShaftElement(PyTree):
         return bool(float(d[0]) != float(d[1]) or float(d[2]) != float(d[3]))
 
     def matrices(self):
-        """Element matrices of :func:`shaft_element_matrices` for this element.
-
-        A tapered element's ``M``, ``G`` and ``Kbs`` are those of
-        :func:`tapered_element_matrices`; its axial-load and torque terms are those of
-        the uniform element of the mid-length section.
-        """
+        """Element matrices of this element (:func:`element_matrices`: uniform or tapered)."""
         m = self.material
         h = float(self.shear_method == "hutchinson")
         flags = (float(self.shear), float(self.rotary_inertia), float(self.gyroscopic), float(self.inertia))
-        do = 0.5 * (self.outer_diameter + self.outer_diameter_right)
-        di = 0.5 * (self.inner_diameter + self.inner_diameter_right)
-        u = shaft_element_matrices(self.L, do, di, m.E, m.G, m.rho, self.added_mass, self.axial_force,
-                                   self.torque, *flags, hutchinson=h)
-        if self.tapered is False:
-            return u
-        t = tapered_element_matrices(self.L, self.outer_diameter, self.inner_diameter, self.outer_diameter_right,
-                                     self.inner_diameter_right, m.E, m.G, m.rho, self.added_mass, *flags,
-                                     hutchinson=h)
-        return {"M": t["M"], "G": t["G"], "K": t["Kbs"] + u["K"] - u["Kbs"], "Kbs": t["Kbs"], "Kskew": u["Kskew"]}
+        return element_matrices(self.L, self.outer_diameter, self.inner_diameter, self.outer_diameter_right,
+                                self.inner_diameter_right, m.E, m.G, m.rho, self.added_mass, self.axial_force,
+                                self.torque, *flags, hutchinson=h)
 
     @property
     def mass(self):
