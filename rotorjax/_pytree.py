@@ -94,7 +94,14 @@ def pytree_dataclass(cls: Any = None, *, static: tuple = ()) -> Any:
                 raise TypeError(f"{cls.__name__}.replace: unknown fields {sorted(changes)}")
             return obj
 
+        def __reduce__(self):
+            """Pickle field by field: constructors that validate or take build arguments (``Rotor``) cannot
+            be re-run by the default protocol, so a model could not be sent to a worker process."""
+            return _rebuild, (cls, {n: getattr(self, n) for n in names})
+
         cls.replace = replace
+        if "__reduce__" not in cls.__dict__:
+            cls.__reduce__ = __reduce__
         cls._static_fields = meta
         cls._data_fields = data
         return cls
@@ -102,6 +109,14 @@ def pytree_dataclass(cls: Any = None, *, static: tuple = ()) -> Any:
     if cls is not None:
         return wrap(cls)
     return wrap
+
+
+def _rebuild(cls, state):
+    """Unpickle a :func:`pytree_dataclass` (see its ``__reduce__``)."""
+    obj = object.__new__(cls)
+    for k, v in state.items():
+        object.__setattr__(obj, k, v)
+    return obj
 
 
 class StaticArray:

@@ -51,7 +51,7 @@ _GAP_TOL = 1e-9
 
 
 @jax.custom_jvp
-def eig(A):
+def _eig(A):
     """Eigenvalues and right eigenvectors of a real square matrix, differentiable.
 
     Parameters
@@ -135,7 +135,7 @@ def _split_any(P, w):
 
 
 _split_p = Primitive("rotorjax_degenerate_eig_split")
-_split_p.def_impl(_split_any)
+_split_p.def_impl(jax.jit(_split_any))       # evaluated outside jit: one compiled program, not op by op
 _split_p.def_abstract_eval(lambda P, w: jax.core.ShapedArray(w.shape, P.dtype))
 mlir.register_lowering(_split_p, mlir.lower_fun(_split_any, multiple_results=False))
 
@@ -174,10 +174,10 @@ ad.primitive_jvps[_split_p] = _split_jvp
 batching.primitive_batchers[_split_p] = _split_batch
 
 
-@eig.defjvp
+@_eig.defjvp
 def _eig_jvp(primals, tangents):
     (A,), (dA,) = primals, tangents
-    w, V = eig(A)
+    w, V = _eig(A)
     dA = dA.astype(V.dtype)
     P = jnp.linalg.solve(V, dA @ V)          # V^{-1} dA V
     S = _clusters(w)
@@ -189,3 +189,9 @@ def _eig_jvp(primals, tangents):
     # keep the unit-norm convention to first order: remove d(|v|) along v
     dV = dV - V * jnp.real(jnp.sum(jnp.conj(V) * dV, axis=0))[None, :]
     return (w, V), (dw, dV)
+
+
+# jitted, so that an eager call or an eager jax.jvp / jax.grad of one (a Python loop over designs, a test)
+# compiles the decomposition and its derivative rule once per shape instead of dispatching them op by op
+eig = jax.jit(_eig)
+eig.__doc__ = _eig.__doc__

@@ -78,10 +78,10 @@ def test_dask_local_cluster(tmp_path):
 
 
 def test_rotor_pickles_for_worker_processes():
-    """Executors ship fn with the nominal model inside: a Rotor must survive (cloud)pickle."""
+    """Executors ship fn with the nominal model inside: a Rotor must survive (cloud)pickle (the model layer's
+    own ``__reduce__``, with no import of rotorjax.uq)."""
     import pickle
     import rotorjax as rj
-    import rotorjax.uq.executors  # noqa: F401  (registers the pickling of Rotor)
     steel = rj.Material(E=211e9, rho=7810.0, nu=0.3)
     rot = rj.Rotor([rj.ShaftElement(L=0.25, outer_diameter=0.05, inner_diameter=0.0, material=steel)] * 2,
                    [rj.Disk(node=1, m=5.0, Id=0.02, Ip=0.04)], [rj.Bearing(node=0, kxx=1e6), rj.Bearing(node=2, kxx=1e6)])

@@ -15,8 +15,6 @@ Install the cluster engine with ``pip install rotorjax[dask]``; see ``docs/uq.md
 from __future__ import annotations
 
 import concurrent.futures as cf
-import copyreg
-import dataclasses
 import os
 
 import numpy as np
@@ -24,27 +22,6 @@ import numpy as np
 from ._batch import evaluate
 
 __all__ = ["run_chunks", "dask_client_of", "enable_compilation_cache"]
-
-
-def _rebuild(cls, state):
-    obj = object.__new__(cls)
-    for k, v in state.items():
-        object.__setattr__(obj, k, v)
-    return obj
-
-
-def _reduce_fields(obj):
-    """Pickle a frozen dataclass field by field: ``Rotor.__new__`` needs its build arguments, so the default
-    protocol (``cls.__new__(cls)``) fails and a model could not be shipped to a worker process."""
-    return _rebuild, (type(obj), {f.name: getattr(obj, f.name) for f in dataclasses.fields(obj)})
-
-
-def _register_pickling():
-    from ..model.rotor import Rotor
-    copyreg.pickle(Rotor, _reduce_fields)
-
-
-_register_pickling()
 
 
 def dask_client_of(executor):

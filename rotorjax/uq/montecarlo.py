@@ -17,13 +17,12 @@ many were excluded.
 """
 from __future__ import annotations
 
-import sys
-import time
 
 import numpy as np
 import jax
 
 from .._pytree import pytree_dataclass
+from ..progress import as_progress
 from .._results import RESULTS, HasResult
 from . import statistics as _stats
 from .distributions import as_joint
@@ -110,36 +109,6 @@ def chunk_germs(joint, n, key, method, chunk_size):
     return [xi[c * chunk_size:(c + 1) * chunk_size] for c in range(n_chunks)]
 
 
-class _Meter:
-    """tqdm progress bar when available, else a text meter on stderr."""
-
-    def __init__(self, total, enabled, desc="monte carlo"):
-        self.bar, self.enabled, self.total, self.done, self.t0 = None, enabled, total, 0, time.perf_counter()
-        if not enabled:
-            return
-        try:
-            from tqdm.auto import tqdm
-            self.bar = tqdm(total=total, desc=desc, unit="sample")
-        except ImportError:
-            pass
-
-    def update(self, k):
-        self.done += k
-        if not self.enabled:
-            return
-        if self.bar is not None:
-            self.bar.update(k)
-        else:
-            rate = self.done / max(time.perf_counter() - self.t0, 1e-9)
-            print(f"\r{self.done}/{self.total} samples ({rate:.0f}/s)", end="", file=sys.stderr, flush=True)
-
-    def close(self):
-        if self.bar is not None:
-            self.bar.close()
-        elif self.enabled:
-            print(file=sys.stderr)
-
-
 def monte_carlo(fn, distributions, n, key, *, method="mc", batch_size=64, chunk_size=1024, has_result=False,
                 devices="auto", executor=None, cache_dir=None, progress=False):
     """Monte Carlo propagation of parameter uncertainty through ``fn``.
@@ -173,8 +142,9 @@ def monte_carlo(fn, distributions, n, key, *, method="mc", batch_size=64, chunk_
     cache_dir : str, optional
         Persistent compilation cache of the executor's workers (default: this process's
         ``jax_compilation_cache_dir``, else ``$ROTORJAX_CACHE_DIR``).
-    progress : bool
-        Show a progress bar (tqdm, else a text meter).
+    progress : bool, str or rotorjax.progress meter
+        Progress over samples (:func:`rotorjax.progress.as_progress`: ``True``/``'text'`` a text bar,
+        ``'tqdm'`` a tqdm bar, or a meter); silent by default.
 
     Returns
     -------
@@ -189,19 +159,21 @@ def monte_carlo(fn, distributions, n, key, *, method="mc", batch_size=64, chunk_
         raise ValueError(f"fn: expected a callable fn(params) -> outputs, got {type(fn).__name__}")
     joint = as_joint(distributions)
     chunks = chunk_germs(joint, n, key, method, chunk_size)
-    meter = _Meter(n, progress)
-    try:
+    done = [0]
+    with as_progress(progress).start(n, "monte carlo") as bar:
+        def advance(rows):
+            done[0] += int(rows)
+            bar.set(done[0])
+
         if executor is None:
             parts = []
             for xi in chunks:
                 parts.append(evaluate(fn, joint, xi, batch_size, has_result, devices, pad_to=min(n, chunk_size)))
-                meter.update(xi.shape[0])
+                advance(xi.shape[0])
         else:
             parts = run_chunks(executor, fn, joint, chunks, batch_size=batch_size, has_result=has_result,
-                               devices=devices, pad_to=min(n, chunk_size), on_done=meter.update,
+                               devices=devices, pad_to=min(n, chunk_size), on_done=advance,
                                cache_dir=cache_dir)
-    finally:
-        meter.close()
     cat = lambda *a: np.concatenate(a, axis=0)   # noqa: E731
     params = jax.tree_util.tree_map(cat, *[p[0] for p in parts])
     outputs = jax.tree_util.tree_map(cat, *[p[1] for p in parts])
