@@ -54,8 +54,8 @@ import jax  # noqa: E402
 import jax.monitoring  # noqa: E402
 
 import rotorjax as rj  # noqa: E402
-from rotorjax.analysis.forced import frequency_response, unbalance_response  # noqa: E402
-from rotorjax.analysis.unbalance import Unbalance  # noqa: E402
+from rotorjax.analysis.linear.forced import frequency_response, unbalance_response  # noqa: E402
+from rotorjax.analysis.linear.unbalance import Unbalance  # noqa: E402
 from _common import (COMPILE, SHAFT, build_rotor as _build, disk_nodes, fmt, ratio,  # noqa: E402
                      ross_disks, ross_python, run_ross_script, subset, wall)
 

@@ -12,7 +12,7 @@ from .reduction import guyan, modal_basis
 from .units import hz_to_rads, rads_to_hz, rads_to_rpm, rpm_to_rads
 
 from ._results import RESULTS, ResultError, ResultWarning
-from .analysis.modal import STABILITY_TOL
+from .analysis.linear.modal import STABILITY_TOL
 
 __version__ = "0.1.0"
 
@@ -32,9 +32,9 @@ __all__ += ["FRFResult", "ForcedResponse", "Peak", "Unbalance", "frequency_respo
 
 # transient response, nonlinear bearing forces, static equilibrium and linearisation, signal processing
 from . import forces  # noqa: E402
-from .analysis.static import (Equilibrium, bearing_tables, linearize_element, linearized_bearings,  # noqa: E402
+from .analysis.time.ports import (Equilibrium, bearing_tables, linearize_element, linearized_bearings,  # noqa: E402
                               linearized_rotor, static_equilibrium)
-from .analysis.transient import (TransientResult, coast_down, highest_frequency, run_up, transient,  # noqa: E402
+from .analysis.time.transient import (TransientResult, coast_down, highest_frequency, run_up, transient,  # noqa: E402
                                  transient_basis)
 
 __all__ += ["forces", "signal", "Equilibrium", "bearing_tables", "linearize_element", "linearized_bearings",
@@ -42,7 +42,7 @@ __all__ += ["forces", "signal", "Equilibrium", "bearing_tables", "linearize_elem
             "transient", "transient_basis"]
 
 # moving base: ground motion and aircraft manoeuvres
-from .analysis.base_motion import (BaseMotion, base_motion_force, base_motion_load, base_motion_matrices,  # noqa: E402
+from .analysis.base.base_motion import (BaseMotion, base_motion_force, base_motion_load, base_motion_matrices,  # noqa: E402
                                    base_transient, kanai_tajimi, manoeuvre, manoeuvre_campbell, manoeuvre_static,
                                    manoeuvre_system, read_ground_motion_csv)
 
@@ -51,7 +51,7 @@ __all__ += ["BaseMotion", "base_motion_force", "base_motion_load", "base_motion_
             "read_ground_motion_csv"]
 
 # seismic outputs and the rigid-body rotor of paper 003
-from .analysis.seismic import (RigidRotor, SeismicResult, bearing_response, mass_properties, rigid_basis,  # noqa: E402
+from .analysis.base.seismic import (RigidRotor, SeismicResult, bearing_response, mass_properties, rigid_basis,  # noqa: E402
                                rigid_rotor, rocking_from_translation, seismic_response)
 
 __all__ += ["RigidRotor", "SeismicResult", "bearing_response", "mass_properties", "rigid_basis", "rigid_rotor",

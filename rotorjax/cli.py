@@ -317,8 +317,8 @@ def _cmd_unbalance(args):
 
 
 def _cmd_transient(args):
-    from .analysis.speed import run_up
-    from .analysis.transient import transient
+    from .analysis.time.speed import run_up
+    from .analysis.time.transient import transient
     from .design.api684 import standard_unbalances
     from .units import from_rads, to_rads
     rotor = _load(args.model)

@@ -24,7 +24,7 @@ import jax.numpy as jnp
 
 from ._config import require_x64
 from .model.assembly import assemble
-from .analysis.linear import _port_matrix
+from .analysis.linear.state_space import _port_matrix
 
 __all__ = ["guyan", "modal_basis"]
 

@@ -105,7 +105,7 @@ def test_rk4_flags_step_outside_damped_stability_region():
     """Two short journal bearings, gravity, unbalance: dt * w_max = 2.44 passes the undamped check, but the
     film damping gives lambda = -4.6e5 1/s (dt |lambda| = 21.5): RK4 returned 'ok' with eccentricity 0.49
     instead of 0.65 (Newmark at dt = 1e-5 s: 0.6522; RK4 at dt = 2.2e-6 s: 0.6523). Now: inaccurate_step."""
-    from rotorjax.analysis.rk4 import highest_frequency, linearised_eigenvalues, rk4_step_in_doubt
+    from rotorjax.analysis.time.rk4 import highest_frequency, linearised_eigenvalues, rk4_step_in_doubt
     r, jb = _journal_case()
     W = 300.0
     q0 = np.asarray(rj.static_equilibrium(r, jb, speed=W, gravity=9.81).q)

@@ -12,9 +12,9 @@ import pytest
 
 import rotorjax as rj
 from rotorjax import _banded
-from rotorjax.analysis._dynamic_stiffness import band_structure, solver_parts
-from rotorjax.analysis.forced import frequency_response, harmonic_response, unbalance_response
-from rotorjax.analysis.unbalance import Unbalance
+from rotorjax.analysis.linear._dynamic_stiffness import band_structure, solver_parts
+from rotorjax.analysis.linear.forced import frequency_response, harmonic_response, unbalance_response
+from rotorjax.analysis.linear.unbalance import Unbalance
 
 from helpers import STEEL
 

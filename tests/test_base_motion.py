@@ -1,4 +1,4 @@
-"""Moving-base formulation (rotorjax.analysis.base_motion): element kernel against direct quadrature and
+"""Moving-base formulation (rotorjax.analysis.base.base_motion): element kernel against direct quadrature and
 paper 004 eq. 7, rigid-body loads, transient under ground translation, static offsets under overload,
 Jeffcott rotors on rotating bases against closed forms, manoeuvre presets, Campbell of the augmented
 system, gradients, ground-motion input and bad input."""
@@ -10,9 +10,9 @@ import jax.numpy as jnp
 import pytest
 
 import rotorjax as rj
-from rotorjax.analysis import base_motion as bm
-from rotorjax.analysis.static import gravity_load, static_equilibrium
-from rotorjax.analysis.transient import transient
+from rotorjax.analysis.base import base_motion as bm
+from rotorjax.analysis.time.ports import gravity_load, static_equilibrium
+from rotorjax.analysis.time.transient import transient
 from rotorjax.model.shaft import _SX, _SY, _shape, shear_coefficient
 
 from helpers import STEEL, compressor

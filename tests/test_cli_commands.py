@@ -73,7 +73,7 @@ def test_transient_constant_speed_orbit_waterfall_and_progress(capsys, tmp_path)
     assert orbit.stat().st_size > 10_000 and wf.stat().st_size > 10_000
     # the same run from the library: the printed amplitude matches
     import rotorjax as rj
-    from rotorjax.analysis.transient import transient
+    from rotorjax.analysis.time.transient import transient
     rotor = load_model(COMPRESSOR)
     t = np.linspace(0, 0.4, 401)
     res = transient(rotor, t, speed=float(to_rads(3000.0, "rpm")), unbalance=[rj.Unbalance(node=3, amount=1e-4)],

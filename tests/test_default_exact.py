@@ -15,7 +15,7 @@ from rotorjax._results import RESULTS
 
 from helpers import STEEL, compressor
 
-cm = importlib.import_module("rotorjax.analysis.campbell")
+cm = importlib.import_module("rotorjax.analysis.linear.campbell")
 
 
 def _state_eigs(rotor, speed):

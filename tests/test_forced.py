@@ -18,8 +18,8 @@ import pytest
 from scipy.optimize import brentq
 
 import rotorjax as rj
-from rotorjax.analysis.forced import frequency_response, harmonic_response, unbalance_response
-from rotorjax.analysis.unbalance import Unbalance, api684_required_margin, peaks, unbalance_load
+from rotorjax.analysis.linear.forced import frequency_response, harmonic_response, unbalance_response
+from rotorjax.analysis.linear.unbalance import Unbalance, api684_required_margin, peaks, unbalance_load
 
 from helpers import STEEL
 
@@ -238,7 +238,7 @@ def test_vmap_sweep_equals_loop_and_numpy_solve_with_tabulated_bearings():
     bat = unbalance_response(ROTOR, speeds, UNB, batch=2)
     np.testing.assert_allclose(np.asarray(bat.response), np.asarray(res.response), rtol=0,
                                atol=1e-13 * np.abs(np.asarray(res.response)).max())
-    from rotorjax.analysis.forced import _unbalance_jit
+    from rotorjax.analysis.linear.forced import _unbalance_jit
     n0 = _unbalance_jit._cache_size()
     unbalance_response(ROTOR.with_bearing(0, cxx=jnp.asarray([1.0, 2.0, 3.0])), speeds + 1.0, UNB)
     assert _unbalance_jit._cache_size() == n0                   # new numbers, same topology: no recompile

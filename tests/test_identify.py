@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 import rotorjax as rj
-from rotorjax.analysis.forced import unbalance_response
-from rotorjax.analysis.unbalance import Unbalance
+from rotorjax.analysis.linear.forced import unbalance_response
+from rotorjax.analysis.linear.unbalance import Unbalance
 from rotorjax.design.identify import (COEFFS, UnbalanceMeasurement, identify_bearings, read_unbalance_csv,
                                       write_unbalance_csv)
 

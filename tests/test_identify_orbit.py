@@ -9,9 +9,9 @@ import jax
 import pytest
 
 import rotorjax as rj
-from rotorjax.analysis.static import linearize_element, static_equilibrium
-from rotorjax.analysis.transient import transient
-from rotorjax.analysis.unbalance import Unbalance
+from rotorjax.analysis.time.ports import linearize_element, static_equilibrium
+from rotorjax.analysis.time.transient import transient
+from rotorjax.analysis.linear.unbalance import Unbalance
 from rotorjax.design import (OrbitMeasurement, identify_bearings, identify_bearings_orbit, orbit_residuals,
                              read_orbit_csv, write_orbit_csv)
 from rotorjax.design.identify import COEFFS

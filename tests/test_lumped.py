@@ -4,7 +4,7 @@ import jax.numpy as jnp
 import pytest
 
 import rotorjax as rj
-from rotorjax.analysis.modal import whirl_of
+from rotorjax.analysis.linear.modal import whirl_of
 
 from helpers import rel
 

@@ -18,9 +18,9 @@ import jax
 import jax.numpy as jnp
 import pytest
 
-from rotorjax.analysis import base_motion as bm
-from rotorjax.analysis.static import static_equilibrium
-from rotorjax.analysis.transient import Unbalance, transient
+from rotorjax.analysis.base import base_motion as bm
+from rotorjax.analysis.time.ports import static_equilibrium
+from rotorjax.analysis.time.transient import Unbalance, transient
 from rotorjax.forces import intershaft_ball_bearing
 from rotorjax.io import load_model, model_from_dict
 from rotorjax.model.assembly import assemble

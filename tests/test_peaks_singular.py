@@ -12,8 +12,8 @@ import math
 import numpy as np
 
 import rotorjax as rj
-from rotorjax.analysis.forced import unbalance_response
-from rotorjax.analysis.unbalance import Unbalance, peaks
+from rotorjax.analysis.linear.forced import unbalance_response
+from rotorjax.analysis.linear.unbalance import Unbalance, peaks
 
 from helpers import STEEL
 

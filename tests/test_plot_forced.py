@@ -11,10 +11,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 import rotorjax as rj  # noqa: E402
-from rotorjax.analysis.critical import CriticalSpeed  # noqa: E402
-from rotorjax.analysis.forced import frequency_response, unbalance_response  # noqa: E402
+from rotorjax.analysis.linear.critical import CriticalSpeed  # noqa: E402
+from rotorjax.analysis.linear.forced import frequency_response, unbalance_response  # noqa: E402
 from helpers import lines  # noqa: E402
-from rotorjax.analysis.unbalance import Unbalance, peaks  # noqa: E402
+from rotorjax.analysis.linear.unbalance import Unbalance, peaks  # noqa: E402
 from rotorjax.plot.forced import plot_bode, plot_frf, plot_orbit, plot_polar  # noqa: E402
 
 from helpers import compressor  # noqa: E402

@@ -8,7 +8,7 @@ import jax
 import jax.numpy as jnp
 import pytest
 
-from rotorjax.analysis.transient import transient
+from rotorjax.analysis.time.transient import transient
 from rotorjax.progress import NoProgress, TextProgress, TqdmProgress, as_progress
 
 from helpers import compressor

@@ -1,4 +1,4 @@
-"""Seismic outputs (rotorjax.analysis.seismic): bearing reactions against K u + C u' from the stored states,
+"""Seismic outputs (rotorjax.analysis.base.seismic): bearing reactions against K u + C u' from the stored states,
 reaction balance under slow base acceleration, the rigid model against closed forms and the stiff-beam
 limit, clearance / film-thickness bookkeeping on a known signal, bad input, and the paper 003 notebook."""
 import numpy as np
@@ -6,8 +6,8 @@ import jax.numpy as jnp
 import pytest
 
 import rotorjax as rj
-from rotorjax.analysis import seismic as S
-from rotorjax.analysis.base_motion import BaseMotion
+from rotorjax.analysis.base import seismic as S
+from rotorjax.analysis.base.base_motion import BaseMotion
 
 from test_notebooks import run_notebook
 

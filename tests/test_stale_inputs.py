@@ -39,7 +39,7 @@ def test_stability_tolerance_shared():
     assert not np.asarray(c.unstable).any()
     lam = np.array([1e-3 + 100j, 2e-8 + 100j, -1.0 + 100j, 1e-4 + 0j])
     wn = np.array([100.0, 100.0, 100.0, 0.0])
-    np.testing.assert_array_equal(importlib.import_module("rotorjax.analysis.modal").unstable_mask(lam, wn), [True, False, False, False])
+    np.testing.assert_array_equal(importlib.import_module("rotorjax.analysis.linear.modal").unstable_mask(lam, wn), [True, False, False, False])
 
 
 def test_coarse_grid_tracking_is_flagged():

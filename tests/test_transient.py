@@ -12,7 +12,7 @@ import scipy.integrate
 import scipy.linalg
 
 import rotorjax as rj
-from rotorjax.analysis.transient import Unbalance, run_up, transient, transient_basis
+from rotorjax.analysis.time.transient import Unbalance, run_up, transient, transient_basis
 from rotorjax.forces import SqueezeFilmDamper
 
 from helpers import STEEL, compressor
@@ -194,7 +194,7 @@ def test_modal_reduction_accuracy_with_nonlinear_sfds():
 def test_new_numbers_reuse_the_compiled_run():
     """Only numbers change (speed, unbalance amount and phase, SFD viscosity, start angle): the reduced SFD run
     of the test above is reused, nothing is compiled again, and the response does change."""
-    from rotorjax.analysis import transient as tr
+    from rotorjax.analysis.time import transient as tr
     first = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=[Unbalance(UNB_NODE, 2e-3)], basis=SFD_BASIS,
                       **SFD_KW)
     n_plant, n_run = tr._plant_jit._cache_size(), tr._impl_jit._cache_size()
@@ -303,7 +303,7 @@ def test_bad_input_is_refused_with_clear_errors():
 # ------------------------------------------------------------------------------------------ signal, plots
 def _synthetic_result(w=100.0, n=4001, T=2.0):
     """A TransientResult built by hand: node 0 whirls forward (radius 30 um at w) plus 10 um backward at 2.5 w."""
-    from rotorjax.analysis.transient import TransientResult
+    from rotorjax.analysis.time.transient import TransientResult
     t = np.linspace(0.0, T, n)
     x = 30e-6 * np.cos(w * t) + 10e-6 * np.cos(2.5 * w * t)
     y = 30e-6 * np.sin(w * t) - 10e-6 * np.sin(2.5 * w * t)

@@ -37,7 +37,7 @@ import math
 import numpy as np
 import jax.numpy as jnp
 
-from ..analysis.modal import modal
+from ..analysis.linear.modal import modal
 from .leakage import add_leakage, leakage_threshold
 
 __all__ = ["wachel_cross_coupling", "csr_boundary", "level1_criteria", "Level1Result", "level1_screening"]

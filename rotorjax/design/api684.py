@@ -28,8 +28,8 @@ import math
 
 import numpy as np
 
-from ..analysis.modal import modal
-from ..analysis.unbalance import Unbalance, api684_required_margin, peaks
+from ..analysis.linear.modal import modal
+from ..analysis.linear.unbalance import Unbalance, api684_required_margin, peaks
 from ..units import from_rads
 
 __all__ = ["standard_unbalance", "required_margin", "unbalance_placement", "standard_unbalances", "ClearanceCheck", "API684Report",

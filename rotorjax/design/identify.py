@@ -42,7 +42,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._results import RESULTS, HasResult, check_result
-from ..analysis.forced import unbalance_response
+from ..analysis.linear.forced import unbalance_response
 from ..progress import as_progress
 from ..units import to_rads
 

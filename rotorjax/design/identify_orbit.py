@@ -53,9 +53,9 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._validate import show
-from ..analysis.static import gravity_load, gravity_vector, load_vector
-from ..analysis.transient import ConstantSpeed, transient
-from ..analysis.unbalance import Unbalance
+from ..analysis.time.ports import gravity_load, gravity_vector, load_vector
+from ..analysis.time.transient import ConstantSpeed, transient
+from ..analysis.linear.unbalance import Unbalance
 from ..model.assembly import assemble
 from .identify import (COEFFS, _probe_index, check_bearings, parse_probe, make_result, physical, scaled_start,
                        solve_least_squares, with_coefficients)

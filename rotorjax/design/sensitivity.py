@@ -26,7 +26,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._results import RESULTS, ResultError, message
-from ..analysis.linear import linear_model, state_matrix
+from ..analysis.linear.state_space import linear_model, state_matrix
 from ..linalg import eig
 
 __all__ = ["critical_speed", "threshold_speed", "eigenvalues_at", "track_critical_speed", "root_result", "ROOT_TOL"]

@@ -210,8 +210,8 @@ def _check_seeds(critical):
 
 def _auto_seeds(rotor, critical, upper, basis):
     """Forward synchronous critical speeds of ``rotor`` from a Campbell sweep over ``[0, 2 upper]``."""
-    from ..analysis.campbell import campbell
-    from ..analysis.modal import FORWARD
+    from ..analysis.linear.campbell import campbell
+    from ..analysis.linear.modal import FORWARD
     m = rotor.n_dof if basis is None else basis.shape[1]
     n = None if critical is None else int(critical)
     n_modes = min(m, 12 if n is None else max(12, 2 * n + 4))

@@ -28,9 +28,9 @@ element provides
     ``speed_ratio2`` of ``node2``'s shaft, 0 for ground) left as ``None`` are
     filled from ``rotor.speed_ratios``; the engine and the static solver call it.
 
-The transient engine (:func:`rotorjax.analysis.transient.transient`), the
+The transient engine (:func:`rotorjax.analysis.time.transient.transient`), the
 static equilibrium solver and the linearisation
-(:mod:`rotorjax.analysis.static`) all call the same ``force`` function, so
+(:mod:`rotorjax.analysis.time.ports`) all call the same ``force`` function, so
 linearised coefficients (``K = -df/dd``, ``C = -df/dv`` by ``jax.jacfwd``) and
 transient forces never disagree.
 

@@ -288,7 +288,7 @@ def plot_campbell(result, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, n
     >>> ax = plot_campbell(res, harmonics=((1, 0), (1, 1)), shaft_names=("inner", "outer"))  # doctest: +SKIP
     """
     from matplotlib.lines import Line2D
-    from ..analysis.critical import excitation_label, excitations
+    from ..analysis.linear.critical import excitation_label, excitations
 
     un, fn = _unit_name(unit), _unit_name(freq_unit)
     ratios = result.speed_ratios if speed_ratios is None else speed_ratios

@@ -1,7 +1,7 @@
 """Forced-response plots: Bode, polar (Nyquist), orbits and FRFs.
 
-The plots only read result arrays of :class:`~rotorjax.analysis.forced.ForcedResponse`
-and :class:`~rotorjax.analysis.forced.FRFResult`; nothing is recomputed (except
+The plots only read result arrays of :class:`~rotorjax.analysis.linear.forced.ForcedResponse`
+and :class:`~rotorjax.analysis.linear.forced.FRFResult`; nothing is recomputed (except
 :func:`rotorjax.peaks` when ``peaks=True``, which post-processes the same arrays).
 
 Artists carry a ``gid``:
@@ -183,7 +183,7 @@ def plot_bode(result, node, dof="major", unit="rpm", ax=None, log=True, length_u
                     clip_on=False, zorder=6)
     # peaks
     if peaks:
-        from ..analysis.unbalance import peaks as find_peaks
+        from ..analysis.linear.unbalance import peaks as find_peaks
         pk = find_peaks(result, node, dof, operating=operating)
         if pk:
             px = np.array([float(from_rads(p.speed, unit)) for p in pk])

@@ -3,7 +3,7 @@
 Each profile gives the reference speed ``W(t)`` [rad/s], its rate ``W'(t)`` and
 the reference rotation angle ``theta(t) = int W dt`` (exact for constant and
 linear profiles, 3-point Gauss-Legendre per step for a user function), used by
-:mod:`rotorjax.analysis.transient` for the unbalance phase and the
+:mod:`rotorjax.analysis.time.transient` for the unbalance phase and the
 speed-dependent gyroscopic and bearing terms.
 """
 from __future__ import annotations
@@ -12,8 +12,8 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._pytree import pytree_dataclass
-from .._validate import finite
+from ..._pytree import pytree_dataclass
+from ..._validate import finite
 
 __all__ = ["ConstantSpeed", "LinearRamp", "SpeedFunction", "angle_increment", "run_up", "coast_down", "as_profile"]
 

@@ -20,11 +20,11 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
-from .._pytree import pytree_dataclass
-from .._validate import finite
-from ..linalg import eig
-from .linear import linear_model, node_xy_index, require_mass, state_matrix
+from ..._config import require_x64
+from ..._pytree import pytree_dataclass
+from ..._validate import finite
+from ...linalg import eig
+from .state_space import linear_model, node_xy_index, require_mass, state_matrix
 
 __all__ = ["ModalResult", "modal", "modal_core", "FORWARD", "BACKWARD", "MIXED", "STABILITY_TOL", "unstable_mask"]
 
@@ -97,7 +97,7 @@ class ModalResult:
 
     def table(self, unit="rad/s"):
         """A text table of the modes (frequencies in ``unit``)."""
-        from ..units import from_rads
+        from ...units import from_rads
         names = {1: "forward", -1: "backward", 0: "mixed"}
         lines = [f"speed {float(from_rads(self.speed, unit)):.6g} {unit}",
                  f"{'mode':>4} {'wd [' + unit + ']':>14} {'wn [' + unit + ']':>14} {'zeta':>10} {'log dec':>10} whirl"]
@@ -111,7 +111,7 @@ class ModalResult:
 
     def plot(self, mode=0, rotor=None, ax=None):
         """3-D mode shape (orbits along the shaft); see :func:`rotorjax.plot.plot_mode_shape`."""
-        from ..plot import plot_mode_shape
+        from ...plot import plot_mode_shape
         return plot_mode_shape(self, mode, rotor=rotor, ax=ax)
 
 
@@ -141,7 +141,7 @@ def whirl_of(shapes, ix, iy):
     ``ix, iy`` (length ``2 k``) index the orbit coordinates: the first ``k``
     pairs are node translations ``(x, y)``, the last ``k`` node rotations
     ``(beta, alpha)`` whose orbit is that of the slopes ``(beta, -alpha)``
-    (see :func:`rotorjax.analysis.linear.node_xy_index`). Each kind of orbit
+    (see :func:`rotorjax.analysis.linear.state_space.node_xy_index`). Each kind of orbit
     Translations decide, as is usual (ROSS, API 684 orbit plots); the slopes
     decide only for pure tilt modes, whose translations are negligible
     (largest below ``1e-6`` of the normalised shape). Orbits below

@@ -23,11 +23,11 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
-from .._pytree import pytree_dataclass
-from .._results import RESULTS, HasResult, ResultError, check_result
-from .._validate import grid, positive
-from .linear import linear_model, node_xy_index
+from ..._config import require_x64
+from ..._pytree import pytree_dataclass
+from ..._results import RESULTS, HasResult, ResultError, check_result
+from ..._validate import grid, positive
+from .state_space import linear_model, node_xy_index
 from .modal import STABILITY_TOL, modal_core, modal_quantities, whirl_of
 
 __all__ = ["CriticalSpeed", "critical_speeds", "excitations", "excitation_label", "ThresholdResult",
@@ -36,7 +36,7 @@ __all__ = ["CriticalSpeed", "critical_speeds", "excitations", "excitation_label"
 
 _WHIRL = {1: "forward", -1: "backward", 0: "mixed"}
 _NEWTON_ITERS = 12
-_UNSTABLE_TOL = STABILITY_TOL     # one tolerance (rotorjax.analysis.modal.unstable_mask)
+_UNSTABLE_TOL = STABILITY_TOL     # one tolerance (rotorjax.analysis.linear.modal.unstable_mask)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -444,7 +444,7 @@ def synchronous_critical_speeds(rotor, n_modes=8, throw=True):
         stiffness, e.g. magnetic pull stronger than the supports), where no real critical speeds of this form
         exist. A free-free rotor (singular ``K``) is handled: its rigid-body modes are deflated (:func:`_sync`).
     """
-    from ..model.assembly import assemble
+    from ...model.assembly import assemble
     require_x64()
     s = assemble(rotor, 0.0)
     K = 0.5 * (s.K + s.K.T)
@@ -512,7 +512,7 @@ class CriticalSpeedMap:
 
     def plot(self, unit="rpm", ax=None):
         """Log-log critical speed map; see :func:`rotorjax.plot.plot_critical_speed_map`."""
-        from ..plot import plot_critical_speed_map
+        from ...plot import plot_critical_speed_map
         return plot_critical_speed_map(self, unit=unit, ax=ax)
 
 
@@ -548,7 +548,7 @@ def critical_speed_map(rotor, stiffness, n_modes=4, bearings=None):
 
 
 def _ucs_impl(rotor, ks, bearings, n_modes, ix, iy):
-    from ..model.assembly import assemble
+    from ...model.assembly import assemble
     z = jnp.zeros(())
 
     def one(k):

@@ -1,7 +1,7 @@
 """Base-motion records: ground-motion CSV files with units, and a synthetic Kanai-Tajimi earthquake.
 
-Both return a sampled :class:`rotorjax.analysis.base_motion.BaseMotion` for
-:func:`rotorjax.analysis.base_motion.base_transient`.
+Both return a sampled :class:`rotorjax.analysis.base.base_motion.BaseMotion` for
+:func:`rotorjax.analysis.base.base_motion.base_transient`.
 """
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from .._validate import positive
+from ..._validate import positive
 from .base_motion import G0, BaseMotion, _vec3
 
 __all__ = ["read_ground_motion_csv", "kanai_tajimi"]

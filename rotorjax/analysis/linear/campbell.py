@@ -13,11 +13,11 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
-from .._pytree import StaticArray, pytree_dataclass
-from .._results import RESULTS
-from .._validate import speeds_array
-from .linear import linear_model, node_xy_index, require_mass
+from ..._config import require_x64
+from ..._pytree import StaticArray, pytree_dataclass
+from ..._results import RESULTS
+from ..._validate import speeds_array
+from .state_space import linear_model, node_xy_index, require_mass
 from . import _eigen
 from .modal import _normalise, modal_core, modal_quantities, unstable_mask, whirl_of
 
@@ -222,13 +222,13 @@ class CampbellResult:
     @property
     def unstable(self):
         """(n_speeds, n_modes) bool: damping ratio below ``-1e-9``, rigid-body modes excepted (the one
-        tolerance of :func:`rotorjax.analysis.modal.unstable_mask`, shared with
+        tolerance of :func:`rotorjax.analysis.linear.modal.unstable_mask`, shared with
         :attr:`ModalResult.stable` and :func:`~rotorjax.stability_threshold`)."""
         return unstable_mask(self.eigenvalues, self.wn)
 
     def table(self, unit="rpm", freq_unit="Hz", every=None):
         """Text table of tracked damped frequencies (rows: speeds) and the critical speeds."""
-        from ..units import from_rads
+        from ...units import from_rads
         sp = np.asarray(self.speeds)
         wd = np.asarray(self.wd)
         step = every or max(1, len(sp) // 20)
@@ -257,7 +257,7 @@ class CampbellResult:
 
     def plot(self, harmonics=(1,), unit="rpm", freq_unit="Hz", ax=None, shaft_names=None):
         """Campbell diagram; see :func:`rotorjax.plot.plot_campbell`."""
-        from ..plot import plot_campbell
+        from ...plot import plot_campbell
         return plot_campbell(self, harmonics=harmonics, unit=unit, freq_unit=freq_unit, ax=ax,
                              shaft_names=shaft_names)
 
@@ -301,11 +301,11 @@ def _n_ritz(n, n_modes):
 def ritz_basis(rotor, n_modes):
     """The Ritz basis of the default (refined) path: :func:`~rotorjax.reduction.modal_basis` with
     bearing attachment shapes; traceable (all attachment shapes kept) when the rotor is traced."""
-    from ..reduction import _basis_stage1, _basis_stage2, modal_basis
+    from ...reduction import _basis_stage1, _basis_stage2, modal_basis
     nb = _n_ritz(rotor.n_dof, n_modes)
     if not any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves(rotor)):
         return modal_basis(rotor, nb)
-    from .linear import _port_matrix
+    from .state_space import _port_matrix
     P = _port_matrix(rotor)
     P = jnp.asarray(P[np.abs(P).sum(axis=1) > 0])
     sp = jnp.zeros(())

@@ -27,8 +27,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.assembly import assemble
-from .static import port_matrix
+from ...model.assembly import assemble
+from .ports import port_matrix
 
 __all__ = ["rk4_step", "RK4_LIMIT", "highest_frequency", "linearised_eigenvalues", "rk4_amplification",
            "rk4_step_in_doubt"]

@@ -14,8 +14,8 @@ integrated from ``W``; Friswell et al. 2010 eq. 3.118), a user force
 ``f_ext(t)`` and nonlinear force elements (:mod:`rotorjax.forces`) on their
 ports ``U_e`` (the x, y DOFs of a node, or differences of two nodes).
 
-Integrators: implicit Newmark-beta (:mod:`rotorjax.analysis.newmark`) and
-explicit RK4 (:mod:`rotorjax.analysis.rk4`): an initial state (``a0`` from the
+Integrators: implicit Newmark-beta (:mod:`rotorjax.analysis.time.newmark`) and
+explicit RK4 (:mod:`rotorjax.analysis.time.rk4`): an initial state (``a0`` from the
 equations at ``t0``) and a step function per method, driven by a *nested*
 ``lax.scan``: the outer scan runs once per stored output, the inner one over
 the ``k`` integration steps between outputs. Only the
@@ -42,24 +42,24 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import fast_compile_jit, require_x64
-from .._limits import check_memory
-from .._pytree import pytree_dataclass
-from .._results import RESULTS, HasResult, ResultWarning, check_result
-from .._validate import finite, positive
-from ..model.assembly import _bearing_blocks
-from .linear import reduced_parts
+from ..._config import fast_compile_jit, require_x64
+from ..._limits import check_memory
+from ..._pytree import pytree_dataclass
+from ..._results import RESULTS, HasResult, ResultWarning, check_result
+from ..._validate import finite, positive
+from ...model.assembly import _bearing_blocks
+from ..linear.state_space import reduced_parts
 from .newmark import newmark_matrices, newmark_step
 from .rk4 import RK4_LIMIT, highest_frequency, linearised_eigenvalues, rk4_step, rk4_step_in_doubt
 from .speed import ConstantSpeed, LinearRamp, SpeedFunction, angle_increment, as_profile, coast_down, run_up
-from .static import (_Key, check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector,
+from .ports import (_Key, check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector,
                      length_scale, load_vector, port_matrix, transient_basis)
-from .unbalance import Unbalance, unbalance_load      # the forced-response module's unbalance (point or distributed)
-from ..progress import as_progress
+from ..linear.unbalance import Unbalance, unbalance_load      # the forced-response module's unbalance (point or distributed)
+from ...progress import as_progress
 
 __all__ = ["transient", "TransientResult", "transient_basis", "highest_frequency", "STATUS", "ConstantSpeed",
            "LinearRamp", "SpeedFunction", "Unbalance", "run_up", "coast_down", "as_profile"]
-# ``Unbalance`` is :class:`rotorjax.analysis.unbalance.Unbalance`, re-exported here
+# ``Unbalance`` is :class:`rotorjax.analysis.linear.unbalance.Unbalance`, re-exported here
 
 STATUS = {0: "ok", 1: "diverged", 2: "clearance_exceeded"}
 
@@ -166,7 +166,7 @@ def _plant(rotor, unbalance, gravity, loads, basis, U_np, base=None):
     """Matrices and forcing in generalised coordinates (traced).
 
     Unbalance patterns ``f0_u`` per unit ``w^2`` come from
-    :func:`rotorjax.analysis.unbalance.unbalance_load` (point and distributed
+    :func:`rotorjax.analysis.linear.unbalance.unbalance_load` (point and distributed
     unbalances, speed ratios and counter-rotation included).
     """
     d = reduced_parts(rotor)
@@ -180,7 +180,7 @@ def _plant(rotor, unbalance, gravity, loads, basis, U_np, base=None):
         Fu, ratio = jnp.zeros((rotor.n_dof, 0), complex), jnp.zeros(0)
     M, K0, C0, G, Kc1, P = d["M"], d["K"], d["C"], d["G"], d["Kc1"], d["P"]
     Cb = Kb = jnp.zeros((0,) + M.shape)
-    if base is not None:      # added (C, K, K per unit speed) of a moving base (rotorjax.analysis.base_motion)
+    if base is not None:      # added (C, K, K per unit speed) of a moving base (rotorjax.analysis.base.base_motion)
         C0, K0, Kc1 = C0 + base[0], K0 + base[1], Kc1 + base[2]
         if len(base) > 3:     # time-varying terms sum_i c_i(t) Cb_i, sum_j k_j(t) Kb_j
             Cb, Kb = jnp.asarray(base[3], float), jnp.asarray(base[4], float)
@@ -260,7 +260,7 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
         if const:
             return KDc
         K, D = _speed_matrices(pl, bearings, prof.speed(t))
-        if base_coef is not None:         # time-varying base-motion terms (rotorjax.analysis.base_motion)
+        if base_coef is not None:         # time-varying base-motion terms (rotorjax.analysis.base.base_motion)
             cc, ck = base_coef(t)
             D = D + jnp.tensordot(jnp.asarray(cc, float), pl["Cb"], 1)
             K = K + jnp.tensordot(jnp.asarray(ck, float), pl["Kb"], 1)
@@ -475,7 +475,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
         Refuse explicit steps beyond the stability limit (below).
     base : (C_B, K_B0, K_B1) or (C_B, K_B0, K_B1, Cs, Ks, coef), optional
         Added damping and stiffness ``K_B0 + W K_B1`` on the free DOFs (moving base; build it with
-        :func:`rotorjax.analysis.base_motion.base_transient`), plus optional time-varying terms
+        :func:`rotorjax.analysis.base.base_motion.base_transient`), plus optional time-varying terms
         ``sum_i c_i(t) Cs[i]`` and ``sum_j k_j(t) Ks[j]`` with ``coef(t) -> (c, k)`` (a static callable; the
         Newmark operator is then refactored every step). Not seen by ``q0='equilibrium'`` or the dt check.
     progress : None, True, 'text', 'tqdm' or a :mod:`rotorjax.progress` meter
@@ -534,7 +534,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     if isinstance(q0, str):
         if q0 != "equilibrium":
             raise ValueError(f"transient.q0: an array or 'equilibrium', got {q0!r}")
-        from .static import static_equilibrium
+        from .ports import static_equilibrium
         q0 = static_equilibrium(rotor, elements, prof.speed(t0), gravity, loads, t0).q
     q0 = jnp.zeros(rotor.n_dof) if q0 is None else jnp.asarray(q0, float)
     v0 = jnp.zeros(rotor.n_dof) if v0 is None else jnp.asarray(v0, float)
@@ -553,7 +553,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
                 f"transient.dt: dt = {h:.4g} s exceeds the {method} stability limit dt * w_max <= {limit:.3g} "
                 f"(highest natural frequency w_max = {wmax:.5g} rad/s, so dt <= {limit / wmax:.4g} s); use a "
                 "smaller dt, method='newmark' (average acceleration is unconditionally stable) or a reduced basis")
-        if method == "rk4":       # the damped spectrum too (film damping): see rotorjax.analysis.rk4
+        if method == "rk4":       # the damped spectrum too (film damping): see rotorjax.analysis.time.rk4
             lam = linearised_eigenvalues(rotor, elements, float(prof.speed(t0)), basis, q0, v0, t0)
             doubt, worst, dt_ok = rk4_step_in_doubt(lam, h)
             if doubt:

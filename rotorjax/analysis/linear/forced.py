@@ -46,14 +46,14 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
-from .._pytree import pytree_dataclass
-from .._limits import check_memory
-from .._results import RESULTS, HasResult
-from .._validate import grid, show
-from ..model.rotor import DOF_NAMES
+from ..._config import require_x64
+from ..._pytree import pytree_dataclass
+from ..._limits import check_memory
+from ..._results import RESULTS, HasResult
+from ..._validate import grid, show
+from ...model.rotor import DOF_NAMES
 from ._dynamic_stiffness import auto_batch, solver_parts, sweep
-from .linear import node_xy_index
+from .state_space import node_xy_index
 from .unbalance import check_unbalances, unbalance_load
 
 __all__ = ["ForcedResponse", "FRFResult", "unbalance_response", "harmonic_response", "frequency_response",
@@ -279,7 +279,7 @@ class ForcedResponse(HasResult):
 
     def table(self, node, dof="major", unit="rpm", every=None, length_unit="um"):
         """Text table of amplitude and phase at ``node`` over the sweep."""
-        from ..units import from_rads
+        from ...units import from_rads
         f = {"m": 1.0, "mm": 1e3, "um": 1e6}[length_unit]
         x = np.asarray(self.x_axis)
         a = self.amplitude(node, dof) * f
@@ -300,17 +300,17 @@ class ForcedResponse(HasResult):
 
     def plot(self, node, dof="major", **kw):
         """Bode plot; see :func:`rotorjax.plot.plot_bode`."""
-        from ..plot.forced import plot_bode
+        from ...plot.forced import plot_bode
         return plot_bode(self, node, dof, **kw)
 
     def plot_polar(self, node, dof="x", **kw):
         """Polar (Nyquist) plot; see :func:`rotorjax.plot.plot_polar`."""
-        from ..plot.forced import plot_polar
+        from ...plot.forced import plot_polar
         return plot_polar(self, node, dof, **kw)
 
     def plot_orbit(self, at, nodes=None, **kw):
         """Orbits at one speed; see :func:`rotorjax.plot.plot_orbit`."""
-        from ..plot.forced import plot_orbit
+        from ...plot.forced import plot_orbit
         return plot_orbit(self, at, nodes, **kw)
 
 
@@ -363,7 +363,7 @@ class FRFResult(HasResult):
 
     def plot(self, pairs=None, **kw):
         """Magnitude and phase; see :func:`rotorjax.plot.plot_frf`."""
-        from ..plot.forced import plot_frf
+        from ...plot.forced import plot_frf
         return plot_frf(self, pairs, **kw)
 
 
@@ -374,7 +374,7 @@ def unbalance_response(rotor, speeds, unbalances, basis=None, batch=None, rcond_
     Solves ``(K(W) - w^2 M + i w (C(W) + W G)) Q = w^2 f0`` at each speed ``W``
     with ``w = |r| W`` (``r``: speed ratio of the unbalanced shaft) and ``f0``
     the unbalance load of thesis 000 eq. 3.57-3.60 (force convention in
-    :mod:`rotorjax.analysis.unbalance`: ``Fx = m e w^2 e^{i phi}``,
+    :mod:`rotorjax.analysis.linear.unbalance`: ``Fx = m e w^2 e^{i phi}``,
     ``Fy = -i m e w^2 e^{i phi}``). Speed-dependent bearings are evaluated
     at each speed.
 
@@ -396,7 +396,7 @@ def unbalance_response(rotor, speeds, unbalances, basis=None, batch=None, rcond_
         Factorisation of the full model's dynamic stiffness: ``'auto'`` (default) uses the banded LU
         with partial pivoting on a reverse Cuthill-McKee ordering for models of 60 DOFs or more with a
         narrow band, else LAPACK's dense LU; both solve the same system to round-off (see
-        :mod:`rotorjax.analysis._dynamic_stiffness`). A reduced ``basis`` is always solved densely.
+        :mod:`rotorjax.analysis.linear._dynamic_stiffness`). A reduced ``basis`` is always solved densely.
 
     Returns
     -------

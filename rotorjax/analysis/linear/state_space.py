@@ -13,10 +13,10 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
-from .._limits import check_memory
-from .._pytree import pytree_dataclass
-from ..model.assembly import _bearing_blocks, _index_maps, assemble_parts
+from ..._config import require_x64
+from ..._limits import check_memory
+from ..._pytree import pytree_dataclass
+from ...model.assembly import _bearing_blocks, _index_maps, assemble_parts
 
 __all__ = ["LinearModel", "linear_model", "state_matrix", "node_xy_index"]
 
@@ -104,7 +104,7 @@ def require_mass(rotor, basis=None):
 
     Does nothing when called under a JAX transformation (traced parameters).
     """
-    from ..model.assembly import assemble
+    from ...model.assembly import assemble
     check_memory("modal analysis", rotor.n_dof, "modal", None if basis is None else np.shape(basis)[-1])
     if any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((rotor, basis))):
         return
@@ -155,7 +155,7 @@ def node_xy_index(rotor):
     Returns ``(ix, iy)``, each of length ``2 n_nodes``: entries ``k < n_nodes``
     are node k's translations (x, y); entries ``n_nodes + k`` are its rotations
     (beta, alpha), whose orbit is that of the slopes ``(x', y') = (beta, -alpha)``
-    (see :func:`rotorjax.analysis.modal.whirl_of`). -1 marks a fixed DOF.
+    (see :func:`rotorjax.analysis.linear.modal.whirl_of`). -1 marks a fixed DOF.
     """
     free = {g: i for i, g in enumerate(rotor.topology.free)}
     n = rotor.n_nodes

@@ -1,7 +1,7 @@
 """Seismic analysis of a rotor-bearing system (issue 6, paper 003).
 
 What a seismic analyst reads off a transient of a rotor on linear bearings shaken by its base
-(:func:`rotorjax.analysis.base_motion.base_transient`): the bearing reaction forces, the peak journal
+(:func:`rotorjax.analysis.base.base_motion.base_transient`): the bearing reaction forces, the peak journal
 displacement against the bearing clearance and the minimum film thickness (paper 003, introduction: "examine
 the required minimum fluid film thickness, withstand the bearing reaction forces").
 
@@ -17,7 +17,7 @@ reproduce rigid motion exactly, so the massless elements store no energy (``T^T 
 round-off, independent of their stiffness: no conditioning issue) and the projection is exact: ``T^T M T =
 diag(m, m, Id, Id)``, ``T^T G T`` the ``Ip`` gyroscopic block and ``T^T K_b T`` paper 003 eq. 2-3 (bearing
 forces and their moments ``(z_i - z_G) F_i`` about ``G``). The moving-base terms (Coriolis, base-rotation
-loads and stiffness of :mod:`rotorjax.analysis.base_motion`) are projected by the same ``T``: by virtual
+loads and stiffness of :mod:`rotorjax.analysis.base.base_motion`) are projected by the same ``T``: by virtual
 work the constrained equations of a rigid body are the Galerkin projection of those of its parts, so
 base_motion applies unchanged and the rigid model is the stiff-beam limit of the beam model (tests).
 
@@ -35,14 +35,14 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
-from .._validate import finite, positive, show
-from ..model.assembly import assemble
-from ..model.bearing import Bearing, bearing_coefficients
-from ..model.disk import Disk
-from ..model.material import Material
-from ..model.rotor import Rotor
-from ..model.shaft import ShaftElement
+from ..._config import require_x64
+from ..._validate import finite, positive, show
+from ...model.assembly import assemble
+from ...model.bearing import Bearing, bearing_coefficients
+from ...model.disk import Disk
+from ...model.material import Material
+from ...model.rotor import Rotor
+from ...model.shaft import ShaftElement
 from .base_motion import BaseMotion, base_transient, kanai_tajimi, G0
 
 __all__ = ["SeismicResult", "RigidRotor", "rigid_basis", "mass_properties", "rigid_rotor", "bearing_response",

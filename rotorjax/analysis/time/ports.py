@@ -33,13 +33,13 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
-from .._pytree import StaticArray, pytree_dataclass
-from .._results import RESULTS, HasResult
-from .._validate import speeds_array
-from ..forces.linear import ForceElement
-from ..model.assembly import assemble
-from ..model.bearing import Bearing
+from ..._config import require_x64
+from ..._pytree import StaticArray, pytree_dataclass
+from ..._results import RESULTS, HasResult
+from ..._validate import speeds_array
+from ...forces.linear import ForceElement
+from ...model.assembly import assemble
+from ...model.bearing import Bearing
 
 __all__ = ["Equilibrium", "static_equilibrium", "linearize_element", "bearing_tables", "linearized_bearings",
            "linearized_rotor", "port_matrix", "gravity_load", "load_vector", "element_forces", "check_elements",
@@ -470,7 +470,7 @@ def linearized_bearings(rotor, elements, speeds, gravity=None, loads=None, t=0.0
 
 def with_bearings(rotor, bearings):
     """Copy of ``rotor`` with extra bearings appended (:func:`rotorjax.model.add_bearings`)."""
-    from ..model.edit import add_bearings
+    from ...model.edit import add_bearings
     return add_bearings(rotor, bearings)
 
 
@@ -516,7 +516,7 @@ def transient_basis(rotor, n_basis, elements=(), speed=0.0, shift=None):
     """
     require_x64()
     import scipy.linalg
-    from ..reduction import modal_basis
+    from ...reduction import modal_basis
     elements = check_elements(rotor, elements)
     T0 = np.asarray(modal_basis(rotor, n_basis, speed))
     if not elements:

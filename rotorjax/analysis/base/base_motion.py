@@ -55,7 +55,7 @@ and ``M q'' + (C + Omega G + C_B) q' + (K + K_B) q = f + f_B``. Paper 004: for a
 the acceleration of O for a body-frame velocity ``v_B``); for shaft elements eq. 9-10 with ``2 wz Mt J = 2
 rho A wz H1`` once the minus signs lost in the extracted H1 are restored (H1 is skew), H2..H5 the
 ``P(Mt), Q(Mt)``, ``J`` products and the ``A_i`` load rows ``Mt r``. ``-Mt a`` is the consistent inertial load
-(as :func:`rotorjax.analysis.static.gravity_load`). Not modelled: the axial inertial force and its
+(as :func:`rotorjax.analysis.time.ports.gravity_load`). Not modelled: the axial inertial force and its
 geometric stiffness (needs the thrust-bearing position), the tilt of gravity with the base angles, axial
 and torsional DOFs. Nodal point masses must be ``diag(m, m, Id, Id)``.
 
@@ -76,19 +76,19 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
-from .._pytree import pytree_dataclass
-from .._results import RESULTS, ResultError, message
-from .._validate import check_array, finite, positive, show, speeds_array
-from ..model.assembly import _index_maps, assemble, assemble_parts
-from ..model.rotor import Rotor
-from .campbell import CampbellResult, _Key, _n_candidates, track_modes
-from .linear import linear_model, node_xy_index
-from .modal import modal_core, modal_quantities
-from .static import gravity_load, load_vector
-from .rk4 import RK4_LIMIT, highest_frequency
-from .transient import _time_grid, as_profile, transient
-from .unbalance import Unbalance
+from ..._config import require_x64
+from ..._pytree import pytree_dataclass
+from ..._results import RESULTS, ResultError, message
+from ..._validate import check_array, finite, positive, show, speeds_array
+from ...model.assembly import _index_maps, assemble, assemble_parts
+from ...model.rotor import Rotor
+from ..linear.campbell import CampbellResult, _Key, _n_candidates, track_modes
+from ..linear.state_space import linear_model, node_xy_index
+from ..linear.modal import modal_core, modal_quantities
+from ..time.ports import gravity_load, load_vector
+from ..time.rk4 import RK4_LIMIT, highest_frequency
+from ..time.transient import _time_grid, as_profile, transient
+from ..linear.unbalance import Unbalance
 
 __all__ = ["BaseMotion", "base_motion_matrices", "base_motion_load", "base_motion_force", "base_transient",
            "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "TABLE3",
@@ -510,7 +510,7 @@ def manoeuvre_campbell(rotor, motion, speeds, n_modes=8, origin=0.0):
 
     :func:`rotorjax.campbell` builds its linear model from the rotor alone, so here ``M^-1 C_B``,
     ``M^-1 K_B0`` and ``M^-1 K_B1`` (per unit speed) are added to the :class:`LinearModel` and all speeds
-    are solved by ``jax.vmap`` of :func:`rotorjax.analysis.modal.modal_core`, modes tracked by MAC. Full
+    are solved by ``jax.vmap`` of :func:`rotorjax.analysis.linear.modal.modal_core`, modes tracked by MAC. Full
     model only (no reduction basis).
     """
     require_x64()

@@ -10,7 +10,7 @@ An unbalance ``m e`` [kg m] at angle ``phi`` [rad] on a shaft spinning at
 
 on the shaft (thesis 000 eq. 3.60 and 3.64: ``F = Q_c cos(w t) + Q_s sin(w t)``).
 With the complex convention ``f(t) = Re(F e^{i w t})`` used throughout
-:mod:`rotorjax.analysis.forced` this is
+:mod:`rotorjax.analysis.linear.forced` this is
 
     Fx = m e w^2 e^{i phi},    Fy = -i m e w^2 e^{i phi}.
 
@@ -40,11 +40,11 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._pytree import pytree_dataclass
-from .._validate import finite, integer, is_traced, nonnegative
-from ..model.shaft import _W as _GW
-from ..model.shaft import _XI as _GXI
-from ..model.shaft import _shape, shear_coefficient
+from ..._pytree import pytree_dataclass
+from ..._validate import finite, integer, is_traced, nonnegative
+from ...model.shaft import _W as _GW
+from ...model.shaft import _XI as _GXI
+from ...model.shaft import _shape, shear_coefficient
 
 __all__ = ["Unbalance", "unbalance_load", "Peak", "peaks", "api684_required_margin"]
 
@@ -74,7 +74,7 @@ class Unbalance:
     ----------
     node : int, optional
         Node of a point unbalance (``Unbalance(node, me, phase)`` positionally, as
-        :class:`rotorjax.analysis.transient.Unbalance`).
+        :class:`rotorjax.analysis.time.transient.Unbalance`).
     amount : float or (2,) array
         Point unbalance: ``m e`` [kg m]. Distributed unbalance: eccentricity of
         the mass centre at the element's left and right ends ``(e_L, e_R)`` [m].
@@ -87,7 +87,7 @@ class Unbalance:
 
     Notes
     -----
-    Force convention: see :mod:`rotorjax.analysis.unbalance`
+    Force convention: see :mod:`rotorjax.analysis.linear.unbalance`
     (``Fx = m e w^2 e^{i phi}, Fy = -i m e w^2 e^{i phi}``).
     """
 
@@ -155,7 +155,7 @@ class Unbalance:
 
     @property
     def me(self):
-        """``amount`` (the name used by :class:`rotorjax.analysis.transient.Unbalance`)."""
+        """``amount`` (the name used by :class:`rotorjax.analysis.time.transient.Unbalance`)."""
         return self.amount
 
     @property

@@ -23,9 +23,9 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .. import _banded
-from ..model.assembly import _bearing_blocks, _index_maps
-from .linear import _port_matrix, reduced_parts
+from ... import _banded
+from ...model.assembly import _bearing_blocks, _index_maps
+from .state_space import _port_matrix, reduced_parts
 
 __all__ = ["solver_parts", "sweep", "auto_batch", "band_structure", "BANDED_MIN_DOF"]
 

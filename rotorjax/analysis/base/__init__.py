@@ -1,0 +1,1 @@
+"""Moving base: base-motion loads and matrices, ground-motion models, seismic outputs."""
