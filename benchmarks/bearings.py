@@ -31,7 +31,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 jax.config.update("jax_enable_x64", True)
 
 import rotorjax as rj  # noqa: E402
-from rotorjax.analysis.time.ports import static_equilibrium  # noqa: E402
+from rotorjax.analysis.time import static_equilibrium  # noqa: E402
 from rotorjax.analysis.time.transient import transient  # noqa: E402
 from rotorjax.forces import FiniteJournalBearing, axial_groove_pads, bearing_coefficients, film_surrogate  # noqa: E402
 from _common import COMPILE, build_rotor, ross_python, run_ross_script  # noqa: E402

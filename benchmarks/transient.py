@@ -57,7 +57,7 @@ import jax.monitoring  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
 
 import rotorjax as rj  # noqa: E402
-from rotorjax.analysis.time.ports import port_matrix  # noqa: E402
+from rotorjax.analysis.time import port_matrix  # noqa: E402
 from rotorjax.analysis.time.transient import Unbalance, transient, transient_basis  # noqa: E402
 from rotorjax.forces import SqueezeFilmDamper  # noqa: E402
 from rotorjax.signal import bifurcation  # noqa: E402
@@ -271,7 +271,7 @@ def main(argv=None):
     sw = dict(n=args.sweep, t_v=t_v, comp_v=comp_v, t_s=t_s, comp_s=comp_s, err=sweep_err, steps=args.sweep * 60 * 64)
     if args.linear_sweep:
         # the same sweep with the SFDs replaced by linear centring springs: no Newton, no film quadrature
-        from rotorjax.analysis.time.ports import with_bearings
+        from rotorjax.analysis.time import with_bearings
         lin = with_bearings(rotor, [rj.Bearing(n, kxx=SFD["centring_stiffness"], cxx=400.0) for n in (0, 40)])
         Tl = np.asarray(rj.modal_basis(lin, args.n_basis))
         kwl = dict(kw, elements=(), basis=Tl)

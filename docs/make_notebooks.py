@@ -135,7 +135,7 @@ import rotorjax as rj
 from rotorjax.io import load_model
 from rotorjax.units import to_rads
 from rotorjax.analysis.time.transient import transient, run_up
-from rotorjax.analysis.time.ports import linearized_rotor, static_equilibrium
+from rotorjax.analysis.time import linearized_rotor, static_equilibrium
 from rotorjax.forces import ShortJournalBearing
 from rotorjax.plot import plot_time, plot_waterfall, plot_transient_orbit, plot_spectrum, plot_bifurcation
 from rotorjax.signal import waterfall, spectrum, bifurcation

@@ -15,6 +15,11 @@ import os
 
 import numpy as np
 
+from .analysis import campbell, modal, stability_threshold, unbalance_response
+from .design.api684 import api684_report, required_margin, standard_unbalances
+from .plot import plot_campbell_log_dec
+from .units import from_rads, to_rads
+
 __all__ = ["write_report", "report_sections"]
 
 
@@ -43,10 +48,6 @@ def report_sections(rotor, speeds, unit="rpm", n_modes=8, operating=None, title=
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from .analysis import campbell, modal, stability_threshold, unbalance_response
-    from .design.api684 import api684_report, required_margin, standard_unbalances
-    from .plot import plot_campbell_log_dec
-    from .units import from_rads, to_rads
 
     w = np.asarray(to_rads(np.asarray(speeds, float), unit), dtype=float)
     lo, hi = (float(to_rads(v, unit)) for v in (operating if operating is not None else (speeds[-1] / 1.25,) * 2))

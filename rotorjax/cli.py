@@ -26,6 +26,15 @@ import sys
 
 import numpy as np
 
+from . import __version__
+from ._config import use_fast_cpu_compile
+from .analysis import Unbalance, campbell, critical_speed_map, modal, stability_threshold, unbalance_response
+from .analysis.time.speed import run_up
+from .analysis.time.transient import transient
+from .io import is_ross_file, load_model, load_ross
+from .reduction import modal_basis
+from .units import from_rads, to_rads
+
 __all__ = ["main", "parse_range", "build_parser"]
 
 _UNITS = ("rpm", "rad/s", "Hz")
@@ -166,15 +175,12 @@ def _save_plot(make_plot, path):
 
 
 def _load(path):
-    from .io import is_ross_file, load_model, load_ross
     rotor = load_ross(path) if is_ross_file(path) else load_model(path)   # a file saved by ROSS's Rotor.save
     print(f"model {path}: {rotor.n_nodes} nodes, {rotor.n_elements} elements, {rotor.n_dof} DOFs")
     return rotor
 
 
 def _cmd_campbell(args):
-    from .analysis import campbell
-    from .units import to_rads
     speeds = _nonnegative_speeds(parse_range(args.speeds, "--speeds"), "--speeds")
     harmonics = _parse_list(args.harmonics, "--harmonics")
     for h in harmonics:
@@ -190,8 +196,6 @@ def _cmd_campbell(args):
 
 
 def _cmd_modal(args):
-    from .analysis import modal
-    from .units import to_rads
     try:
         speed = float(args.speed)
     except ValueError:
@@ -208,8 +212,6 @@ def _cmd_modal(args):
 
 
 def _cmd_threshold(args):
-    from .analysis import stability_threshold
-    from .units import from_rads, to_rads
     speeds = _nonnegative_speeds(parse_range(args.speeds, "--speeds"), "--speeds")
     rotor = _load(args.model)
     r = stability_threshold(rotor, to_rads(speeds, args.unit), n_modes=_modes(args.modes, rotor))
@@ -228,8 +230,6 @@ def _cmd_threshold(args):
 
 
 def _cmd_ucs(args):
-    from .analysis import critical_speed_map
-    from .units import from_rads
     ks = parse_range(args.stiffness, "--stiffness", log=True)
     if np.any(ks <= 0):
         raise ValueError("--stiffness: values must be positive")
@@ -267,7 +267,6 @@ def _parse_pair(text, name):
 
 def _parse_unbalances(items, rotor):
     """``NODE:ME[:PHASE_DEG]`` strings (me in kg m) -> Unbalance list."""
-    from .analysis import Unbalance
     out = []
     for text in items or ():
         parts = str(text).split(":")
@@ -283,9 +282,7 @@ def _parse_unbalances(items, rotor):
 
 
 def _cmd_unbalance(args):
-    from .analysis import unbalance_response
-    from .design.api684 import api684_report, standard_unbalances
-    from .units import to_rads
+    from .design.api684 import api684_report, standard_unbalances  # deferred: rotorjax.design is a lazy sub-package (optax)
     speeds = _nonnegative_speeds(parse_range(args.speeds, "--speeds"), "--speeds")
     rotor = _load(args.model)
     w = np.asarray(to_rads(speeds, args.unit), dtype=float)
@@ -317,10 +314,7 @@ def _cmd_unbalance(args):
 
 
 def _cmd_transient(args):
-    from .analysis.time.speed import run_up
-    from .analysis.time.transient import transient
-    from .design.api684 import standard_unbalances
-    from .units import from_rads, to_rads
+    from .design.api684 import standard_unbalances  # deferred: rotorjax.design is a lazy sub-package (optax)
     rotor = _load(args.model)
     if args.run_up:
         a, b = _parse_pair(args.run_up, "--run-up")
@@ -348,17 +342,17 @@ def _cmd_transient(args):
           f"last half: x pk-pk {1e6 * np.ptp(x[half]):.4g} um, y pk-pk {1e6 * np.ptp(y[half]):.4g} um "
           f"(speed at end {float(from_rads(float(res.speed[-1]), args.unit)):.6g} {args.unit})")
     if args.output:
-        from .plot import plot_transient_orbit
+        from .plot import plot_transient_orbit  # deferred: rotorjax.plot loads matplotlib
         _save_plot(lambda: plot_transient_orbit(res, node, start=0.5 * t[-1] if not args.run_up else None),
                    args.output)
     if args.waterfall and not args.run_up:          # constant speed: the amplitude spectrum of the last half
-        from .plot import plot_spectrum
-        from .signal import spectrum
+        from .plot import plot_spectrum  # deferred: rotorjax.plot loads matplotlib
+        from .signal import spectrum  # deferred: rotorjax.signal is a lazy sub-package
         wk, ak = spectrum(x[half], t=t[half])
         _save_plot(lambda: plot_spectrum(wk, ak, speed=w_max), args.waterfall)
     elif args.waterfall:
-        from .plot import plot_waterfall
-        from .signal import waterfall
+        from .plot import plot_waterfall  # deferred: rotorjax.plot loads matplotlib
+        from .signal import waterfall  # deferred: rotorjax.signal is a lazy sub-package
         n_win = max(16, min(len(t) // 8, 1024))
         sp, wf, amp = waterfall(t, x, np.asarray(res.speed), n_win, hop=max(1, n_win // 4))
         _save_plot(lambda: plot_waterfall(sp, wf, amp, speed_unit=args.unit), args.waterfall)
@@ -366,7 +360,7 @@ def _cmd_transient(args):
 
 
 def _cmd_report(args):
-    from ._report import write_report
+    from ._report import write_report  # deferred: the report loads rotorjax.design and matplotlib
     speeds = _nonnegative_speeds(parse_range(args.speeds, "--speeds"), "--speeds")
     rotor = _load(args.model)
     operating = _parse_pair(args.operating, "--operating") if args.operating else None
@@ -449,7 +443,6 @@ def build_parser():
     -------
     argparse.ArgumentParser
     """
-    from . import __version__
     p = argparse.ArgumentParser(
         prog="rotorjax", description="Rotordynamic analyses of a TOML rotor model (see docs/model_format.md).")
     p.add_argument("--version", action="version", version=f"rotorjax {__version__}")
@@ -516,7 +509,6 @@ def main(argv=None):
         file, invalid model or range), with a one-line message on standard
         error.
     """
-    from ._config import use_fast_cpu_compile
     use_fast_cpu_compile()          # XLA:CPU classic emitters for the whole process (this command owns it)
     parser = build_parser()         # the compilation cache is on from `import rotorjax` (rotorjax._config)
     try:
@@ -543,9 +535,8 @@ def main(argv=None):
 
 def _cmd_montecarlo(args):
     import jax
-    from .units import from_rads, to_rads
-    from . import uq
-    from .uq.spec import load_spec
+    from . import uq  # deferred: rotorjax.uq is a lazy sub-package
+    from .uq.spec import load_spec  # deferred: rotorjax.uq is a lazy sub-package
     if args.samples < 1:
         raise ValueError(f"-n: expected a positive number of samples, got {args.samples}")
     if args.workers < 1:
@@ -562,7 +553,6 @@ def _cmd_montecarlo(args):
     n_modes = int(a.get("modes", min(8, rotor.n_dof)))
     basis = None
     if a.get("basis"):
-        from .reduction import modal_basis
         basis = modal_basis(rotor, int(a["basis"]))
     fn = spec.function(rotor, jax.numpy.asarray(to_rads(speeds, unit)), n_modes, basis)
     key = jax.random.key(int(a.get("seed", 0)))

@@ -23,8 +23,7 @@ import jax
 import jax.numpy as jnp
 
 from ._config import require_x64
-from .model.assembly import assemble
-from .analysis.linear.state_space import _port_matrix
+from .model.assembly import assemble, bearing_port_matrix
 
 __all__ = ["guyan", "modal_basis"]
 
@@ -94,7 +93,7 @@ def modal_basis(rotor, n_basis, speed=0.0, attachment=True, shift=None):
     n = rotor.n_dof
     if not 1 <= int(n_basis) <= n:
         raise ValueError(f"modal_basis.n_basis: must be between 1 and {n}, got {n_basis}")
-    P = _port_matrix(rotor)
+    P = bearing_port_matrix(rotor)
     P = P[np.abs(P).sum(axis=1) > 0] if attachment else P[:0]
     Phi, S, g, U, ok = _basis_stage1(rotor, jnp.asarray(speed, dtype=float), int(n_basis), jnp.asarray(P),
                                       None if shift is None else jnp.asarray(shift, dtype=float))

@@ -20,6 +20,7 @@ import jax
 import jax.numpy as jnp
 
 from ._validate import grid
+from .analysis.time.transient import transient
 
 __all__ = ["orbit", "window", "spectrum", "full_spectrum", "waterfall", "waterfall_grid", "poincare",
            "bifurcation", "dominant_frequency"]
@@ -282,7 +283,6 @@ def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64
         ``speeds`` (n_s,), ``samples`` (n_s, n_keep, n_probe), ``velocities``
         (or None), ``status`` (n_s,) and ``fail_time`` (n_s,).
     """
-    from .analysis.time.transient import transient
     sp = jnp.asarray(speeds, dtype=float)
     grid("bifurcation.speeds", speeds, strictly_positive=True)   # positive: one revolution sets the time grid
     if not 1 <= int(n_keep) <= int(n_rev):

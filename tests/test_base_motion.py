@@ -11,7 +11,7 @@ import pytest
 
 import rotorjax as rj
 from rotorjax.analysis.base import base_motion as bm
-from rotorjax.analysis.time.ports import gravity_load, static_equilibrium
+from rotorjax.analysis.time import gravity_load, static_equilibrium
 from rotorjax.analysis.time.transient import transient
 from rotorjax.model.shaft import _SX, _SY, _shape, shear_coefficient
 
@@ -146,7 +146,7 @@ def test_translating_base_equals_equivalent_inertial_load_transient():
     base_transient equals transient under -M r a(t) built with static.gravity_load (rigid translation field
     of the assembled mass matrix): 1e-10 relative. The axial component changes nothing."""
     t = np.linspace(0.0, 0.4, 401)
-    motion = bm.kanai_tajimi(0.4, 1e-3, pga=3.0, axes=(1.0, 0.7, 0.5), seed=3)
+    motion = rj.kanai_tajimi(0.4, 1e-3, pga=3.0, axes=(1.0, 0.7, 0.5), seed=3)
     res = bm.base_transient(R6, t, motion, speed=0.0)
     M = rj.assemble(R6).M
     ts, acc = jnp.asarray(motion.t), jnp.asarray(motion.accel)
@@ -441,7 +441,7 @@ def test_csv_roundtrip_units_and_derivatives(tmp_path):
     lines = ["# test record", "t[s], ax[g], ay[m/s2], wy[deg/s]"]
     lines += [f"{a}, {0.1 * a}, {2 * a}, {30 * a}" for a in t]
     p.write_text("\n".join(lines) + "\n")
-    mo = bm.read_ground_motion_csv(p)
+    mo = rj.read_ground_motion_csv(p)
     assert np.allclose(np.asarray(mo.accel[:, 0]), 0.1 * t * bm.G0) and np.allclose(np.asarray(mo.accel[:, 1]), 2 * t)
     assert np.allclose(np.asarray(mo.omega_dot[:, 1]), math.radians(30.0))
     a, w, wd = mo.at(0.55)
@@ -466,7 +466,7 @@ def test_csv_errors(tmp_path, text, match):
     p = tmp_path / "bad.csv"
     p.write_text(text)
     with pytest.raises(ValueError, match=match):
-        bm.read_ground_motion_csv(p)
+        rj.read_ground_motion_csv(p)
 
 
 def test_bad_motion_inputs():
@@ -491,7 +491,7 @@ def test_bad_motion_inputs():
     with pytest.raises(ValueError, match="BaseMotion"):
         bm.manoeuvre_static(R6, np.zeros(3))
     with pytest.raises(ValueError, match="exactly one"):
-        bm.kanai_tajimi(1.0, 0.01)
+        rj.kanai_tajimi(1.0, 0.01)
     bad = rj.NodalElement(1, M=np.array([[1.0, 0.2, 0, 0], [0.2, 1.0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0]]))
     rotor = rj.Rotor([rj.ShaftElement(L=0.2, outer_diameter=0.05, material=STEEL)] * 2, nodal=[bad],
                      bearings=[rj.Bearing(0, kxx=1e6), rj.Bearing(2, kxx=1e6)])
@@ -505,14 +505,14 @@ def test_kanai_tajimi_statistics_and_seed():
     within 5 %; same seed, same record; pga scaling gives max |a| = pga."""
     import scipy.integrate
     S0, wg, zg, T, dt = 1e-3, 15.6, 0.6, 200.0, 0.02
-    mo = bm.kanai_tajimi(T, dt, S0=S0, envelope=(1e-9, T, 1.0), seed=7)
+    mo = rj.kanai_tajimi(T, dt, S0=S0, envelope=(1e-9, T, 1.0), seed=7)
     a = np.asarray(mo.accel[:, 0])
     S = lambda w: S0 * (wg**4 + 4 * zg**2 * wg**2 * w**2) / ((wg**2 - w**2) ** 2 + 4 * zg**2 * wg**2 * w**2)  # noqa
     var = 2 * scipy.integrate.quad(S, 0.0, math.pi / dt, limit=200)[0]
     assert np.var(a) == pytest.approx(var, rel=0.05)
     assert np.all(np.asarray(mo.accel[:, 1:]) == 0.0)
-    m1 = bm.kanai_tajimi(5.0, 0.01, pga=2.5, axes=(1.0, 0.0, 0.5), seed=1)
-    m2 = bm.kanai_tajimi(5.0, 0.01, pga=2.5, axes=(1.0, 0.0, 0.5), seed=1)
+    m1 = rj.kanai_tajimi(5.0, 0.01, pga=2.5, axes=(1.0, 0.0, 0.5), seed=1)
+    m2 = rj.kanai_tajimi(5.0, 0.01, pga=2.5, axes=(1.0, 0.0, 0.5), seed=1)
     assert np.array_equal(np.asarray(m1.accel), np.asarray(m2.accel))
     assert np.max(np.abs(np.asarray(m1.accel[:, 0]))) == pytest.approx(2.5)
     assert np.max(np.abs(np.asarray(m1.accel[:, 2]))) == pytest.approx(1.25)

@@ -15,7 +15,7 @@ from rotorjax._results import RESULTS
 
 from helpers import STEEL, compressor
 
-cm = importlib.import_module("rotorjax.analysis.linear.campbell")
+cm = importlib.import_module("rotorjax.analysis.linear._sweep")
 
 
 def _state_eigs(rotor, speed):
@@ -121,15 +121,15 @@ def test_no_recompilation_when_numbers_change():
     r = compressor(10, cxx=80.0)
     sp = np.linspace(0.0, 600.0, 3)
     rj.campbell(r, sp, 6, method="refine")
-    n = cm._refined_jit._cache_size()
+    n = cm.refined_jit._cache_size()
     rj.campbell(r.with_bearing(0, kxx=3e6), sp + 10.0, 6, method="refine")
-    assert cm._refined_jit._cache_size() == n
+    assert cm.refined_jit._cache_size() == n
 
 
 @pytest.mark.slow
 def test_default_is_refined_and_exact_on_50_elements():
     r = compressor(50, cxx=50.0, kxy=2e5, kyx=-2e5)
-    assert r.n_dof > cm._DENSE_MAX
+    assert r.n_dof > cm.DENSE_MAX
     sp = np.linspace(0.0, 1000.0, 5)
     c = rj.campbell(r, sp, 12)
     assert c.method == "refine"

@@ -65,7 +65,7 @@ def test_dual_rotor_on_squeeze_film_dampers_speed_sweep_by_vmap():
     inner speeds 300-550 rad/s as one vmap of the transient engine. Every run ends ok with the damper
     journals well inside their clearances; at every speed the largest line of disk 3 is one of the two 1X
     lines (inner w1, outer 1.6 w1); the vmapped run at 300 rad/s equals the plain run (1e-10)."""
-    from rotorjax.analysis.time.ports import static_equilibrium, transient_basis
+    from rotorjax.analysis.time import static_equilibrium, transient_basis
     from rotorjax.forces import SqueezeFilmDamper
     import jax
     import jax.numpy as jnp

@@ -12,7 +12,7 @@ import jax.numpy as jnp
 import pytest
 
 import rotorjax as rj
-from rotorjax.analysis.time.ports import static_equilibrium
+from rotorjax.analysis.time import static_equilibrium
 from rotorjax.analysis.time.transient import transient
 from rotorjax.forces import FiniteJournalBearing, axial_groove_pads, bearing_coefficients
 

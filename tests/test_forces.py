@@ -12,7 +12,7 @@ import jax.numpy as jnp
 import pytest
 
 import rotorjax as rj
-from rotorjax.analysis.time.ports import (bearing_tables, linearized_rotor, static_equilibrium, with_bearings)
+from rotorjax.analysis.time import (bearing_tables, linearized_rotor, static_equilibrium, with_bearings)
 from rotorjax.analysis.time.transient import transient
 from rotorjax.forces import (BallBearing, LinearBearingForce, ShortJournalBearing, SqueezeFilmDamper,
                              TiltingPadBearing, from_bearing, from_rotor_bearing, intershaft_ball_bearing)
@@ -205,7 +205,7 @@ def test_ball_bearing_force_cage_and_intershaft():
                   speed_ratios=[1.0, -1.6])
     ibb = intershaft_ball_bearing(1, 2, **kw).bind(r2)
     assert float(ibb.speed_ratio2) == -1.6
-    from rotorjax.analysis.time.ports import port_matrix
+    from rotorjax.analysis.time import port_matrix
     U = port_matrix(r2, [ibb])
     q = np.zeros(r2.n_dof)
     q[r2.dof_index(1, "x")], q[r2.dof_index(2, "x")] = 3e-6, -6e-6

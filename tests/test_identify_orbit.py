@@ -9,7 +9,7 @@ import jax
 import pytest
 
 import rotorjax as rj
-from rotorjax.analysis.time.ports import linearize_element, static_equilibrium
+from rotorjax.analysis.time import linearize_element, static_equilibrium
 from rotorjax.analysis.time.transient import transient
 from rotorjax.analysis.linear.unbalance import Unbalance
 from rotorjax.design import (OrbitMeasurement, identify_bearings, identify_bearings_orbit, orbit_residuals,

@@ -19,7 +19,7 @@ import jax.numpy as jnp
 import pytest
 
 from rotorjax.analysis.base import base_motion as bm
-from rotorjax.analysis.time.ports import static_equilibrium
+from rotorjax.analysis.time import static_equilibrium
 from rotorjax.analysis.time.transient import Unbalance, transient
 from rotorjax.forces import intershaft_ball_bearing
 from rotorjax.io import load_model, model_from_dict

@@ -54,10 +54,10 @@ def test_campbell_vmap_equals_python_loop_and_jit_and_no_recompile():
     f = jax.jit(jax.vmap(lambda s: rj.modal(r, s, n_modes=6).wn))
     np.testing.assert_allclose(f(jnp.asarray(speeds)), np.stack([rj.modal(r, s, 6).wn for s in speeds]), rtol=1e-10)
     # second call with new numbers (same topology) does not recompile
-    from rotorjax.analysis.linear.campbell import _campbell_jit
-    n0 = _campbell_jit._cache_size()
+    from rotorjax.analysis.linear._sweep import campbell_jit
+    n0 = campbell_jit._cache_size()
     rj.campbell(r.with_shaft(outer_diameter=r.shaft.outer_diameter * 1.01), speeds + 1.0, n_modes=6)
-    assert _campbell_jit._cache_size() == n0
+    assert campbell_jit._cache_size() == n0
 
 
 def test_tracking_follows_crossing_modes_not_sorted_order():

@@ -16,7 +16,7 @@ import rotorjax as rj  # noqa: E402
 from rotorjax.units import from_rads  # noqa: E402
 from rotorjax.plot import (node_amplitudes, plot_campbell, plot_campbell_log_dec,  # noqa: E402
                            plot_critical_speed_map, plot_mode_shape)
-from rotorjax.plot.campbell import WHIRL_STYLE, _whirl_runs  # noqa: E402
+from rotorjax.plot._style import WHIRL_STYLE, whirl_runs as _whirl_runs  # noqa: E402
 from helpers import lines  # noqa: E402
 
 STEEL = rj.Material(E=211e9, rho=7810, nu=0.3)
@@ -73,7 +73,6 @@ def modal(camp):
 @pytest.fixture(scope="module")
 def ucs(rotor):
     return rj.critical_speed_map(rotor, jnp.logspace(5, 9, 12), n_modes=4)
-
 
 
 def curve(ax, gid):

@@ -4,6 +4,7 @@ run-up against scipy, modal reduction, gradients, failure handling and bad input
 Compile time dominates: the tests share a few rotor topologies and static configurations (output count,
 substeps, probes), so most runs reuse a compiled scan.
 """
+import importlib
 import numpy as np
 import jax
 import jax.numpy as jnp
@@ -194,7 +195,7 @@ def test_modal_reduction_accuracy_with_nonlinear_sfds():
 def test_new_numbers_reuse_the_compiled_run():
     """Only numbers change (speed, unbalance amount and phase, SFD viscosity, start angle): the reduced SFD run
     of the test above is reused, nothing is compiled again, and the response does change."""
-    from rotorjax.analysis.time import transient as tr
+    tr = importlib.import_module("rotorjax.analysis.time.transient")   # the module (the package attribute is the function)
     first = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=[Unbalance(UNB_NODE, 2e-3)], basis=SFD_BASIS,
                       **SFD_KW)
     n_plant, n_run = tr._plant_jit._cache_size(), tr._impl_jit._cache_size()

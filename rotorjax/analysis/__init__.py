@@ -1,34 +1,30 @@
-"""Analyses of the linear model: modal, Campbell, critical speeds, stability."""
-from .linear.campbell import CampbellResult, campbell, mac, track_modes
-from .linear.critical import (CriticalSpeed, CriticalSpeedMap, ThresholdResult, critical_speed_map, critical_speeds,
-                       stability_threshold, synchronous_critical_speeds)
-from .linear.state_space import LinearModel, linear_model, state_matrix
-from .linear.modal import BACKWARD, FORWARD, MIXED, ModalResult, modal
+"""Analyses, in three families that import downward only (``linear`` -> ``time`` -> ``base``).
 
-__all__ = ["CampbellResult", "campbell", "mac", "track_modes", "CriticalSpeed", "CriticalSpeedMap",
-           "ThresholdResult", "critical_speed_map", "critical_speeds", "stability_threshold",
-           "synchronous_critical_speeds", "LinearModel", "linear_model", "state_matrix", "BACKWARD", "FORWARD",
-           "MIXED", "ModalResult", "modal"]
+- :mod:`rotorjax.analysis.linear`: frequency domain (state space, modes, Campbell, critical speeds,
+  stability threshold, UCS map, forced response);
+- :mod:`rotorjax.analysis.time`: the time-domain engine (force-element ports and loads, static
+  equilibrium, linearisation, Newmark, RK4, speed profiles, transients);
+- :mod:`rotorjax.analysis.base`: moving base (base-motion loads and matrices, ground motion, seismic outputs).
+"""
+from .linear import (BACKWARD, FORWARD, MIXED, CampbellResult, CriticalSpeed, CriticalSpeedMap, FRFResult,
+                     ForcedResponse, LinearModel, ModalResult, Peak, ThresholdResult, Unbalance, campbell,
+                     critical_speed_map, critical_speeds, frequency_response, harmonic_response, linear_model, mac,
+                     modal, peaks, stability_threshold, state_matrix, synchronous_critical_speeds, track_modes,
+                     unbalance_response)
+from .base import (BaseMotion, RigidRotor, SeismicResult, base_motion_force, base_motion_load, base_motion_matrices,
+                   base_transient, bearing_response, kanai_tajimi, manoeuvre, manoeuvre_campbell, manoeuvre_static,
+                   manoeuvre_system, mass_properties, read_ground_motion_csv, rigid_basis, rigid_rotor,
+                   rocking_from_translation, seismic_response)
 
-# forced response (unbalance, harmonic forces, FRFs) and API 684 peaks
-from .linear.forced import FRFResult, ForcedResponse, frequency_response, harmonic_response, unbalance_response  # noqa: E402
-from .linear.unbalance import Peak, Unbalance, peaks  # noqa: E402
-
-__all__ += ["FRFResult", "ForcedResponse", "frequency_response", "harmonic_response", "unbalance_response", "Peak",
-            "Unbalance", "peaks"]
-
-# moving base: ground motion and aircraft manoeuvres (issue 6)
-from .base.base_motion import (BaseMotion, base_motion_force, base_motion_load, base_motion_matrices,  # noqa: E402
-                          base_transient, kanai_tajimi, manoeuvre, manoeuvre_campbell, manoeuvre_static,
-                          manoeuvre_system, read_ground_motion_csv)
-
-__all__ += ["BaseMotion", "base_motion_force", "base_motion_load", "base_motion_matrices", "base_transient",
-            "kanai_tajimi", "manoeuvre", "manoeuvre_campbell", "manoeuvre_static", "manoeuvre_system",
-            "read_ground_motion_csv"]
-
-# seismic outputs and the rigid-body rotor of paper 003 (issue 6)
-from .base.seismic import (RigidRotor, SeismicResult, bearing_response, mass_properties, rigid_basis,  # noqa: E402
-                      rigid_rotor, rocking_from_translation, seismic_response)
-
-__all__ += ["RigidRotor", "SeismicResult", "bearing_response", "mass_properties", "rigid_basis", "rigid_rotor",
-            "rocking_from_translation", "seismic_response"]
+__all__ = [
+    # linear
+    "BACKWARD", "FORWARD", "MIXED", "CampbellResult", "CriticalSpeed", "CriticalSpeedMap", "FRFResult",
+    "ForcedResponse", "LinearModel", "ModalResult", "Peak", "ThresholdResult", "Unbalance", "campbell",
+    "critical_speed_map", "critical_speeds", "frequency_response", "harmonic_response", "linear_model", "mac",
+    "modal", "peaks", "stability_threshold", "state_matrix", "synchronous_critical_speeds", "track_modes",
+    "unbalance_response",
+    # moving base
+    "BaseMotion", "RigidRotor", "SeismicResult", "base_motion_force", "base_motion_load", "base_motion_matrices",
+    "base_transient", "bearing_response", "kanai_tajimi", "manoeuvre", "manoeuvre_campbell", "manoeuvre_static",
+    "manoeuvre_system", "mass_properties", "read_ground_motion_csv", "rigid_basis", "rigid_rotor",
+    "rocking_from_translation", "seismic_response"]

@@ -179,7 +179,7 @@ class Level1Result:
 
     def plot(self, ax=None):
         """Log decrement against applied cross-coupling with ``Q_A`` and ``Q_0`` marked."""
-        from ..plot.api import plot_level1
+        from ..plot.api import plot_level1  # deferred: rotorjax.plot loads matplotlib
         return plot_level1(self.q, self.log_dec, self.q_a, self.q_0, self.log_dec_a, ax=ax)
 
 

@@ -57,8 +57,8 @@ from ..analysis.time.ports import gravity_load, gravity_vector, load_vector
 from ..analysis.time.transient import ConstantSpeed, transient
 from ..analysis.linear.unbalance import Unbalance
 from ..model.assembly import assemble
-from .identify import (COEFFS, _probe_index, check_bearings, parse_probe, make_result, physical, scaled_start,
-                       solve_least_squares, with_coefficients)
+from ._fit import (COEFFS, probe_index, check_bearings, parse_probe, make_result, physical, scaled_start,
+                   solve_least_squares, with_coefficients)
 
 __all__ = ["OrbitMeasurement", "identify_bearings_orbit", "orbit_residuals", "read_orbit_csv", "write_orbit_csv"]
 
@@ -215,7 +215,7 @@ def _prepare(rotor, measurements, substeps, initial, where):
         if not isinstance(m, OrbitMeasurement):
             raise ValueError(f"{where}.measurements[{i}]: expected an OrbitMeasurement, got {type(m).__name__}")
         try:
-            _probe_index(rotor, m.probes)
+            probe_index(rotor, m.probes)
             load_vector(rotor, m.loads)
             for u in m.unbalances:
                 if u.node is not None:

@@ -23,6 +23,9 @@ import optax
 
 from .._config import require_x64
 from ..progress import as_progress
+from ..analysis.linear.campbell import campbell
+from ..analysis.linear.modal import FORWARD
+from ._results import OptimisationResult
 from .leakage import leakage_threshold
 from .sensitivity import track_critical_speed
 
@@ -210,8 +213,6 @@ def _check_seeds(critical):
 
 def _auto_seeds(rotor, critical, upper, basis):
     """Forward synchronous critical speeds of ``rotor`` from a Campbell sweep over ``[0, 2 upper]``."""
-    from ..analysis.linear.campbell import campbell
-    from ..analysis.linear.modal import FORWARD
     m = rotor.n_dof if basis is None else basis.shape[1]
     n = None if critical is None else int(critical)
     n_modes = min(m, 12 if n is None else max(12, 2 * n + 4))
@@ -265,7 +266,6 @@ def _model_step(dq_s, J, c, mult, rho, alpha):
 def _optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, steps, learning_rate,
                         optimizer, basis, q_guess, tol, penalty, rotor0, m_init, m_max, t0, progress=None):
     """Projected steps on the augmented Lagrangian of the separation constraint (see optimise_diameters)."""
-    from .optimise import OptimisationResult      # optimise imports this module
     lower, upper = band
     s_seed, lam_seed, harmonics = _seed_arrays(seeds)
     d0j = jnp.asarray(d0)

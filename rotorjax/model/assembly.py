@@ -24,12 +24,9 @@ from .bearing import bearing_blocks
 from .disk import disk_matrices
 from .shaft import shaft_element_matrices, tapered_element_matrices
 
-from typing import TYPE_CHECKING
+from .rotor import Rotor
 
-if TYPE_CHECKING:
-    from .rotor import Rotor
-
-__all__ = ["System", "assemble", "assemble_parts"]
+__all__ = ["System", "assemble", "assemble_parts", "bearing_port_matrix"]
 
 
 @pytree_dataclass
@@ -255,3 +252,15 @@ def assemble(rotor: "Rotor", speed: float | jax.Array = 0.0) -> System:
     """
     require_x64()
     return _assemble_jit(rotor, jnp.asarray(speed, dtype=jnp.float64))
+
+
+def bearing_port_matrix(rotor):
+    """(4 nb, n_free) selection of bearing port displacements (ground/fixed rows zero)."""
+    idx = _index_maps(rotor.topology)
+    free = {g: i for i, g in enumerate(idx["free"])}
+    ports = np.concatenate([idx["bj"], idx["bo"]], axis=1).reshape(-1)
+    P = np.zeros((ports.size, len(idx["free"])))
+    for r, g in enumerate(ports):
+        if g >= 0 and g in free:
+            P[r, free[g]] = 1.0
+    return P

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .campbell import _new_axes
+from ._style import new_axes
 
 __all__ = ["plot_level1"]
 
@@ -28,7 +28,7 @@ def plot_level1(q, log_dec, q_a, q_0, log_dec_a, ax=None):
     -------
     matplotlib.axes.Axes
     """
-    ax = _new_axes(ax, figsize=(7.5, 5.0))
+    ax = new_axes(ax, figsize=(7.5, 5.0))
     q, ld = np.asarray(q, float), np.asarray(log_dec, float)
     s = 1e-3                                      # plot in kN/m
     ax.plot(s * q, ld, color="#1f5fa8", lw=1.8, marker="o", ms=3.5, gid="level1", label="first forward mode")

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from ..units import from_rads
-from .campbell import WHIRL_STYLE, _annotate_points, _fmt_value, _new_axes, _unit_name
+from ._style import WHIRL_STYLE, annotate_points, fmt_value, new_axes, unit_name
 
 __all__ = ["plot_bode", "plot_polar", "plot_orbit", "plot_frf"]
 
@@ -120,7 +120,7 @@ def plot_bode(result, node, dof="major", unit="rpm", ax=None, log=True, length_u
         Operating speed range [rad/s], shaded.
     peaks : bool
         Mark the response peaks with their amplification factor (and separation margin
-        when ``operating`` is given), from :func:`rotorjax.peaks`.
+        when ``operating`` is given), from :func:`rotorjax.peaks` (``result.peaks``).
     label : str, optional
         Legend label of the amplitude curve.
     phase : bool
@@ -131,7 +131,7 @@ def plot_bode(result, node, dof="major", unit="rpm", ax=None, log=True, length_u
     (Axes, Axes or None)
         Amplitude and phase axes.
     """
-    un = _unit_name(unit)
+    un = unit_name(unit)
     f, ln = _length(length_unit)
     x = np.asarray(from_rads(np.asarray(result.x_axis, dtype=float), unit), dtype=float)
     amp = np.asarray(result.amplitude(node, dof), dtype=float) * f
@@ -172,7 +172,7 @@ def plot_bode(result, node, dof="major", unit="rpm", ax=None, log=True, length_u
             if a_ is not None:
                 a_.axvline(xv, color=st["color"], linestyle=st["linestyle"], lw=1.0, alpha=0.85, zorder=2,
                            gid="critical", label=lab if a_ is ax_a else "_nolegend_")
-        ax_a.annotate(_fmt_value(xv), (xv, 0.0), xycoords=("data", "axes fraction"), xytext=(2, 3),
+        ax_a.annotate(fmt_value(xv), (xv, 0.0), xycoords=("data", "axes fraction"), xytext=(2, 3),
                       textcoords="offset points", ha="left", va="bottom", fontsize=7.5, color=st["color"],
                       rotation=90, gid="critical-label")
     # singular points
@@ -183,8 +183,7 @@ def plot_bode(result, node, dof="major", unit="rpm", ax=None, log=True, length_u
                     clip_on=False, zorder=6)
     # peaks
     if peaks:
-        from ..analysis.linear.unbalance import peaks as find_peaks
-        pk = find_peaks(result, node, dof, operating=operating)
+        pk = result.peaks(node, dof, operating=operating)      # the result's own API 684 peak finder
         if pk:
             px = np.array([float(from_rads(p.speed, unit)) for p in pk])
             py = np.array([p.amplitude * f for p in pk])
@@ -194,7 +193,7 @@ def plot_bode(result, node, dof="major", unit="rpm", ax=None, log=True, length_u
             for k, (p, xv, yv) in enumerate(zip(pk, px, py), start=1):
                 ax_a.annotate(str(k), (xv, yv), xytext=(0, 7), textcoords="offset points", fontsize=8,
                               ha="center", va="bottom", fontweight="bold", gid="peak-label")
-                row = f"{k}: {_fmt_value(xv)} {un}"
+                row = f"{k}: {fmt_value(xv)} {un}"
                 if p.af is not None:
                     row += f", AF {p.af:.3g}"
                 if p.margin is not None:
@@ -271,9 +270,9 @@ def plot_polar(result, node, dof="x", unit="rpm", ax=None, length_unit="um", n_l
     """
     if isinstance(dof, str) and dof in _ORBIT_MEASURES:
         raise ValueError(f"plot_polar: dof must be a DOF name or a probe angle, not the orbit measure {dof!r}")
-    un = _unit_name(unit)
+    un = unit_name(unit)
     f, ln = _length(length_unit)
-    ax = _new_axes(ax, figsize=(6.6, 6.2))
+    ax = new_axes(ax, figsize=(6.6, 6.2))
     z = np.asarray(result.dof(node, dof), dtype=complex) * f
     xr = np.asarray(result.x_axis, dtype=float)
     ok = np.isfinite(z)
@@ -299,7 +298,7 @@ def plot_polar(result, node, dof="x", unit="rpm", ax=None, length_unit="um", n_l
         picks = sorted(set(marks + [k]))
         ax.plot(re[picks], im[picks], linestyle="none", marker="o", ms=4.5, color=AMP_COLOR, zorder=4)
         ax.figure.canvas.draw_idle()
-        _annotate_points(ax, re[picks], im[picks], [f"{_fmt_value(x[i])} {un}" for i in picks], gid="polar-label",
+        annotate_points(ax, re[picks], im[picks], [f"{fmt_value(x[i])} {un}" for i in picks], gid="polar-label",
                          fontsize=7.5)
         j = int(idx[max(0, np.searchsorted(idx, k) - 1)])
         if k > j:
@@ -339,7 +338,7 @@ def plot_orbit(result, at, nodes=None, ax=None, length_unit="um", unit="rpm"):
     Axes
     """
     import matplotlib as mpl
-    un = _unit_name(unit)
+    un = unit_name(unit)
     f, ln = _length(length_unit)
     topo = result.topology
     if nodes is None:
@@ -348,7 +347,7 @@ def plot_orbit(result, at, nodes=None, ax=None, length_unit="um", unit="rpm"):
     for n in nodes:
         result._check_node(n)
     i = result.index(at)
-    ax = _new_axes(ax, figsize=(6.8, 6.2))
+    ax = new_axes(ax, figsize=(6.8, 6.2))
     th = np.linspace(0.0, 2.0 * np.pi, 241)
     cmap = mpl.colormaps["tab10"]
     names = {1: "forward", -1: "backward", 0: "line"}
@@ -359,8 +358,8 @@ def plot_orbit(result, at, nodes=None, ax=None, length_unit="um", unit="rpm"):
             continue
         xs, ys = np.real(X * np.exp(1j * th)), np.real(Y * np.exp(1j * th))
         col = cmap(k % 10)
-        lab = (f"node {n}: {names[int(whirl[i, n])]}, a = {_fmt_value(float(result.major[i, n]) * f)}, "
-               f"b = {_fmt_value(float(result.minor[i, n]) * f)} {ln}")
+        lab = (f"node {n}: {names[int(whirl[i, n])]}, a = {fmt_value(float(result.major[i, n]) * f)}, "
+               f"b = {fmt_value(float(result.minor[i, n]) * f)} {ln}")
         ax.plot(xs, ys, color=col, lw=1.7, gid=f"orbit{n}", label=lab, zorder=3)
         ax.plot([xs[0]], [ys[0]], marker="o", ms=6, color=col, mec="black", mew=0.6, gid=f"keyphasor{n}", zorder=4)
         j = 30
@@ -372,7 +371,7 @@ def plot_orbit(result, at, nodes=None, ax=None, length_unit="um", unit="rpm"):
     ax.set_xlabel(f"x [{ln}]")
     ax.set_ylabel(f"y [{ln}]")
     what = "speed" if result.kind == "unbalance" else "frequency"
-    ax.set_title(f"Orbits at {what} {_fmt_value(float(from_rads(float(result.x_axis[i]), unit)))} {un} "
+    ax.set_title(f"Orbits at {what} {fmt_value(float(from_rads(float(result.x_axis[i]), unit)))} {un} "
                  "(\u25cf keyphasor, t = 0)")
     ax.grid(True, color="0.9", lw=0.8)
     ax.set_axisbelow(True)
@@ -401,7 +400,7 @@ def plot_frf(frf, pairs=None, unit="Hz", ax=None, log=True, phase=True):
     (Axes, Axes or None)
     """
     import matplotlib as mpl
-    un = _unit_name(unit)
+    un = unit_name(unit)
     if pairs is None:
         pairs = [(o, i) for i in frf.inputs for o in frf.outputs]
     ax_m, ax_p = _amplitude_phase_axes(ax, phase, 8.0, 6.4)
@@ -426,7 +425,7 @@ def plot_frf(frf, pairs=None, unit="Hz", ax=None, log=True, phase=True):
     if x.size > 1:
         ax_m.set_xlim(float(x.min()), float(x.max()))
     ax_m.set_ylabel("Receptance |H| [m/N]")
-    ax_m.set_title(f"Frequency response at rotor speed {_fmt_value(float(from_rads(float(frf.speed), 'rpm')))} rpm")
+    ax_m.set_title(f"Frequency response at rotor speed {fmt_value(float(from_rads(float(frf.speed), 'rpm')))} rpm")
     ax_m.legend(loc="best", fontsize=8.5, framealpha=0.92)
     for a_ in (ax_m, ax_p):
         if a_ is not None:

@@ -15,12 +15,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._whirl import WHIRL_NAMES
 from ..units import from_rads
-from .campbell import WHIRL_STYLE, _fmt_value, _unit_name
+from ._style import WHIRL_STYLE, fmt_value, unit_name
 
 __all__ = ["plot_mode_shape", "node_amplitudes"]
 
-_WHIRL_NAMES = {1: "forward", -1: "backward", 0: "mixed"}
 _SHAFT_COLORS = ("black", "#7b4f2c", "#2f5d5d", "#5b2f6b")
 
 
@@ -155,7 +155,7 @@ def plot_mode_shape(modal_result, mode=0, rotor=None, ax=None, n_points=73, unit
     """
     from matplotlib.lines import Line2D
 
-    un, fn = _unit_name(unit), _unit_name(freq_unit)
+    un, fn = unit_name(unit), unit_name(freq_unit)
     n_points = int(n_points)
     if n_points < 3:
         raise ValueError(f"plot_mode_shape.n_points: must be at least 3, got {n_points}")
@@ -275,10 +275,10 @@ def plot_mode_shape(modal_result, mode=0, rotor=None, ax=None, n_points=73, unit
     wd = float(np.asarray(modal_result.wd)[i])
     zeta = float(np.asarray(modal_result.damping_ratio)[i])
     ld = float(np.asarray(modal_result.log_dec)[i])
-    w = _WHIRL_NAMES.get(int(np.asarray(modal_result.whirl)[i]), "mixed")
+    w = WHIRL_NAMES.get(int(np.asarray(modal_result.whirl)[i]), "mixed")
     speed = float(np.asarray(modal_result.speed))
-    ax.set_title(f"Mode {i}: {_fmt_value(float(from_rads(wd, freq_unit)))} {fn}, {w} whirl\n"
-                 f"ζ = {zeta:.3g}, log dec = {ld:.3g}   (speed {_fmt_value(float(from_rads(speed, unit)))} {un})",
+    ax.set_title(f"Mode {i}: {fmt_value(float(from_rads(wd, freq_unit)))} {fn}, {w} whirl\n"
+                 f"ζ = {zeta:.3g}, log dec = {ld:.3g}   (speed {fmt_value(float(from_rads(speed, unit)))} {un})",
                  fontsize=11)
     if own:
         # the 3-D box is zoomed to use the (wide) figure; do not clip it to the square axes area

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..units import from_rads
-from .campbell import _new_axes, _unit_name
+from ._style import new_axes, unit_name
 
 __all__ = ["plot_time", "plot_orbit", "plot_spectrum", "plot_waterfall", "plot_poincare", "plot_bifurcation"]
 
@@ -31,7 +31,7 @@ def _style(ax, title, xlabel, ylabel):
 
 def plot_time(result, probes=None, ax=None, start=None):
     """Displacement histories of ``probes`` (default: every stored column, at most six) in micrometres."""
-    ax = _new_axes(ax, figsize=(8.0, 4.0))
+    ax = new_axes(ax, figsize=(8.0, 4.0))
     t = np.asarray(result.t)
     keep = np.ones(t.size, bool) if start is None else t >= start
     labels = list(result.dof_labels) if probes is None else [(int(n), str(d)) for n, d in probes]
@@ -59,7 +59,7 @@ def plot_orbit(result, node=None, ax=None, start=None, clearance=None, x=None, y
     x, y : arrays, optional
         Plot these instead of a result's node.
     """
-    ax = _new_axes(ax, figsize=(5.8, 5.6))
+    ax = new_axes(ax, figsize=(5.8, 5.6))
     if x is None:
         x, y = (np.asarray(a) for a in result.orbit(node))
         if start is not None:
@@ -105,8 +105,8 @@ def plot_spectrum(w, amp, ax=None, unit="Hz", speed=None, orders=(0.5, 1, 2), wm
     log : bool
         Logarithmic amplitude axis.
     """
-    un = _unit_name(unit)
-    ax = _new_axes(ax, figsize=(8.0, 4.2))
+    un = unit_name(unit)
+    ax = new_axes(ax, figsize=(8.0, 4.2))
     w, a = np.asarray(w), _UM * np.asarray(amp)
     keep = np.ones(w.size, bool) if wmax is None else w <= wmax
     f = np.asarray(from_rads(w[keep], unit))
@@ -135,8 +135,8 @@ def plot_waterfall(speeds, w, amp, ax=None, unit="Hz", speed_unit="rpm", orders=
     are overlaid. ``floor`` sets the lowest colour level relative to the largest line.
     """
     import matplotlib.colors as mcolors
-    un, sn = _unit_name(unit), _unit_name(speed_unit)
-    ax = _new_axes(ax, figsize=(8.0, 5.5))
+    un, sn = unit_name(unit), unit_name(speed_unit)
+    ax = new_axes(ax, figsize=(8.0, 5.5))
     sp = np.asarray(speeds, dtype=float)
     w = np.asarray(w, dtype=float)
     a = _UM * np.asarray(amp, dtype=float)
@@ -181,7 +181,7 @@ def plot_poincare(q, v=None, ax=None, x=None, label=None, ref=None):
     ref : (m, 2) array, optional
         A reference trajectory drawn faintly behind (e.g. the orbit).
     """
-    ax = _new_axes(ax, figsize=(5.8, 5.4))
+    ax = new_axes(ax, figsize=(5.8, 5.4))
     q = np.asarray(q)
     if ref is not None:
         r = _UM * np.asarray(ref)
@@ -208,8 +208,8 @@ def plot_bifurcation(speeds, samples, ax=None, unit="rpm", column=0, label="x", 
     period-``k``, a cloud quasi-periodic or chaotic motion. Speeds whose run
     failed (``status != 0``) are marked along the bottom.
     """
-    sn = _unit_name(unit)
-    ax = _new_axes(ax, figsize=(8.0, 4.8))
+    sn = unit_name(unit)
+    ax = new_axes(ax, figsize=(8.0, 4.8))
     sp = np.asarray(from_rads(np.asarray(speeds, dtype=float), unit))
     s = _UM * np.asarray(samples)[:, :, column]
     xs = np.repeat(sp[:, None], s.shape[1], axis=1)

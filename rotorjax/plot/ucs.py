@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..units import from_rads
-from .campbell import _fmt_value, _new_axes, _plot_whirl_line, _unit_name, _whirl_handles
+from ._style import fmt_value, new_axes, plot_whirl_line, unit_name, whirl_handles
 
 __all__ = ["plot_critical_speed_map"]
 
@@ -31,8 +31,8 @@ def plot_critical_speed_map(ucs, unit="rpm", ax=None, legend=True):
     -------
     matplotlib.axes.Axes
     """
-    un = _unit_name(unit)
-    ax = _new_axes(ax)
+    un = unit_name(unit)
+    ax = new_axes(ax)
     k = np.asarray(ucs.stiffness, dtype=float).reshape(-1)
     sp = np.asarray(ucs.speeds, dtype=float)
     if sp.ndim == 1:
@@ -42,7 +42,7 @@ def plot_critical_speed_map(ucs, unit="rpm", ax=None, legend=True):
     whirl = np.asarray(ucs.whirl).astype(int).reshape(y.shape)
     order = np.argsort(k)
     for j in range(y.shape[1]):
-        _plot_whirl_line(ax, k[order], y[order, j], whirl[order, j], gid=f"mode{j}", lw=1.8)
+        plot_whirl_line(ax, k[order], y[order, j], whirl[order, j], gid=f"mode{j}", lw=1.8)
     ax.set_xscale("log")
     ax.set_yscale("log")
     if k.max() > k.min():
@@ -55,7 +55,7 @@ def plot_critical_speed_map(ucs, unit="rpm", ax=None, legend=True):
             # few decades: plain numbers at 1, 2, 5 x 10^n read better than 10^n labels
             from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
             ax.yaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
-            ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: _fmt_value(v)))
+            ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: fmt_value(v)))
             ax.yaxis.set_minor_formatter(NullFormatter())
     ax.set_xlabel("Bearing stiffness [N/m]")
     ax.set_ylabel(f"Critical speed [{un}]")
@@ -64,6 +64,6 @@ def plot_critical_speed_map(ucs, unit="rpm", ax=None, legend=True):
     ax.grid(True, which="minor", color="0.93", lw=0.5)
     ax.set_axisbelow(True)
     if legend:
-        ax.legend(handles=_whirl_handles(set(np.unique(whirl).tolist()) | {1, -1}), loc="upper left",
+        ax.legend(handles=whirl_handles(set(np.unique(whirl).tolist()) | {1, -1}), loc="upper left",
                   fontsize=9, framealpha=0.92)
     return ax

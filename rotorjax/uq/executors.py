@@ -21,6 +21,7 @@ import os
 
 import numpy as np
 
+from ..model.rotor import Rotor
 from ._batch import evaluate
 
 __all__ = ["run_chunks", "dask_client_of", "enable_compilation_cache"]
@@ -40,7 +41,6 @@ def _reduce_fields(obj):
 
 
 def _register_pickling():
-    from ..model.rotor import Rotor
     copyreg.pickle(Rotor, _reduce_fields)
 
 

@@ -10,6 +10,7 @@ import tomllib
 import numpy as np
 import jax.numpy as jnp
 
+from ..analysis.linear.campbell import campbell
 from .distributions import LogNormal, Normal, TruncatedNormal, Uniform
 
 __all__ = ["UncertainSpec", "load_spec", "spec_from_dict"]
@@ -53,7 +54,6 @@ class UncertainSpec:
 
     def function(self, rotor, speeds, n_modes, basis=None):
         """``fn(params) -> {'wd', 'log_dec'}`` (each ``(n_speeds, n_modes)``): the Campbell diagram of a sample."""
-        from ..analysis import campbell
 
         def fn(params):
             res = campbell(self.apply(rotor, params), speeds, n_modes, basis=basis)

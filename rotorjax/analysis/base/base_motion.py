@@ -77,22 +77,22 @@ import jax
 import jax.numpy as jnp
 
 from ..._config import require_x64
-from ..._pytree import pytree_dataclass
+from ..._pytree import StaticArray, pytree_dataclass
 from ..._results import RESULTS, ResultError, message
 from ..._validate import check_array, finite, positive, show, speeds_array
 from ...model.assembly import _index_maps, assemble, assemble_parts
 from ...model.rotor import Rotor
-from ..linear.campbell import CampbellResult, _Key, _n_candidates, track_modes
+from ..linear._tracking import n_candidates, track_modes
+from ..linear.campbell import CampbellResult
 from ..linear.state_space import linear_model, node_xy_index
-from ..linear.modal import modal_core, modal_quantities
+from ..linear._modes import modal_core, modal_quantities
 from ..time.ports import gravity_load, load_vector
 from ..time.rk4 import RK4_LIMIT, highest_frequency
 from ..time.transient import _time_grid, as_profile, transient
 from ..linear.unbalance import Unbalance
 
 __all__ = ["BaseMotion", "base_motion_matrices", "base_motion_load", "base_motion_force", "base_transient",
-           "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "TABLE3",
-           "read_ground_motion_csv", "kanai_tajimi", "G0"]
+           "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "TABLE3", "G0"]
 
 G0 = 9.80665   # standard gravity [m/s^2]
 _Z3 = (0.0, 0.0, 0.0)
@@ -492,7 +492,7 @@ def _campbell_impl(rotor, w, wd, origin, speeds, n_modes, ix, iy):
     M = assemble_parts(rotor)["M"][np.ix_(fr, fr)]
     MiC, MiK0, MiK1 = jnp.split(jnp.linalg.solve(M, jnp.concatenate(_mats_impl(rotor, w, wd, origin), 1)), 3, 1)
     lm = lm.replace(MiC=lm.MiC + MiC, MiK=lm.MiK + MiK0, MiKc1=lm.MiKc1 + MiK1)
-    r = jax.vmap(lambda sp: modal_core(lm, sp, _n_candidates(lm.n, n_modes), np.asarray(ix), np.asarray(iy)))(speeds)
+    r = jax.vmap(lambda sp: modal_core(lm, sp, n_candidates(lm.n, n_modes), np.asarray(ix), np.asarray(iy)))(speeds)
     order, mmin = track_modes(r["shapes"], n_modes, r["rigid"])
     take = lambda a: jnp.take_along_axis(a, order, axis=1)          # noqa: E731
     lam = take(r["eigenvalues"])
@@ -520,7 +520,7 @@ def manoeuvre_campbell(rotor, motion, speeds, n_modes=8, origin=0.0):
         raise ValueError(f"manoeuvre_campbell.n_modes: must be between 1 and {rotor.n_dof}, got {n_modes}")
     ix, iy = node_xy_index(rotor)
     out = _campbell_jit(rotor, motion.omega, motion.omega_dot, jnp.asarray(origin, float),
-                        jnp.atleast_1d(jnp.asarray(speeds, float)), int(n_modes), _Key(ix), _Key(iy))
+                        jnp.atleast_1d(jnp.asarray(speeds, float)), int(n_modes), StaticArray(ix), StaticArray(iy))
     return CampbellResult(topology=rotor.topology, **out)
 
 
@@ -555,5 +555,3 @@ def manoeuvre(name, overload, radius=1.5, pitch=None, g=G0):
     omega = wa * jnp.array([0.0, math.cos(p), math.sin(p)])
     return BaseMotion(accel=jnp.cross(omega, wa * radius * jnp.array([0.0, -math.sin(p), math.cos(p)])), omega=omega)
 
-
-from .ground_motion import kanai_tajimi, read_ground_motion_csv  # noqa: E402,F401  (re-exported)

@@ -43,7 +43,8 @@ from ...model.disk import Disk
 from ...model.material import Material
 from ...model.rotor import Rotor
 from ...model.shaft import ShaftElement
-from .base_motion import BaseMotion, base_transient, kanai_tajimi, G0
+from .base_motion import BaseMotion, base_transient, G0
+from .ground_motion import kanai_tajimi
 
 __all__ = ["SeismicResult", "RigidRotor", "rigid_basis", "mass_properties", "rigid_rotor", "bearing_response",
            "seismic_response", "rocking_from_translation", "paper003_models", "paper003_record"]

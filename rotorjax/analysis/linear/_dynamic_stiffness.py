@@ -24,8 +24,8 @@ import jax
 import jax.numpy as jnp
 
 from ... import _banded
-from ...model.assembly import _bearing_blocks, _index_maps
-from .state_space import _port_matrix, reduced_parts
+from ...model.assembly import _bearing_blocks, _index_maps, bearing_port_matrix
+from .state_space import reduced_parts
 
 __all__ = ["solver_parts", "sweep", "auto_batch", "band_structure", "BANDED_MIN_DOF"]
 
@@ -79,7 +79,7 @@ def solver_parts(rotor, basis, method="auto"):
     d = reduced_parts(rotor)
     names = ("M", "K", "C", "G", "Kc1")
     ms = [d[k] for k in names]
-    P_np = _port_matrix(rotor)
+    P_np = bearing_port_matrix(rotor)
     out = dict(zip(names, ms), P_full=jnp.asarray(P_np))
     if basis is not None:
         out.update(zip(names, [basis.T @ X @ basis for X in ms]))

@@ -34,7 +34,7 @@ import jax.numpy as jnp
 from ... import _blocktri
 from ..._pytree import StaticArray, pytree_dataclass
 from ...model.assembly import _bearing_blocks, _index_maps
-from .state_space import _port_matrix, reduced_parts
+from .state_space import reduced_parts
 
 __all__ = ["FullModel", "full_model", "refine_pairs", "NEWTON_STEPS", "RESIDUAL_TOL"]
 

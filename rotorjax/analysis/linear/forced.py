@@ -51,10 +51,11 @@ from ..._pytree import pytree_dataclass
 from ..._limits import check_memory
 from ..._results import RESULTS, HasResult
 from ..._validate import grid, show
+from ...units import from_rads
 from ...model.rotor import DOF_NAMES
 from ._dynamic_stiffness import auto_batch, solver_parts, sweep
 from .state_space import node_xy_index
-from .unbalance import check_unbalances, unbalance_load
+from .unbalance import check_unbalances, peaks, unbalance_load
 
 __all__ = ["ForcedResponse", "FRFResult", "unbalance_response", "harmonic_response", "frequency_response",
            "RCOND_TOL"]
@@ -279,7 +280,6 @@ class ForcedResponse(HasResult):
 
     def table(self, node, dof="major", unit="rpm", every=None, length_unit="um"):
         """Text table of amplitude and phase at ``node`` over the sweep."""
-        from ...units import from_rads
         f = {"m": 1.0, "mm": 1e3, "um": 1e6}[length_unit]
         x = np.asarray(self.x_axis)
         a = self.amplitude(node, dof) * f
@@ -298,19 +298,23 @@ class ForcedResponse(HasResult):
         if not isinstance(node, (int, np.integer)) or not 0 <= node < n:
             raise ValueError(f"node {node!r} does not exist (nodes 0..{n - 1})")
 
+    def peaks(self, node, dof="major", operating=None, min_relative=1e-3):
+        """Response peaks with API 684 amplification factors; see :func:`rotorjax.peaks`."""
+        return peaks(self, node, dof, operating=operating, min_relative=min_relative)
+
     def plot(self, node, dof="major", **kw):
         """Bode plot; see :func:`rotorjax.plot.plot_bode`."""
-        from ...plot.forced import plot_bode
+        from ...plot.forced import plot_bode  # deferred: rotorjax.plot loads matplotlib
         return plot_bode(self, node, dof, **kw)
 
     def plot_polar(self, node, dof="x", **kw):
         """Polar (Nyquist) plot; see :func:`rotorjax.plot.plot_polar`."""
-        from ...plot.forced import plot_polar
+        from ...plot.forced import plot_polar  # deferred: rotorjax.plot loads matplotlib
         return plot_polar(self, node, dof, **kw)
 
     def plot_orbit(self, at, nodes=None, **kw):
         """Orbits at one speed; see :func:`rotorjax.plot.plot_orbit`."""
-        from ...plot.forced import plot_orbit
+        from ...plot.forced import plot_orbit  # deferred: rotorjax.plot loads matplotlib
         return plot_orbit(self, at, nodes, **kw)
 
 
@@ -363,7 +367,7 @@ class FRFResult(HasResult):
 
     def plot(self, pairs=None, **kw):
         """Magnitude and phase; see :func:`rotorjax.plot.plot_frf`."""
-        from ...plot.forced import plot_frf
+        from ...plot.forced import plot_frf  # deferred: rotorjax.plot loads matplotlib
         return plot_frf(self, pairs, **kw)
 
 

@@ -16,7 +16,7 @@ import jax.numpy as jnp
 from ..._config import require_x64
 from ..._limits import check_memory
 from ..._pytree import pytree_dataclass
-from ...model.assembly import _bearing_blocks, _index_maps, assemble_parts
+from ...model.assembly import _bearing_blocks, _index_maps, assemble, assemble_parts, bearing_port_matrix
 
 __all__ = ["LinearModel", "linear_model", "state_matrix", "node_xy_index"]
 
@@ -44,25 +44,13 @@ class LinearModel:
         return self.MiK.shape[0]
 
 
-def _port_matrix(rotor):
-    """(4 nb, n_free) selection of bearing port displacements (ground/fixed rows zero)."""
-    idx = _index_maps(rotor.topology)
-    free = {g: i for i, g in enumerate(idx["free"])}
-    ports = np.concatenate([idx["bj"], idx["bo"]], axis=1).reshape(-1)
-    P = np.zeros((ports.size, len(idx["free"])))
-    for r, g in enumerate(ports):
-        if g >= 0 and g in free:
-            P[r, free[g]] = 1.0
-    return P
-
-
 def reduced_parts(rotor):
     """Assembled speed-independent matrices on the free DOFs and the port matrix."""
     p = assemble_parts(rotor)
     free = _index_maps(rotor.topology)["free"]
     sel = lambda A: A[np.ix_(free, free)]
     return dict(M=sel(p["M"]), K=sel(p["K0"] + p["Kh"]), C=sel(p["C0"]), G=sel(p["G"]), Kc1=sel(p["Kc1"]),
-                P=jnp.asarray(_port_matrix(rotor)))
+                P=jnp.asarray(bearing_port_matrix(rotor)))
 
 
 def linear_model(rotor, basis=None):
@@ -104,7 +92,6 @@ def require_mass(rotor, basis=None):
 
     Does nothing when called under a JAX transformation (traced parameters).
     """
-    from ...model.assembly import assemble
     check_memory("modal analysis", rotor.n_dof, "modal", None if basis is None else np.shape(basis)[-1])
     if any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((rotor, basis))):
         return

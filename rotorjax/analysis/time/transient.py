@@ -44,7 +44,7 @@ import jax.numpy as jnp
 
 from ..._config import fast_compile_jit, require_x64
 from ..._limits import check_memory
-from ..._pytree import pytree_dataclass
+from ..._pytree import StaticArray, pytree_dataclass
 from ..._results import RESULTS, HasResult, ResultWarning, check_result
 from ..._validate import finite, positive
 from ...model.assembly import _bearing_blocks
@@ -52,8 +52,10 @@ from ..linear.state_space import reduced_parts
 from .newmark import newmark_matrices, newmark_step
 from .rk4 import RK4_LIMIT, highest_frequency, linearised_eigenvalues, rk4_step, rk4_step_in_doubt
 from .speed import ConstantSpeed, LinearRamp, SpeedFunction, angle_increment, as_profile, coast_down, run_up
-from .ports import (_Key, check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector,
-                     length_scale, load_vector, port_matrix, transient_basis)
+from .basis import transient_basis
+from .equilibrium import static_equilibrium
+from .ports import (check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector, length_scale,
+                    load_vector, port_matrix)
 from ..linear.unbalance import Unbalance, unbalance_load      # the forced-response module's unbalance (point or distributed)
 from ...progress import as_progress
 
@@ -534,7 +536,6 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     if isinstance(q0, str):
         if q0 != "equilibrium":
             raise ValueError(f"transient.q0: an array or 'equilibrium', got {q0!r}")
-        from .ports import static_equilibrium
         q0 = static_equilibrium(rotor, elements, prof.speed(t0), gravity, loads, t0).q
     q0 = jnp.zeros(rotor.n_dof) if q0 is None else jnp.asarray(q0, float)
     v0 = jnp.zeros(rotor.n_dof) if v0 is None else jnp.asarray(v0, float)
@@ -571,7 +572,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     base_coef = None
     if base is not None and len(base) > 3:
         base, base_coef = tuple(base[:5]), base[5]
-    pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, _Key(U), base)
+    pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, StaticArray(U), base)
     meter = as_progress(progress)
     bar = meter.start(n_out - 1, "transient")
     obs, fin = _impl_jit(pl, rotor.bearings, bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),

@@ -1,0 +1,118 @@
+"""Where a tracked eigenvalue crosses a line: ``g = a Re(lambda) + b Im(lambda) - k Omega = 0``.
+
+Brackets on a Campbell grid, refined by safeguarded Newton iteration (bisection when a step
+leaves the bracket) with the exact ``d lambda / d Omega`` by forward-mode autodiff through the
+eigenvalue derivative rule, the mode followed by MAC. Critical speeds are ``a, b, k = 0, 1, order``,
+the stability threshold ``1, 0, 0``.
+"""
+from __future__ import annotations
+
+import numpy as np
+import jax
+import jax.numpy as jnp
+
+from ..._pytree import StaticArray
+from ._modes import modal_core
+from ._tracking import fingerprint, mac, n_candidates
+from .state_space import linear_model, node_xy_index
+
+__all__ = ["refine", "refine_all", "refine_v", "brackets", "solve_brackets", "check_same_rotor", "NEWTON_ITERS"]
+
+
+NEWTON_ITERS = 12
+
+
+def refine(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
+    """Safeguarded Newton on ``g = a Re(lambda) + b Im(lambda) - k Omega`` in [lo, hi]."""
+
+    def lam_of(s, ref):
+        r = modal_core(lm, s, n_cand, ix, iy)
+        j = jnp.argmax(mac(ref[:, None], jax.lax.stop_gradient(r["shapes"]))[0])
+        return r["eigenvalues"][j], (r["shapes"][:, j], r["rigid"][j], r["whirl"][j])
+
+    def g_of(s, ref):
+        lam, aux = lam_of(s, ref)
+        return a * jnp.real(lam) + b * jnp.imag(lam) - k * s, (lam, aux)
+
+    g_lo = g_of(lo, ref)[0]
+
+    def body(_, c):
+        s, lo, hi, g_lo, ref = c
+        (g, (lam, (shape, _, _))), (dg, _) = jvp_aux(g_of, s, ref)
+        same = jnp.sign(g) == jnp.sign(g_lo)
+        lo2 = jnp.where(same, s, lo)
+        hi2 = jnp.where(same, hi, s)
+        g_lo2 = jnp.where(same, g, g_lo)
+        step = s - g / jnp.where(dg == 0, 1e-300, dg)
+        inside = (step > lo2) & (step < hi2)
+        s_new = jnp.where(inside, step, 0.5 * (lo2 + hi2))
+        return s_new, lo2, hi2, g_lo2, shape
+
+    s, lo, hi, _, ref = jax.lax.fori_loop(0, NEWTON_ITERS, body, (s0, lo, hi, g_lo, ref))
+    lam, (shape, rigid, whirl) = lam_of(s, ref)
+    return s, lam, rigid, whirl
+
+
+def jvp_aux(g_of, s, ref):
+    f = lambda t: g_of(t, ref)
+    (g, aux), (dg, _) = jax.jvp(f, (s,), (jnp.ones_like(s),))
+    return (g, aux), (dg, None)
+
+
+def refine_all(rotor, basis, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
+    lm = linear_model(rotor, basis)
+    ix, iy = np.asarray(ix), np.asarray(iy)
+    f = jax.vmap(refine, in_axes=(None, 0, 0, 0, 1, None, None, None, None, None, None))
+    return f(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy)
+
+
+refine_v = jax.jit(refine_all, static_argnums=(6, 7, 9, 10, 11))
+
+
+PAD = 8      # brackets are padded to a multiple of this to limit recompilation
+
+
+def brackets(speeds, g):
+    """Grid intervals (i, j) where ``g[:, j]`` changes sign (zero at a node counts once)."""
+    out = []
+    for j in range(g.shape[1]):
+        gj = g[:, j]
+        for i in range(len(speeds) - 1):
+            if gj[i] == 0 or (gj[i] < 0) != (gj[i + 1] < 0) and gj[i + 1] != 0:
+                out.append((i, j))
+    return out
+
+
+def solve_brackets(rotor, res, basis, brackets, a, b, k):
+    if not brackets:
+        return None
+    ix, iy = node_xy_index(rotor)
+    m = rotor.n_dof if basis is None else basis.shape[1]
+    n_cand = n_candidates(m, res.wd.shape[1])
+    sp = np.asarray(res.speeds)
+    g = a * np.real(np.asarray(res.eigenvalues)) + b * np.imag(np.asarray(res.eigenvalues)) - k * sp[:, None]
+    i = np.array([p[0] for p in brackets])
+    j = np.array([p[1] for p in brackets])
+    lo, hi = sp[i], sp[i + 1]
+    g0, g1 = g[i, j], g[i + 1, j]
+    s0 = np.where(g1 != g0, lo - g0 * (hi - lo) / np.where(g1 != g0, g1 - g0, 1.0), 0.5 * (lo + hi))
+    s0 = np.clip(s0, lo, hi)
+    ref = np.asarray(res.modes)[i, :, j].T
+    nb = len(brackets)
+    npad = -nb % PAD
+    pad = lambda x: np.concatenate([x, np.repeat(x[-1:], npad, axis=0)], axis=0)
+    s, lam, rigid, whirl = refine_v(rotor, basis, jnp.asarray(pad(lo)), jnp.asarray(pad(hi)), jnp.asarray(pad(s0)),
+                                     jnp.asarray(pad(ref.T).T), float(a), float(b), float(k), n_cand,
+                                     StaticArray(ix), StaticArray(iy))
+    return np.asarray(s)[:nb], np.asarray(lam)[:nb], np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j
+
+
+def check_same_rotor(where, rotor, basis, res):
+    """Refuse a Campbell result computed for another rotor or basis (same topology, other numbers)."""
+    fp = getattr(res, "fingerprint", None)
+    if fp is None:
+        return
+    mine = fingerprint(rotor, basis)
+    if mine is not None and mine != fp:
+        raise ValueError(f"{where}: this Campbell result was computed for another rotor (or another basis) "
+                         "than the one passed; recompute it with rotorjax.campbell(rotor, ...)")
