@@ -55,7 +55,7 @@ and ``M q'' + (C + Omega G + C_B) q' + (K + K_B) q = f + f_B``. Paper 004: for a
 the acceleration of O for a body-frame velocity ``v_B``); for shaft elements eq. 9-10 with ``2 wz Mt J = 2
 rho A wz H1`` once the minus signs lost in the extracted H1 are restored (H1 is skew), H2..H5 the
 ``P(Mt), Q(Mt)``, ``J`` products and the ``A_i`` load rows ``Mt r``. ``-Mt a`` is the consistent inertial load
-(as :func:`rotorjax.analysis.static.gravity_load`). Not modelled: the axial inertial force and its
+(as :func:`rotorjax.analysis.time.ports.gravity_load`). Not modelled: the axial inertial force and its
 geometric stiffness (needs the thrust-bearing position), the tilt of gravity with the base angles, axial
 and torsional DOFs. Nodal point masses must be ``diag(m, m, Id, Id)``.
 
@@ -76,23 +76,23 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
-from .._pytree import pytree_dataclass
-from .._results import RESULTS, ResultError, message
-from .._validate import check_array, finite, positive, show, speeds_array
-from ..model.assembly import _index_maps, assemble, assemble_parts
-from ..model.rotor import Rotor
-from .campbell import CampbellResult, _Key, _n_candidates, track_modes
-from .linear import linear_model, node_xy_index
-from .modal import modal_core, modal_quantities
-from .static import gravity_load, load_vector
-from .rk4 import RK4_LIMIT, highest_frequency
-from .transient import _time_grid, as_profile, transient
-from .unbalance import Unbalance
+from ..._config import require_x64
+from ..._pytree import StaticArray, pytree_dataclass
+from ..._results import RESULTS, ResultError, message
+from ..._validate import check_array, finite, positive, show, speeds_array
+from ...model.assembly import _index_maps, assemble, assemble_parts
+from ...model.rotor import Rotor
+from ..linear._tracking import n_candidates, track_modes
+from ..linear.campbell import CampbellResult
+from ..linear.state_space import linear_model, node_xy_index
+from ..linear._modes import modal_core, modal_quantities
+from ..time.ports import gravity_load, load_vector
+from ..time.rk4 import RK4_LIMIT, highest_frequency
+from ..time.transient import _time_grid, as_profile, transient
+from ..linear.unbalance import Unbalance
 
 __all__ = ["BaseMotion", "base_motion_matrices", "base_motion_load", "base_motion_force", "base_transient",
-           "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "TABLE3",
-           "read_ground_motion_csv", "kanai_tajimi", "G0"]
+           "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "TABLE3", "G0"]
 
 G0 = 9.80665   # standard gravity [m/s^2]
 _Z3 = (0.0, 0.0, 0.0)
@@ -492,7 +492,7 @@ def _campbell_impl(rotor, w, wd, origin, speeds, n_modes, ix, iy):
     M = assemble_parts(rotor)["M"][np.ix_(fr, fr)]
     MiC, MiK0, MiK1 = jnp.split(jnp.linalg.solve(M, jnp.concatenate(_mats_impl(rotor, w, wd, origin), 1)), 3, 1)
     lm = lm.replace(MiC=lm.MiC + MiC, MiK=lm.MiK + MiK0, MiKc1=lm.MiKc1 + MiK1)
-    r = jax.vmap(lambda sp: modal_core(lm, sp, _n_candidates(lm.n, n_modes), np.asarray(ix), np.asarray(iy)))(speeds)
+    r = jax.vmap(lambda sp: modal_core(lm, sp, n_candidates(lm.n, n_modes), np.asarray(ix), np.asarray(iy)))(speeds)
     order, mmin = track_modes(r["shapes"], n_modes, r["rigid"])
     take = lambda a: jnp.take_along_axis(a, order, axis=1)          # noqa: E731
     lam = take(r["eigenvalues"])
@@ -510,7 +510,7 @@ def manoeuvre_campbell(rotor, motion, speeds, n_modes=8, origin=0.0):
 
     :func:`rotorjax.campbell` builds its linear model from the rotor alone, so here ``M^-1 C_B``,
     ``M^-1 K_B0`` and ``M^-1 K_B1`` (per unit speed) are added to the :class:`LinearModel` and all speeds
-    are solved by ``jax.vmap`` of :func:`rotorjax.analysis.modal.modal_core`, modes tracked by MAC. Full
+    are solved by ``jax.vmap`` of :func:`rotorjax.analysis.linear.modal.modal_core`, modes tracked by MAC. Full
     model only (no reduction basis).
     """
     require_x64()
@@ -520,7 +520,7 @@ def manoeuvre_campbell(rotor, motion, speeds, n_modes=8, origin=0.0):
         raise ValueError(f"manoeuvre_campbell.n_modes: must be between 1 and {rotor.n_dof}, got {n_modes}")
     ix, iy = node_xy_index(rotor)
     out = _campbell_jit(rotor, motion.omega, motion.omega_dot, jnp.asarray(origin, float),
-                        jnp.atleast_1d(jnp.asarray(speeds, float)), int(n_modes), _Key(ix), _Key(iy))
+                        jnp.atleast_1d(jnp.asarray(speeds, float)), int(n_modes), StaticArray(ix), StaticArray(iy))
     return CampbellResult(topology=rotor.topology, **out)
 
 
@@ -555,5 +555,3 @@ def manoeuvre(name, overload, radius=1.5, pitch=None, g=G0):
     omega = wa * jnp.array([0.0, math.cos(p), math.sin(p)])
     return BaseMotion(accel=jnp.cross(omega, wa * radius * jnp.array([0.0, -math.sin(p), math.cos(p)])), omega=omega)
 
-
-from .ground_motion import kanai_tajimi, read_ground_motion_csv  # noqa: E402,F401  (re-exported)
