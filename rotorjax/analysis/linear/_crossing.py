@@ -12,11 +12,13 @@ import jax
 import jax.numpy as jnp
 
 from ..._pytree import StaticArray
-from ._modes import _select as select, modal_core, normalise
+from ._eigen import RESIDUAL_TOL, full_model, refine_pairs
+from ._modes import _select as select, modal_core, normalise, whirl_of
 from ._tracking import fingerprint, mac, n_candidates
 from .state_space import linear_model, node_xy_index, state_matrix
 
-__all__ = ["refine", "refine_all", "refine_v", "brackets", "solve_brackets", "check_same_rotor", "NEWTON_ITERS"]
+__all__ = ["refine", "refine_all", "refine_v", "refine_full", "refine_full_v", "brackets", "solve_brackets",
+           "check_same_rotor", "NEWTON_ITERS"]
 
 
 NEWTON_ITERS = 12
@@ -79,6 +81,49 @@ def refine_all(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
 refine_v = jax.jit(refine_all, static_argnums=(8, 9, 10))
 
 
+_FULL_STEPS = 3      # eigenpair Newton steps per crossing iterate on the full model (warm start: quadratic)
+
+
+def refine_full(fm, lo, hi, s0, g_lo, lam0, x0, a, b, k, ix, iy):
+    """The crossing on the full model of a large rotor, no dense eig: each iterate's eigenpair is refined by
+    Newton's method on the banded quadratic eigenproblem (:func:`rotorjax.analysis.linear._eigen.refine_pairs`,
+    warm-started from the previous iterate's pair), and ``d lambda / d Omega`` is that pair's implicit
+    derivative (left eigenvector, Andrew, Chu & Lancaster 1993 eq. 2.4). Same safeguarded Newton as
+    :func:`refine`; returns ``s, lam, rigid, whirl, residual``."""
+
+    def pair(s, lam, x):
+        f = lambda t: refine_pairs(fm, t, lam[None], x[:, None], steps=_FULL_STEPS)
+        (l, v, r), (dl, _, _) = jax.jvp(f, (s,), (jnp.ones_like(s),))
+        return l[0], v[:, 0], r[0], dl[0]
+
+    def body(_, c):
+        s, lo, hi, g_lo, lam, x = c
+        lam, x, _, dlam = pair(s, lam, x)
+        g = a * jnp.real(lam) + b * jnp.imag(lam) - k * s
+        dg = a * jnp.real(dlam) + b * jnp.imag(dlam) - k
+        same = jnp.sign(g) == jnp.sign(g_lo)
+        lo2, hi2, g_lo2 = jnp.where(same, s, lo), jnp.where(same, hi, s), jnp.where(same, g, g_lo)
+        step = s - g / jnp.where(dg == 0, 1e-300, dg)
+        inside = (step > lo2) & (step < hi2)
+        return jnp.where(inside, step, 0.5 * (lo2 + hi2)), lo2, hi2, g_lo2, lam, x
+
+    x0 = x0.astype(complex)
+    s, _, _, _, lam, x = jax.lax.fori_loop(0, NEWTON_ITERS, body, (s0, lo, hi, g_lo, lam0.astype(complex), x0))
+    lam, x, resid, _ = pair(s, lam, x)
+    whirl, _ = whirl_of(normalise(x[:, None]), jnp.asarray(ix), jnp.asarray(iy))
+    return s, lam, jnp.abs(lam) < 1e-6 * jnp.abs(lam0), whirl[0], resid
+
+
+def refine_full_all(rotor, lo, hi, s0, g_lo, lam0, x0, a, b, k, ix, iy):
+    """:func:`refine_full` vmapped over brackets (``x0`` is ``(n, n_brackets)``)."""
+    fm = full_model(rotor)
+    f = jax.vmap(refine_full, in_axes=(None, 0, 0, 0, 0, 0, 1, None, None, None, None, None))
+    return f(fm, lo, hi, s0, g_lo, lam0, x0, a, b, k, np.asarray(ix), np.asarray(iy))
+
+
+refine_full_v = jax.jit(refine_full_all, static_argnums=(10, 11))
+
+
 PAD = 8      # brackets are padded to a multiple of this to limit recompilation
 
 
@@ -111,10 +156,18 @@ def solve_brackets(rotor, res, basis, brackets, a, b, k):
     nb = len(brackets)
     npad = -nb % PAD
     pad = lambda x: np.concatenate([x, np.repeat(x[-1:], npad, axis=0)], axis=0)
+    if basis is None and getattr(res, "method", None) == "refine":
+        # a large model (the sweep was refined on the full model): no dense eig in the crossing either
+        lam0 = np.asarray(res.eigenvalues)[i, j]
+        s, lam, rigid, whirl, resid = refine_full_v(
+            rotor, *(jnp.asarray(pad(v)) for v in (lo, hi, s0, g0, lam0)), jnp.asarray(pad(ref.T).T),
+            jnp.float64(a), jnp.float64(b), jnp.float64(k), StaticArray(ix), StaticArray(iy))
+        ok = np.asarray(resid)[:nb] <= RESIDUAL_TOL
+        if ok.all():
+            return np.asarray(s)[:nb], np.asarray(lam)[:nb], np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j
     s, lam, rigid, whirl = refine_v(linear_model(rotor, basis), jnp.asarray(pad(lo)), jnp.asarray(pad(hi)),
                                     jnp.asarray(pad(s0)), jnp.asarray(pad(ref.T).T), jnp.float64(a), jnp.float64(b),
-                                    jnp.float64(k), n_cand,
-                                     StaticArray(ix), StaticArray(iy))
+                                    jnp.float64(k), n_cand, StaticArray(ix), StaticArray(iy))
     return np.asarray(s)[:nb], np.asarray(lam)[:nb], np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j
 
 
