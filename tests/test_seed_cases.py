@@ -1,0 +1,148 @@
+"""The source documents' own case studies, each a model in examples/ (docs/seed_cases.md).
+
+Hassan (2000), "Bearing dynamics analysis using finite element method" (MSc thesis, Basrah), Appendix B
+cases 2-6 (case 1, Ozguven & Ozkan, is tests/test_modal.py), and the hydropower unit and tilting-pad rig
+of the MSc thesis "Rotor dynamic modeling of hydropower rotors by 3D-finite element analysis" (Simcenter
+Nastran, 2022; sections 4.3-4.4). The extracted thesis text is garbled in places (exponents, geometry);
+each test says what it follows, what it could not read and what was chosen instead (the example files
+say the same next to the numbers).
+
+Speed: the models share shapes where they can, and the variants of one case are made with
+``Rotor.with_bearing`` / ``with_shaft`` (numbers only, so the compiled programs are reused).
+"""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import rotorjax as rj
+from rotorjax.io import load_model
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+CROSS = ("kxy", "kyx", "cxy", "cyx")
+DAMPING = ("cxx", "cyy", "cxy", "cyx")
+
+
+def variant(rotor, cross=1.0, damping=1.0):
+    """The rotor with every bearing's cross-coupled terms scaled by ``cross`` and damping by ``damping``."""
+    for i in range(rotor.n_bearings):
+        b = rotor.bearing(i)
+        ch = {f: getattr(b, f) * (cross if f in CROSS else 1.0) * (damping if f in DAMPING else 1.0)
+              for f in set(CROSS) | set(DAMPING)}
+        rotor = rotor.with_bearing(i, **ch)
+    return rotor
+
+
+# ------------------------------------------------------------------------------------ Hassan (2000) case 2
+@pytest.fixture(scope="module")
+def case2():
+    return load_model(EXAMPLES / "hassan2000_case2_internal_damping.toml")
+
+
+CASE2_SPEEDS = np.linspace(50.0, 3000.0, 60)
+
+
+def test_case2_internal_damping_threshold(case2):
+    """Hassan (2000) section 5.2.1, Fig. 5.1 and Table 5.3 (case 2 without the cross-coupling).
+
+    * A-I (internal viscous damping, no bearing damping): the thesis finds the first forward mode unstable
+      from 520.6 rad/s. With no other damping the threshold is exactly where the forward whirl speed meets
+      the speed, i.e. the forward synchronous critical speed (Zorzi & Nelson 1977): checked to 1e-6
+      against ``synchronous_critical_speeds`` (an independent eigenproblem), and the thesis's value to 1 %
+      (measured 0.8 %: the thesis's 8-element model gives 512.9 rad/s for case 1's 520.1).
+    * A-II (with bearing damping 1.75e3 N s/m): Table 5.3 lists 942.47 rad/s (Rouch & Kao 1980),
+      1045.0 (Mushtaq) and 1279.8 (the thesis); they differ by 36 %. rotorjax gives 929.97 rad/s, 1.3 %
+      from Rouch & Kao (tolerance 2 %) and outside the thesis's own value, which is not reproduced.
+    * The hysteretic loss factor 0.0002 moves the threshold by 0.1 % (thesis, Figs. 5.30-5.33: "no effect").
+    Not readable: Fig. 5.1-5.2's curves (only the numbers quoted in the text are used).
+    """
+    hyst = variant(case2, cross=0.0)                           # A-II with the hysteretic damping as printed
+    nocross = hyst.with_shaft(eta_h=0.0 * hyst.shaft.eta_h)   # A-II: internal viscous damping only
+    a1 = variant(nocross, damping=0.0)
+    th1 = rj.stability_threshold(a1, CASE2_SPEEDS, n_modes=6)
+    assert th1.status == "threshold" and th1.whirl == rj.FORWARD
+    cs, whirl = rj.synchronous_critical_speeds(a1, n_modes=4)
+    w_fwd = float(np.asarray(cs)[np.asarray(whirl) == rj.FORWARD][0])
+    assert float(th1.speed) == pytest.approx(w_fwd, rel=1e-6)
+    assert float(th1.speed) == pytest.approx(520.6, rel=0.01)
+
+    th2 = rj.stability_threshold(nocross, CASE2_SPEEDS, n_modes=6)
+    assert th2.status == "threshold" and th2.whirl == rj.FORWARD
+    assert float(th2.speed) == pytest.approx(942.47, rel=0.02)
+    assert float(th2.speed) > 1.7 * float(th1.speed)          # bearing damping raises the threshold
+    th3 = rj.stability_threshold(hyst, CASE2_SPEEDS, n_modes=6)
+    assert abs(float(th3.speed) / float(th2.speed) - 1.0) < 2e-3
+
+
+def test_case2_cross_coupling(case2):
+    """Hassan (2000) section 5.2.1 and Fig. 5.2: "the cross-coupled coefficients improve the critical and
+    threshold speed", with a second instability "because the cross stiffness is negative".
+
+    With the thesis's signs (Kyz = -Kzy < 0, i.e. kxy < kyx in rotorjax's axes) the cross-coupling does work
+    against forward whirl and for backward whirl (work per cycle of a circular orbit ``pi r^2 (kxy - kyx)``):
+    * a small amount raises the forward threshold monotonically (checked at 0, 1e5, 1e6 N/m);
+    * at the printed magnitude (1.7e7 N/m, as large as the direct stiffness) the backward mode is unstable
+      from the lowest speed; with the signs mirrored the forward mode is. The thesis's thresholds with
+      cross-coupling (531.7 and 1504.9 rad/s, Fig. 5.1) are not reproduced: its model cannot be stable there
+      with 1.75e3 N s/m of bearing damping (log decrement of the backward mode at 50 rad/s: -1.04).
+    """
+    nocross = variant(case2, cross=0.0)
+    speeds = []
+    for kc in (1e5, 1e6):
+        r = nocross
+        for i in (0, 1):
+            r = r.with_bearing(i, kxy=-kc, kyx=kc)
+        th = rj.stability_threshold(r, CASE2_SPEEDS, n_modes=6)
+        assert th.status == "threshold" and th.whirl == rj.FORWARD
+        speeds.append(float(th.speed))
+    th0 = rj.stability_threshold(nocross, CASE2_SPEEDS, n_modes=6)
+    assert float(th0.speed) < speeds[0] < speeds[1]
+    full = rj.stability_threshold(case2, CASE2_SPEEDS, n_modes=6)
+    assert full.status == "unstable_at_start" and full.whirl == rj.BACKWARD
+    mirrored = variant(case2, cross=-1.0)
+    th = rj.stability_threshold(mirrored, CASE2_SPEEDS, n_modes=6)
+    assert th.status == "unstable_at_start" and th.whirl == rj.FORWARD
+
+
+# ------------------------------------------------------------------------------------ Hassan (2000) case 3
+@pytest.fixture(scope="module")
+def case3():
+    return load_model(EXAMPLES / "hassan2000_case3_heavy_rotor.toml")
+
+
+def test_case3_unbalance_response_fig_5_3(case3):
+    """Hassan (2000) section 5.2.2, Fig. 5.3: unbalance response at the bearing of the Soni & Srinivasan
+    rotor, e = 0.1 mm on the 24,000 kg disk, 390-1290 rpm.
+
+    Thesis: "the critical speed in the damped case shifts towards the right" and "the cross-coupled peak
+    response is higher than the direct damping peak response". Checked:
+    * direct stiffness only (undamped): the peaks sit at the synchronous critical speeds (independent
+      eigenproblem; 0.1 % for a peak refined on a 5 rpm grid);
+    * with the direct damping the single peak lies above the undamped forward critical speed (measured
+      826 vs 817 rpm);
+    * with cross-coupled stiffness and damping added the damped peak is higher (measured 1.44e-4 vs
+      1.02e-4 m at bearing 1);
+    * a 12-mode reduced basis (``modal_basis``) reproduces the direct solve to 1e-4 of the peak (measured 2e-6).
+    Not readable: the shaft diameter and most powers of ten of the bearing coefficients (choices in the
+    example file), Fig. 5.3's curves; so no amplitude of the thesis is compared.
+    """
+    speeds = rj.rpm_to_rads(np.linspace(390.0, 1290.0, 181))
+    unb = [rj.Unbalance(node=4, amount=24000.0 * 1e-4)]
+    direct = variant(case3, cross=0.0, damping=0.0)
+    res = rj.unbalance_response(direct, speeds, unb)
+    pk = sorted(float(p.speed) for p in rj.peaks(res, 0))
+    cs, whirl = rj.synchronous_critical_speeds(direct, n_modes=2)
+    np.testing.assert_allclose(pk, np.sort(np.asarray(cs)), rtol=1e-3)
+    w_fwd = float(np.asarray(cs)[np.asarray(whirl) == rj.FORWARD][0])
+
+    damped = variant(case3, cross=0.0)
+    pd = rj.peaks(rj.unbalance_response(damped, speeds, unb), 0)
+    assert len(pd) == 1 and float(pd[0].speed) > 1.005 * w_fwd
+    full = rj.unbalance_response(case3, speeds, unb)
+    pf = rj.peaks(full, 0)
+    assert len(pf) == 1 and float(pf[0].amplitude) > 1.2 * float(pd[0].amplitude)
+
+    basis = rj.modal_basis(case3, 12, speed=float(speeds[90]))
+    red = rj.unbalance_response(case3, speeds, unb, basis=basis)
+    a, b = np.asarray(full.amplitude(0)), np.asarray(red.amplitude(0))
+    assert np.max(np.abs(a - b)) < 1e-4 * a.max()
