@@ -146,3 +146,48 @@ def test_case3_unbalance_response_fig_5_3(case3):
     red = rj.unbalance_response(case3, speeds, unb, basis=basis)
     a, b = np.asarray(full.amplitude(0)), np.asarray(red.amplitude(0))
     assert np.max(np.abs(a - b)) < 1e-4 * a.max()
+
+
+# ------------------------------------------------------------------------------------ Hassan (2000) case 4
+def test_case4_bearing_terms_fig_5_4():
+    """Hassan (2000) section 5.2.2, Fig. 5.4: unbalance response at the bearing of Rao's (1985) 2.54 cm
+    shaft with the bearing terms added one after the other (direct stiffness K, cross stiffness Kc, direct
+    damping C, cross damping Cc).
+
+    * Independent check: with K only, the response peaks (refined on a 1.7 rpm grid) sit at the
+      synchronous critical speeds to 1e-4, and those lie within 1.5 % of the pinned-pinned Euler-Bernoulli
+      value ``(pi / L)^2 sqrt(E I / (rho A))`` = 3075 rpm (bearings 50 times stiffer than the shaft; measured
+      -0.9 % and -0.3 %, from shear, rotary inertia and bearing flexibility).
+    * Thesis: "direct bearing damping reduces the unbalance response in the region of the critical speeds
+      and the peaks are shifted to the right": reproduced - the peaks fall more than 1000-fold and both move
+      up (measured +0.09 and +1.15 rpm).
+    * Thesis: "the cross-coupled damping increase[s] the response": reproduced for the upper peak (measured
+      +3 %), not for the lower one (-10 %); both directions are asserted as measured.
+    Not readable (choices in the example file): the moduli (printed G > E), the length, Kzz's power of ten,
+    the unbalance; so Fig. 5.4's amplitudes are not compared.
+    """
+    rotor = load_model(EXAMPLES / "hassan2000_case4_rao_shaft.toml")
+    speeds = rj.rpm_to_rads(np.linspace(2900.0, 3200.0, 181))
+    unb = [rj.Unbalance(node=4, amount=1e-4)]
+
+    def bearing_peaks(r):
+        return sorted(((float(p.speed), float(p.amplitude)) for p in rj.peaks(rj.unbalance_response(r, speeds, unb), 0)))
+
+    k_only = variant(rotor, cross=0.0, damping=0.0)
+    pk = bearing_peaks(k_only)
+    cs, _ = rj.synchronous_critical_speeds(k_only, n_modes=2)
+    np.testing.assert_allclose([s for s, _ in pk], np.sort(np.asarray(cs)), rtol=1e-4)
+    E, rho, d, L = 2.068e11, 7833.0, 0.0254, 1.0
+    w_eb = (np.pi / L) ** 2 * np.sqrt(E * (np.pi * d**4 / 64) / (rho * np.pi * d**2 / 4))
+    np.testing.assert_allclose(np.asarray(cs), w_eb, rtol=0.015)
+
+    c = rotor
+    for i in (0, 1):
+        c = c.with_bearing(i, kxy=0.0, kyx=0.0, cxy=0.0, cyx=0.0)
+    pc = bearing_peaks(c)
+    cc = rotor.with_bearing(0, kxy=0.0, kyx=0.0).with_bearing(1, kxy=0.0, kyx=0.0)      # K, C and Cc
+    pcc = bearing_peaks(cc)
+    assert len(pc) == len(pcc) == 2
+    for (s0, a0), (s1, a1) in zip(pk, pc):
+        assert a1 < 1e-3 * a0 and s1 > s0
+    assert pcc[1][1] > 1.02 * pc[1][1] and pcc[0][1] < 0.95 * pc[0][1]
