@@ -191,3 +191,62 @@ def test_case4_bearing_terms_fig_5_4():
     for (s0, a0), (s1, a1) in zip(pk, pc):
         assert a1 < 1e-3 * a0 and s1 > s0
     assert pcc[1][1] > 1.02 * pc[1][1] and pcc[0][1] < 0.95 * pc[0][1]
+
+
+# ------------------------------------------------------------------------------------ Hassan (2000) case 5
+CASE5_SPEED = rj.rpm_to_rads(1000.0)
+CASE5_FORCE = [(4, "x", 1e4, -np.pi / 2)]          # F = 10 sin(100 t) kN at the disk (thesis y = rotorjax x)
+
+
+@pytest.fixture(scope="module")
+def case5():
+    return load_model(EXAMPLES / "hassan2000_case5_forced.toml")
+
+
+def test_case5_forced_response_and_stability(case5):
+    """Hassan (2000) section 5.2.3, Figs. 5.9-5.14: F = 10 sin(100 t) kN at 1000 rpm.
+
+    * Thesis: without the cross-coupled coefficients the rotor is stable (Figs. 5.9-5.11), with them unstable
+      (Figs. 5.12-5.14). Reproduced from the eigenvalues at 1000 rpm: all log decrements > 0.05 without
+      (measured min 0.096), the backward modes unstable with (measured log dec -1.35 and -2.14; the
+      cross-coupling is as large as the direct stiffness and does work on backward whirl, kxy < kyx).
+    * Independent check of the steady amplitude: 100 rad/s is far below the first mode (1195 rad/s), the
+      force sits at mid-span, so each bearing carries about F / 2: the bearing amplitude is
+      ``F / (2 k) / (1 - (w / w_1)^2)`` = 1.150e-4 m to 0.5 % (measured 0.07 %).
+    Not reproduced: the thesis's plotted amplitudes (about 4e-4 m at the bearing, 5.5e-4 m at the disk
+    including the start-up transient) are 2.4-3.3 times the measured 1.22e-4 / 2.28e-4 m peaks of the
+    transient; the shaft geometry and the disk inertias are not legible (choices in the example file).
+    """
+    nocross = variant(case5, cross=0.0)
+    m0 = rj.modal(nocross, CASE5_SPEED, n_modes=4)
+    assert np.all(np.asarray(m0.log_dec) > 0.05)
+    m1 = rj.modal(case5, CASE5_SPEED, n_modes=4)
+    ld = np.asarray(m1.log_dec)
+    assert np.all(ld[np.asarray(m1.whirl) == rj.BACKWARD] < -1.0) and not m1.stable
+
+    h = rj.harmonic_response(nocross, CASE5_SPEED, 100.0, CASE5_FORCE)
+    w1 = float(np.min(np.asarray(m0.wd)))
+    ref = 1e4 / (2 * 4.378e7) / (1.0 - (100.0 / w1) ** 2)
+    for node in (0, 8):
+        assert abs(complex(np.asarray(h.dof(node, "x"))[0])) == pytest.approx(ref, rel=5e-3)
+
+
+@pytest.mark.slow
+def test_case5_transient_settles_to_harmonic_response(case5):
+    """Second method for case 5 without cross-coupling: the Newmark transient from rest (0.4 s, as Fig. 5.9)
+    ends on the harmonic solution ``Re(X e^{i w t})`` to 1.5e-3 of its amplitude at bearing and disk (the
+    free vibration decays as exp(-0.015 * 1195 t); Newmark's phase error over 6 periods at 800 steps per
+    period is about 5e-4; measured 3.9e-4)."""
+    import jax.numpy as jnp
+    nocross = variant(case5, cross=0.0)
+    h = rj.harmonic_response(nocross, CASE5_SPEED, 100.0, CASE5_FORCE)
+    i = nocross.dof_index(4, "x")
+    t = np.linspace(0.0, 0.4, 801)
+    tr = rj.transient(nocross, t, speed=CASE5_SPEED, substeps=4, probes=[(0, "x"), (4, "x")],
+                      force=lambda s: jnp.zeros(nocross.n_dof).at[i].set(1e4 * jnp.sin(100.0 * s)))
+    assert tr.ok
+    q = np.asarray(tr.q)
+    for j, node in enumerate((0, 4)):
+        X = complex(np.asarray(h.dof(node, "x"))[0])
+        err = np.max(np.abs(q[-200:, j] - np.real(X * np.exp(100j * t[-200:]))))
+        assert err < 1.5e-3 * abs(X)
