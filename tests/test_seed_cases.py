@@ -250,3 +250,42 @@ def test_case5_transient_settles_to_harmonic_response(case5):
         X = complex(np.asarray(h.dof(node, "x"))[0])
         err = np.max(np.abs(q[-200:, j] - np.real(X * np.exp(100j * t[-200:]))))
         assert err < 1.5e-3 * abs(X)
+
+
+# ------------------------------------------------------------------------------------ Hassan (2000) case 6
+def test_case6_grinding_spindle_speed_dependent_bearings():
+    """Hassan (2000) section 5.2.3, Figs. 5.15-5.20: the grinding spindle of Hashish & Sankar (1984) on
+    bearings tabulated at 2400, 6000 and 9600 rpm, with and without the cross-coupled coefficients.
+
+    * Thesis: "the rotor is stable in the two states": reproduced - every log decrement is positive at the
+      three tabulated speeds, both ways (measured min 0.20 with, 0.27 without the cross terms).
+    * Thesis: "there are peaks in the second state which disappear in the first": with the cross terms a
+      lightly damped mode pair appears that whirls at 0.47-0.50 of the running speed (the oil-whirl
+      signature of a fluid-film bearing; measured log dec 0.8-5.1), while without them these modes are
+      overdamped (no whirl frequency) - asserted as 0.45 < w_d / Omega < 0.52.
+    * Thesis: the response without the cross terms is smaller: the wheel's unbalance response over
+      0-12000 rpm peaks 1.61 times higher with them (asserted > 1.3).
+    * The tabulated coefficients are interpolated linearly between the table speeds (checked at 4200 rpm,
+      midway, to 1e-12 against the thesis's 2400 and 6000 rpm numbers).
+    Not readable (choices in the example file): what the figure's dimensions measure, the force of the
+    figures (an unbalance of the wheel is used; the response is linear in it), so no amplitude is compared.
+    """
+    rotor = load_model(EXAMPLES / "hassan2000_case6_grinding_spindle.toml")
+    nocross = variant(rotor, cross=0.0)
+    K, C = rotor.bearing(0).coefficients(rj.rpm_to_rads(4200.0))
+    np.testing.assert_allclose(np.asarray(K), 0.5 * np.array([[15374e3 + 10396e3, 33300e3 + 47085e3],
+                                                             [-14431e3 - 39765e3, 21256e3 + 19555e3]]), rtol=1e-12)
+    np.testing.assert_allclose(np.asarray(C)[0], 0.5 * np.array([238e3 + 144e3, 124e3 + 42e3]), rtol=1e-12)
+    for rpm in (2400.0, 6000.0, 9600.0):
+        W = rj.rpm_to_rads(rpm)
+        m0, m1 = rj.modal(nocross, W, n_modes=6), rj.modal(rotor, W, n_modes=6)
+        assert m0.stable and m1.stable
+        assert np.all(np.asarray(m0.log_dec) > 0.0) and np.all(np.asarray(m1.log_dec) > 0.0)
+        ratio = np.asarray(m1.wd) / W
+        assert np.sum((ratio > 0.45) & (ratio < 0.52)) == 2
+        assert not np.any((np.asarray(m0.wd) / W > 0.3) & (np.asarray(m0.wd) / W < 0.7))
+    speeds = rj.rpm_to_rads(np.linspace(0.0, 12000.0, 121))
+    unb = [rj.Unbalance(node=6, amount=1e-5)]
+    a0 = np.asarray(rj.unbalance_response(nocross, speeds, unb).amplitude(6))
+    a1 = np.asarray(rj.unbalance_response(rotor, speeds, unb).amplitude(6))
+    assert a1.max() > 1.3 * a0.max()
