@@ -289,3 +289,67 @@ def test_case6_grinding_spindle_speed_dependent_bearings():
     a0 = np.asarray(rj.unbalance_response(nocross, speeds, unb).amplitude(6))
     a1 = np.asarray(rj.unbalance_response(rotor, speeds, unb).amplitude(6))
     assert a1.max() > 1.3 * a0.max()
+
+
+# ----------------------------------------------------------------------- hydropower unit (2022, section 4.4)
+@pytest.fixture(scope="module")
+def hydro():
+    return load_model(EXAMPLES / "hydropower_unit.toml")
+
+
+def test_hydropower_unit_model_tables_7_8(hydro):
+    """The model holds the thesis's numbers: K_MAG at the generator's centre-of-mass node equals Table 8
+    to its printed two decimals (eq. 40 with k_m = -0.2 GN/m, l = 1.1 m, h = 2.77 m; tolerance half a unit
+    of the last digit); the auxiliary element is massless, so the unit's mass is Table 7's 417.8 t plus
+    the shaft without that element (1e-12), 496 t (thesis: "about 500 tonnes")."""
+    table8 = 1e9 * np.array([[-0.20, 0.0, 0.0, -0.22], [0.0, -0.20, 0.22, 0.0],
+                             [0.0, 0.22, -0.37, 0.0], [-0.22, 0.0, 0.0, -0.37]])
+    assert hydro.topology.nodal_nodes == (6,)
+    np.testing.assert_allclose(np.asarray(hydro.nodal_K[0]), table8, atol=0.005e9)
+    shaft = 7850.0 * np.pi * 0.97**2 / 4 * (14.5 - 1.1)
+    assert float(hydro.mass) == pytest.approx(417.8e3 + shaft, rel=1e-12)
+    assert float(hydro.mass) == pytest.approx(500e3, rel=0.02)
+
+
+def test_hydropower_magnetic_pull_lowers_first_pair(hydro):
+    """Thesis section 4.4.1 (Figs. 25-26): "the magnetic force lowers the system's total stiffness, resulting
+    in a significant decrease of the first natural frequency pair from 3.7 Hz to 1.0 Hz, thereby reducing
+    the first backward whirling critical speed from 190 to 35 [rpm] and the first forward whirling speed
+    from 360 to 120 [rpm]. Notably, the higher residing natural frequencies are less affected."
+
+    The shaft geometry (Figure 24) is not in the text; the example's shaft diameter was chosen to give the
+    3.7 Hz without pull (measured 3.694 Hz), so that number is a fit, not a check. Then, at standstill:
+    * with the pull the first pair falls by more than half (measured 3.694 -> 1.230 Hz, -67 %; thesis
+      -73 %) and lies within 30 % of the thesis's 1.0 Hz (the geometry is a guess);
+    * the next three pairs move by less than 3 % (measured -1.7, -0.8, -0.2 %);
+    * the first backward and forward synchronous critical speeds fall to less than half (measured
+      169 -> 60 and 290 -> 102 rpm; thesis 190 -> 35 and 360 -> 120 rpm).
+    The slow test checks those critical speeds against the crossings of the Campbell diagram.
+    """
+    no_pull = hydro.replace(nodal_K=0.0 * hydro.nodal_K)
+    f0 = np.asarray(rj.modal(no_pull, 0.0, n_modes=8).wd)[::2] / (2 * np.pi)
+    f1 = np.asarray(rj.modal(hydro, 0.0, n_modes=8).wd)[::2] / (2 * np.pi)
+    assert f0[0] == pytest.approx(3.7, rel=0.01)
+    assert f1[0] < 0.5 * f0[0] and f1[0] == pytest.approx(1.0, rel=0.3)
+    assert np.all(np.abs(f1[1:] / f0[1:] - 1.0) < 0.03)
+
+    def first_critical(r):
+        s, w = rj.synchronous_critical_speeds(r, n_modes=4)
+        s, w = np.asarray(s), np.asarray(w)
+        return s[w == rj.BACKWARD][0], s[w == rj.FORWARD][0]
+
+    (b0, fw0), (b1, fw1) = first_critical(no_pull), first_critical(hydro)
+    assert b1 < 0.5 * b0 and fw1 < 0.5 * fw0
+    assert rj.rads_to_rpm(b0) == pytest.approx(190.0, rel=0.15)
+
+
+@pytest.mark.slow
+def test_hydropower_critical_speeds_campbell_vs_synchronous(hydro):
+    """Second method: the 1X crossings of the Campbell diagram (0-600 rpm, refined by root finding) equal
+    the synchronous critical speeds of the direct eigenproblem to 1e-6, with and without the pull."""
+    speeds = rj.rpm_to_rads(np.linspace(0.0, 600.0, 61))
+    for r in (hydro.replace(nodal_K=0.0 * hydro.nodal_K), hydro):
+        crossings = sorted(float(c.speed) for c in rj.critical_speeds(r, rj.campbell(r, speeds, n_modes=8)))
+        s, _ = rj.synchronous_critical_speeds(r, n_modes=6)
+        s = np.sort(np.asarray(s))
+        np.testing.assert_allclose(crossings, s[s < speeds[-1]], rtol=1e-6)
