@@ -172,7 +172,8 @@ def test_case4_bearing_terms_fig_5_4():
     unb = [rj.Unbalance(node=4, amount=1e-4)]
 
     def bearing_peaks(r):
-        return sorted(((float(p.speed), float(p.amplitude)) for p in rj.peaks(rj.unbalance_response(r, speeds, unb), 0)))
+        res = rj.unbalance_response(r, speeds, unb)
+        return sorted((float(p.speed), float(p.amplitude)) for p in rj.peaks(res, 0))
 
     k_only = variant(rotor, cross=0.0, damping=0.0)
     pk = bearing_peaks(k_only)
@@ -378,8 +379,9 @@ def test_tilting_pad_rig_transient():
       16.0 um amplitude).
     * With the example's pad coefficients the orbit settles within 0.3 s (the last two revolutions agree to
       1e-4 of the radius; measured 5e-5), is not circular (radius varies by more than 3 %; measured 7.5 %,
-      12.3-13.2 um) and has the bearing's four-fold symmetry: ``z(t + T/4) = i z(t)`` with ``z = x + i y`` to 1e-3 (a four-pad bearing
-      looks the same after a quarter turn, the rotor and the rotating unbalance are axisymmetric; measured 3e-5).
+      12.3-13.2 um) and has the bearing's four-fold symmetry: ``z(t + T/4) = i z(t)`` with ``z = x + i y``
+      to 1e-3 (a four-pad bearing looks the same after a quarter turn, the rotor and the rotating
+      unbalance are axisymmetric; measured 3e-5).
     """
     ex = _tilting_pad_example()
     iso = dict(k_max=ex.pad_table(1e7, 1e7), k_min=ex.pad_table(1e7, 1e7),
