@@ -67,6 +67,7 @@ nav:
       - Manoeuvres: notebooks/manoeuvre.ipynb
   - Coming from ROSS: ross.md
   - Validation: validation.md
+  - Seed cases: seed_cases.md
   - Benchmarks: benchmarks.md
   - API reference:
       - Model: api/model.md

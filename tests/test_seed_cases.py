@@ -48,8 +48,8 @@ def test_case2_internal_damping_threshold(case2):
 
     * A-I (internal viscous damping, no bearing damping): the thesis finds the first forward mode unstable
       from 520.6 rad/s. With no other damping the threshold is exactly where the forward whirl speed meets
-      the speed, i.e. the forward synchronous critical speed (Zorzi & Nelson 1977): checked to 1e-6
-      against ``synchronous_critical_speeds`` (an independent eigenproblem), and the thesis's value to 1 %
+      the speed, i.e. the forward critical speed (Zorzi & Nelson 1977): the root-found threshold's whirl
+      frequency equals the speed to 1e-6 (nothing in the root finding imposes it), and the thesis's value to 1 %
       (measured 0.8 %: the thesis's 8-element model gives 512.9 rad/s for case 1's 520.1).
     * A-II (with bearing damping 1.75e3 N s/m): Table 5.3 lists 942.47 rad/s (Rouch & Kao 1980),
       1045.0 (Mushtaq) and 1279.8 (the thesis); they differ by 36 %. rotorjax gives 929.97 rad/s, 1.3 %
@@ -62,9 +62,7 @@ def test_case2_internal_damping_threshold(case2):
     a1 = variant(nocross, damping=0.0)
     th1 = rj.stability_threshold(a1, CASE2_SPEEDS, n_modes=6)
     assert th1.status == "threshold" and th1.whirl == rj.FORWARD
-    cs, whirl = rj.synchronous_critical_speeds(a1, n_modes=4)
-    w_fwd = float(np.asarray(cs)[np.asarray(whirl) == rj.FORWARD][0])
-    assert float(th1.speed) == pytest.approx(w_fwd, rel=1e-6)
+    assert float(th1.whirl_ratio) == pytest.approx(1.0, rel=1e-6)
     assert float(th1.speed) == pytest.approx(520.6, rel=0.01)
 
     th2 = rj.stability_threshold(nocross, CASE2_SPEEDS, n_modes=6)
@@ -123,7 +121,7 @@ def test_case3_unbalance_response_fig_5_3(case3):
       826 vs 817 rpm);
     * with cross-coupled stiffness and damping added the damped peak is higher (measured 1.44e-4 vs
       1.02e-4 m at bearing 1);
-    * a 12-mode reduced basis (``modal_basis``) reproduces the direct solve to 1e-4 of the peak (measured 2e-6).
+    (The slow test below checks the response against a reduced-basis solve.)
     Not readable: the shaft diameter and most powers of ten of the bearing coefficients (choices in the
     example file), Fig. 5.3's curves; so no amplitude of the thesis is compared.
     """
@@ -143,8 +141,16 @@ def test_case3_unbalance_response_fig_5_3(case3):
     pf = rj.peaks(full, 0)
     assert len(pf) == 1 and float(pf[0].amplitude) > 1.2 * float(pd[0].amplitude)
 
-    basis = rj.modal_basis(case3, 12, speed=float(speeds[90]))
-    red = rj.unbalance_response(case3, speeds, unb, basis=basis)
+
+
+@pytest.mark.slow
+def test_case3_reduced_basis_matches_direct(case3):
+    """Second method for case 3's response (Fig. 5.3): a 12-mode reduced basis (``modal_basis``) reproduces
+    the direct solve at bearing 1 to 1e-4 of the peak (measured 2e-6)."""
+    speeds = rj.rpm_to_rads(np.linspace(390.0, 1290.0, 181))
+    unb = [rj.Unbalance(node=4, amount=24000.0 * 1e-4)]
+    full = rj.unbalance_response(case3, speeds, unb)
+    red = rj.unbalance_response(case3, speeds, unb, basis=rj.modal_basis(case3, 12, speed=float(speeds[90])))
     a, b = np.asarray(full.amplitude(0)), np.asarray(red.amplitude(0))
     assert np.max(np.abs(a - b)) < 1e-4 * a.max()
 
