@@ -273,17 +273,16 @@ def test_case6_grinding_spindle_speed_dependent_bearings():
       overdamped (no whirl frequency) - asserted as 0.45 < w_d / Omega < 0.52.
     * Thesis: the response without the cross terms is smaller: the wheel's unbalance response over
       0-12000 rpm peaks 1.61 times higher with them (asserted > 1.3).
-    * The tabulated coefficients are interpolated linearly between the table speeds (checked at 4200 rpm,
-      midway, to 1e-12 against the thesis's 2400 and 6000 rpm numbers).
+    * The tables are read in rpm (``[units] speed``) and stored in rad/s (checked on bearing 1); rotorjax
+      interpolates them linearly between the table speeds (tests/test_elements.py checks that).
     Not readable (choices in the example file): what the figure's dimensions measure, the force of the
     figures (an unbalance of the wheel is used; the response is linear in it), so no amplitude is compared.
     """
     rotor = load_model(EXAMPLES / "hassan2000_case6_grinding_spindle.toml")
     nocross = variant(rotor, cross=0.0)
-    K, C = rotor.bearing(0).coefficients(rj.rpm_to_rads(4200.0))
-    np.testing.assert_allclose(np.asarray(K), 0.5 * np.array([[15374e3 + 10396e3, 33300e3 + 47085e3],
-                                                             [-14431e3 - 39765e3, 21256e3 + 19555e3]]), rtol=1e-12)
-    np.testing.assert_allclose(np.asarray(C)[0], 0.5 * np.array([238e3 + 144e3, 124e3 + 42e3]), rtol=1e-12)
+    b1 = rotor.bearing(0)
+    np.testing.assert_allclose(np.asarray(b1.speeds), rj.rpm_to_rads(np.array([2400.0, 6000.0, 9600.0])), rtol=1e-14)
+    np.testing.assert_array_equal(np.asarray(b1.kxy), [33300e3, 47085e3, 67715e3])
     for rpm in (2400.0, 6000.0, 9600.0):
         W = rj.rpm_to_rads(rpm)
         m0, m1 = rj.modal(nocross, W, n_modes=6), rj.modal(rotor, W, n_modes=6)
