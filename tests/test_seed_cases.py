@@ -115,8 +115,10 @@ def test_case3_unbalance_response_fig_5_3(case3):
 
     Thesis: "the critical speed in the damped case shifts towards the right" and "the cross-coupled peak
     response is higher than the direct damping peak response". Checked:
-    * direct stiffness only (undamped): the peaks sit at the synchronous critical speeds (independent
-      eigenproblem; 0.1 % for a peak refined on a 5 rpm grid);
+    * direct stiffness only (undamped): at each response peak (refined on a 5 rpm grid) the modal analysis
+      at that speed has a mode whirling at the running speed to 0.1 %, backward at the lower peak and
+      forward at the upper (independent eigenproblem; measured 729.6 and 817.0 rpm, the synchronous
+      critical speeds);
     * with the direct damping the single peak lies above the undamped forward critical speed (measured
       826 vs 817 rpm);
     * with cross-coupled stiffness and damping added the damped peak is higher (measured 1.44e-4 vs
@@ -130,9 +132,15 @@ def test_case3_unbalance_response_fig_5_3(case3):
     direct = variant(case3, cross=0.0, damping=0.0)
     res = rj.unbalance_response(direct, speeds, unb)
     pk = sorted(float(p.speed) for p in rj.peaks(res, 0))
-    cs, whirl = rj.synchronous_critical_speeds(direct, n_modes=2)
-    np.testing.assert_allclose(pk, np.sort(np.asarray(cs)), rtol=1e-3)
-    w_fwd = float(np.asarray(cs)[np.asarray(whirl) == rj.FORWARD][0])
+    assert len(pk) == 2
+    whirls = []
+    for s in pk:                      # a mode whirls at the running speed there (modal shared with case 5)
+        m = rj.modal(direct, s, n_modes=4)
+        j = int(np.argmin(np.abs(np.asarray(m.wd) - s)))
+        assert float(m.wd[j]) == pytest.approx(s, rel=1e-3)
+        whirls.append(int(m.whirl[j]))
+    assert whirls == [rj.BACKWARD, rj.FORWARD]
+    w_fwd = pk[1]
 
     damped = variant(case3, cross=0.0)
     pd = rj.peaks(rj.unbalance_response(damped, speeds, unb), 0)
