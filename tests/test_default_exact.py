@@ -67,6 +67,27 @@ def test_refined_sweep_equals_dense_eig_cross_coupled():
     assert d.residual is None and d.method == "dense"
 
 
+def test_crossings_of_a_refined_sweep_are_refined_on_the_full_model():
+    """Critical speeds and the threshold speed from a refined sweep come from Newton on the full model's
+    eigenpairs (no dense eig): the same crossings as from the dense sweep, to 1e-9 in speed."""
+    r = compressor(6, cxx=100.0, kxy=2e4, kyx=-2e4)
+    speeds = np.linspace(0.0, 3000.0, 31)
+    c = rj.campbell(r, speeds, 6, method="refine")
+    d = rj.campbell(r, speeds, 6, method="dense")
+    cc, cd = rj.critical_speeds(r, c), rj.critical_speeds(r, d)
+    assert len(cc) == len(cd) >= 4
+    np.testing.assert_allclose([x.speed for x in cc], [x.speed for x in cd], rtol=1e-9)
+    np.testing.assert_allclose([x.frequency for x in cc], [x.frequency for x in cd], rtol=1e-9)
+    assert [x.whirl for x in cc] == [x.whirl for x in cd]
+    tc = rj.stability_threshold(r, None, 6, campbell_result=c)
+    td = rj.stability_threshold(r, None, 6, campbell_result=d)
+    assert tc.status == td.status == "threshold"
+    assert tc.speed == pytest.approx(td.speed, rel=1e-9)
+    # the root is a crossing of the full model: Re(lambda) = 0 there (numpy's eig of the state matrix)
+    w = _state_eigs(r, tc.speed)
+    assert np.min(np.abs(np.real(w)) / np.abs(w)) < 1e-9
+
+
 def test_refined_sweep_pedestal_two_shafts():
     r = _pedestal_dual()
     _check_exact(r, np.array([0.0, 700.0, 1400.0]), 8)
