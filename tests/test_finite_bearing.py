@@ -116,3 +116,124 @@ def test_surrogate_matches_direct_solves():
     assert np.linalg.norm(Fd - Fs, axis=1).max() < 0.015 * np.linalg.norm(Fd, axis=1).max()
     with pytest.raises(ValueError, match="plain cylindrical"):
         film_surrogate(b.replace(pads=axial_groove_pads(2)))
+
+
+# ------------------------------------------------------------------ small orbits and oil whirl on two finite bearings
+def _plain_pair(rotor, n_theta=24, n_z=3):
+    """Two plain L/D = 0.5 bearings (R 50 mm, c 100 um, mu 0.01 Pa s) at the rotor's end nodes."""
+    return [FiniteJournalBearing(n, radius=0.05, length=0.05, clearance=1e-4, viscosity=0.01, n_theta=n_theta,
+                                 n_z=n_z) for n in (0, rotor.n_nodes - 1)]
+
+
+def _unbalance_orbit_error(rotor, brg, w, me):
+    """Transient started on the linear steady unbalance orbit (rotor linearised with the elements' K, C at the
+    static equilibrium) and run for 3 revolutions (64 steps each): returns the largest deviation of the
+    nonlinear orbit from the linear one and the last revolution's half peak-to-peak, each relative to the linear
+    amplitude, at every translation DOF of nodes 0, 2, 4 (rows)."""
+    eq = static_equilibrium(rotor, brg, speed=w, gravity=9.81)
+    assert bool(eq.converged)
+    lin = rj.linearized_rotor(rotor, brg, [w], gravity=9.81)
+    unb = [rj.Unbalance(2, me)]
+    Q = np.asarray(rj.unbalance_response(lin, [w], unb).response)[0]
+    t = np.linspace(0.0, 3 * 2 * np.pi / w, 3 * 64 + 1)
+    res = transient(rotor, t, speed=w, elements=brg, gravity=9.81, unbalance=unb, q0=np.asarray(eq.q) + Q.real,
+                    v0=np.real(1j * w * Q))
+    assert res.ok
+    ql = np.asarray(eq.q)[None] + np.real(Q[None] * np.exp(1j * w * np.asarray(res.t)[:, None]))
+    qn = np.asarray(res.q)
+    out = []
+    for node in (0, 2, 4):
+        for dof in "xy":
+            i = rotor.dof_index(node, dof)
+            amp = abs(Q[i])
+            last = qn[-65:, i]
+            out.append((np.abs(qn[:, i] - ql[:, i]).max() / amp, 0.5 * (last.max() - last.min()) / amp))
+    return np.array(out), Q
+
+
+@pytest.mark.slow
+def test_small_unbalance_orbit_matches_linearised_finite_bearings():
+    """Rigid rotor on two plain finite bearings (24 x 3, direct solves) at 500 rad/s with a small unbalance
+    (1e-4 kg m at the disk: orbit ~ 0.6 um = 0.006 c): the nonlinear transient, started on the linear steady
+    orbit of the rotor linearised with the bearings' exact K, C at the static equilibrium, stays on it: over
+    3 revolutions the largest deviation is within 2 % of the linear amplitude at every journal and disk DOF
+    and the last revolution's amplitude within 2 % (measured 0.3 % and 0.2 %). A wrong K or C puts the start
+    off the nonlinear orbit and rings the lightly damped rigid modes (a 10 % stiffness error gives about
+    10 %). Slow: about 70 s, mostly compiling the direct-solve transient and equilibrium."""
+    rotor = stiff_rotor()
+    err, Q = _unbalance_orbit_error(rotor, _plain_pair(rotor), 500.0, 1e-4)
+    assert abs(Q[rotor.dof_index(2, "x")]) < 0.01 * 1e-4                     # small orbit
+    assert err[:, 0].max() < 0.02
+    np.testing.assert_allclose(err[:, 1], 1.0, atol=0.02)
+
+
+def test_small_orbit_film_force_matches_coefficients():
+    """Fast companion of the test above on the lone bearing (24 x 3 mesh, L/D = 0.5, eps ~ 0.5 under 2 kN): on a
+    small elliptic orbit about the equilibrium (0.005 c, whirl at 0.5 and 1 x speed) the nonlinear film force
+    follows the linear law ``F - F0 = -(K d + C v)`` of bearing_coefficients' K, C to within 2 % of the
+    largest force change (measured 1.2 % at 0.005 c, 0.6 % at 0.0025 c: the second-order remainder, halving
+    with the orbit). About 15 s on a loaded machine, mostly compiling bearing_coefficients."""
+    import jax
+    b = FiniteJournalBearing(0, radius=0.05, length=0.05, clearance=1e-4, viscosity=0.01, n_theta=24, n_z=3)
+    W, w = 2000.0, 500.0
+    out = bearing_coefficients(b, jnp.array([0.0, -W]), jnp.array([w]))
+    assert int(out["result"][0]) == 0 and 0.3 < float(out["eccentricity"][0]) < 0.8
+    d0, K, C = np.asarray(out["d"][0]), np.asarray(out["K"][0]), np.asarray(out["C"][0])
+    tt = np.linspace(0.0, 2 * np.pi, 24, endpoint=False)
+    force = jax.jit(jax.vmap(lambda d, v: b.force(d, v, w, 0.0)))
+    F0 = np.asarray(force(d0[None], np.zeros((1, 2))))[0]
+    np.testing.assert_allclose(F0, [0.0, W], atol=1e-6 * W)
+    errs = []
+    for amp in (5e-7, 2.5e-7):
+        for ratio in (0.5, 1.0):
+            Om = ratio * w
+            dd = amp * np.stack([np.cos(tt), 0.6 * np.sin(tt)], 1)
+            vv = amp * Om * np.stack([-np.sin(tt), 0.6 * np.cos(tt)], 1)
+            dF = np.asarray(force(d0 + dd, vv)) - F0
+            lin = -(dd @ K.T + vv @ C.T)
+            errs.append(np.abs(dF - lin).max() / np.abs(lin).max())
+    assert max(errs) < 0.02
+    assert errs[2] < 0.6 * errs[0] and errs[3] < 0.6 * errs[1]          # second-order remainder
+
+
+@pytest.mark.slow
+def test_oil_whirl_onset_follows_linearised_threshold():
+    """Threshold of the rotor linearised with the direct-solve finite bearings (24 x 3) over 300..1500 rad/s
+    (rj.stability_threshold: measured 841 rad/s, forward whirl at 0.499 x speed); its tabulated surrogate
+    (33 x 33, validated against direct solves in test_surrogate_matches_direct_solves) gives the same threshold
+    within 1 % (measured 839). Nonlinear transients with the surrogates from the equilibrium, disk kicked by
+    1 um (0.01 c): at 0.9 x threshold the kick decays (by more than 3x in 0.2 s); at 1.2 x it grows
+    (more than 10x in 0.2 s, measured 23x) as a sub-synchronous whirl at 0.45..0.55 x speed. (It goes on
+    growing to eccentricity ~0.85 by 0.4 s, past the table's validated range, where the run stops.) Slow:
+    about 90 s, mostly compiling the equilibrium and threshold machinery."""
+    from rotorjax.forces import film_surrogate
+    rotor = stiff_rotor()
+    brg = _plain_pair(rotor)
+    speeds = np.linspace(300.0, 1500.0, 13)
+    th = rj.stability_threshold(rj.linearized_rotor(rotor, brg, speeds, gravity=9.81), speeds, n_modes=6)
+    assert th.status == "threshold" and th.whirl == rj.FORWARD
+    assert 0.45 < th.whirl_frequency / th.speed < 0.55
+    s = film_surrogate(brg[0], 33, 0.9)
+    sb = [s, s.replace(node=4)]
+    th_s = rj.stability_threshold(rj.linearized_rotor(rotor, sb, speeds, gravity=9.81), speeds, n_modes=6)
+    assert float(th_s.speed) == pytest.approx(float(th.speed), rel=0.01)
+    ix, iy = rotor.dof_index(2, "x"), rotor.dof_index(2, "y")
+    for fac in (0.9, 1.2):
+        w = fac * float(th.speed)
+        eq = static_equilibrium(rotor, sb, speed=w, gravity=9.81)
+        q0 = np.asarray(eq.q).copy()
+        q0[ix] += 1e-6
+        res = transient(rotor, np.linspace(0.0, 0.2, 801), speed=w, elements=sb, gravity=9.81, q0=q0, substeps=2,
+                        probes=[(2, "x"), (2, "y")])
+        assert res.ok
+        x = np.asarray(res.q[:, 0]) - float(eq.q[ix])
+        r = np.hypot(x, np.asarray(res.q[:, 1]) - float(eq.q[iy]))
+        early, late = r[:80].max(), r[-80:].max()
+        if fac < 1:
+            assert late < early / 3
+        else:
+            assert late > 10 * early
+            seg = x[-400:] - x[-400:].mean()
+            spec = np.abs(np.fft.rfft(seg * np.hanning(seg.size)))
+            f = np.fft.rfftfreq(seg.size, float(res.t[1] - res.t[0])) * 2 * np.pi
+            assert 0.45 < f[np.argmax(spec)] / w < 0.55
