@@ -11,16 +11,98 @@ M-matrices or close to them), with the wrap-around unknown ``x_{N-1}`` kept as a
 border (the cyclic Thomas algorithm, e.g. Navon, *Comput. Phys. Commun.* 1987,
 in block form): forward sweep ``x_i = G_i - H_i x_{i+1} - E_i x_{N-1}``, back
 substitution ``x_i = g_i + q_i x_{N-1}``, then one ``m x m`` solve for ``x_{N-1}``.
-Cost ``O(N m^3)`` against ``O((N m)^3)`` dense; two ``lax.scan`` s, so the
-program size does not grow with ``N``; differentiable (forward and reverse).
+
+The elimination is split into a factorisation (:func:`cyclic_block_factor`:
+the inverse Schur blocks ``S_i^-1``, ``H_i``, ``E_i``, ``q_i`` and the border
+inverse, which do not depend on ``r``) and its application to right-hand sides
+(:func:`cyclic_block_apply`: two scans of ``m x m`` matrix-vector products, any
+number of right-hand sides at once). The small inverses are unrolled
+Gauss-Jordan eliminations with partial pivoting (elementwise code: a LAPACK
+call per block row costs more than the arithmetic at these sizes).
+Cost ``O(N m^3)`` against ``O((N m)^3)`` dense; the scans keep the program size
+independent of ``N``; differentiable (forward and reverse).
 """
 from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
 
-__all__ = ["cyclic_block_solve"]
+__all__ = ["cyclic_block_solve", "cyclic_block_factor", "cyclic_block_apply"]
 
+
+def _inv(S):
+    """``S^-1`` of a small (m, m) matrix: Gauss-Jordan with partial pivoting, unrolled (LAPACK above m = 8)."""
+    m = S.shape[0]
+    if m > 8:
+        return jnp.linalg.inv(S)
+    A = jnp.concatenate([S, jnp.eye(m, dtype=S.dtype)], axis=1)
+    rows = jnp.arange(m)
+    for i in range(m):
+        if i < m - 1:                                   # partial pivoting among rows i .. m-1
+            piv = i + jnp.argmax(jnp.abs(A[i:, i]))
+            A = A[jnp.where(rows == i, piv, jnp.where(rows == piv, i, rows))]
+        A = A.at[i].set(A[i] / A[i, i])
+        A = A - jnp.where((rows != i)[:, None], A[:, i:i + 1] * A[i][None, :], 0.0)
+    return A[:, m:]
+
+
+def cyclic_block_factor(a, D, c):
+    """Factorisation of the periodic block-tridiagonal matrix (module docstring); a tuple of arrays."""
+    N, m = a.shape
+    Si0 = _inv(D[0])
+    H0, E0 = Si0 * c[0][None, :], Si0 * a[0][None, :]
+
+    def fwd(carry, k):
+        H, E = carry
+        ai, Di, ci = k
+        Si = _inv(Di - ai[:, None] * H)
+        Hn, En = Si * ci[None, :], -(Si * ai[None, :]) @ E
+        return (Hn, En), (Si, Hn, En)
+
+    _, (Sis, Hs, Es) = jax.lax.scan(fwd, (H0, E0), (a[1:N - 1], D[1:N - 1], c[1:N - 1]))
+    Sis = jnp.concatenate([Si0[None], Sis])        # rows 0 .. N-2
+    Hs = jnp.concatenate([H0[None], Hs])
+    Es = jnp.concatenate([E0[None], Es])
+    qN2 = -(Hs[-1] + Es[-1])
+
+    def bwd(q1, k):
+        H, E = k
+        q = -H @ q1 - E
+        return q, q
+
+    _, qs = jax.lax.scan(bwd, qN2, (Hs[:-1], Es[:-1]), reverse=True)
+    qs = jnp.concatenate([qs, qN2[None]])           # rows 0 .. N-2
+    SNi = _inv(D[N - 1] + a[N - 1][:, None] * qs[-1] + c[N - 1][:, None] * qs[0])
+    return Sis, Hs, qs, SNi, a, c
+
+
+def cyclic_block_apply(fac, r):
+    """``x = A^-1 r`` from :func:`cyclic_block_factor`; ``r`` (N, m) or (N, m, k) (k right-hand sides)."""
+    Sis, Hs, qs, SNi, a, c = fac
+    vec = r.ndim == 2
+    R = r[..., None] if vec else r
+    N = R.shape[0]
+    A_, C_ = a[:, :, None], c[:, :, None]
+    G0 = Sis[0] @ R[0]
+
+    def fwd(G, k):
+        Si, ai, ri = k
+        Gn = Si @ (ri - ai * G)
+        return Gn, Gn
+
+    _, Gs = jax.lax.scan(fwd, G0, (Sis[1:], A_[1:N - 1], R[1:N - 1]))
+    Gs = jnp.concatenate([G0[None], Gs])            # rows 0 .. N-2
+
+    def bwd(g1, k):
+        G, H = k
+        g = G - H @ g1
+        return g, g
+
+    _, gs = jax.lax.scan(bwd, Gs[-1], (Gs[:-1], Hs[:-1]), reverse=True)
+    gs = jnp.concatenate([gs, Gs[-1][None]])
+    xN = SNi @ (R[N - 1] - A_[N - 1] * gs[-1] - C_[N - 1] * gs[0])
+    x = jnp.concatenate([gs + jnp.einsum("nij,jk->nik", qs, xN), xN[None]])
+    return x[..., 0] if vec else x
 
 
 def cyclic_block_solve(a, D, c, r):
@@ -36,40 +118,4 @@ def cyclic_block_solve(a, D, c, r):
     -------
     x : (N, m)
     """
-    N, m = r.shape
-    eye = jnp.eye(m)
-    S0 = D[0]
-    rhs0 = jnp.concatenate([r[0][:, None], c[0][:, None] * eye, a[0][:, None] * eye], axis=1)
-    sol0 = jnp.linalg.solve(S0, rhs0)
-    G0, H0, E0 = sol0[:, 0], sol0[:, 1:m + 1], sol0[:, m + 1:]
-
-    def fwd(carry, k):
-        G, H, E = carry
-        ai, Di, ci, ri = k
-        S = Di - ai[:, None] * H
-        rhs = jnp.concatenate([(ri - ai * G)[:, None], ci[:, None] * eye, -ai[:, None] * E], axis=1)
-        sol = jnp.linalg.solve(S, rhs)
-        out = (sol[:, 0], sol[:, 1:m + 1], sol[:, m + 1:])
-        return out, out
-
-    _, (Gs, Hs, Es) = jax.lax.scan(fwd, (G0, H0, E0), (a[1:N - 1], D[1:N - 1], c[1:N - 1], r[1:N - 1]))
-    Gs = jnp.concatenate([G0[None], Gs])            # rows 0 .. N-2
-    Hs = jnp.concatenate([H0[None], Hs])
-    Es = jnp.concatenate([E0[None], Es])
-    gN2, qN2 = Gs[-1], -(Hs[-1] + Es[-1])
-
-    def bwd(carry, k):
-        g1, q1 = carry
-        G, H, E = k
-        g = G - H @ g1
-        q = -H @ q1 - E
-        return (g, q), (g, q)
-
-    _, (gs, qs) = jax.lax.scan(bwd, (gN2, qN2), (Gs[:-1], Hs[:-1], Es[:-1]), reverse=True)
-    gs = jnp.concatenate([gs, gN2[None]])           # rows 0 .. N-2
-    qs = jnp.concatenate([qs, qN2[None]])
-    aN, cN = a[N - 1], c[N - 1]
-    S = D[N - 1] + aN[:, None] * qs[-1] + cN[:, None] * qs[0]
-    xN = jnp.linalg.solve(S, r[N - 1] - aN * gs[-1] - cN * gs[0])
-    x = gs + qs @ xN
-    return jnp.concatenate([x, xN[None]])
+    return cyclic_block_apply(cyclic_block_factor(a, D, c), r)

@@ -63,6 +63,7 @@ block Thomas algorithm of :mod:`rotorjax.forces._blocksolve` (O(n_theta n_z^3)).
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import jax
@@ -70,7 +71,7 @@ import jax.numpy as jnp
 
 from .._pytree import pytree_dataclass
 from .._results import RESULTS
-from ._blocksolve import cyclic_block_solve
+from ._blocksolve import cyclic_block_apply, cyclic_block_factor, cyclic_block_solve
 
 __all__ = ["FilmSolution", "solve_reynolds", "film_outputs", "SWIFT_STIEBER", "JFO", "FULL_FILM"]
 
@@ -159,18 +160,18 @@ def _pressure_scale(omega_bar, v, radius, clearance, viscosity):
                                               + 1e-12) * (radius / clearance) ** 2)
 
 
-def _linear_solve(co, film, cav, p_known, ps, model):
-    """Solve the film with the cavitated set ``cav`` fixed; returns ``(p, phi, lambda)`` (each (n_theta, n_z)).
+def _system(co, film, cav, p_known, ps, model):
+    """The film equations with the cavitated set ``cav`` fixed, as a periodic block-tridiagonal system.
 
-    Unknowns: ``p`` on film cells off ``cav``; for JFO ``w = phi / ps`` on ``cav``; other rows are identities.
-    Rows are scaled by ``L_PP``; the periodic block-tridiagonal system goes to :func:`cyclic_block_solve`.
+    Unknowns ``u``: ``p`` on film cells off ``cav``; for JFO ``w = phi / ps`` on ``cav``; other rows are
+    identities. Rows are scaled by ``L_PP``. Returns ``((a, D, c), rhs, pvar, tvar, eq)`` for
+    :mod:`rotorjax.forces._blocksolve`.
     """
     nz = film.shape[1]
     pvar = film & ~cav
     tvar = (film & cav) if model == JFO else jnp.zeros_like(cav)
     pf, tf = pvar.astype(float), tvar.astype(float)
-    phi_known = 1.0 - tf
-    rhs = -_apply(co, p_known, phi_known)
+    rhs = -_apply(co, p_known, 1.0 - tf)
     eq = pvar | tvar
     sc = jnp.where(eq, 1.0 / co["Ld"], 0.0)
     diag = jnp.where(eq, (co["Ld"] * pf + co["Bd"] * ps * tf) * sc, 1.0)
@@ -180,12 +181,57 @@ def _linear_solve(co, film, cav, p_known, ps, model):
          + lo_[..., None] * jnp.eye(nz, k=-1))
     c = (co["Le"] * jnp.roll(pf, -1, 0) + co["Be"] * ps * jnp.roll(tf, -1, 0)) * sc
     a = (co["Lw"] * jnp.roll(pf, 1, 0) + co["Bw"] * ps * jnp.roll(tf, 1, 0)) * sc
-    u = cyclic_block_solve(a, D, c, rhs * sc)
-    p = jnp.where(pvar, u, p_known)
-    phi = jnp.where(tvar, u * ps, 1.0)
-    lam = jnp.where(film, _apply(co, p, phi) / co["Ld"], 0.0)
-    return p, phi, lam
+    return (a, D, c), rhs * sc, pvar, tvar, eq
 
+
+def _linear_solve(co, film, cav, p_known, ps, model):
+    """Solve the film with the cavitated set ``cav`` fixed (:func:`_system`); returns ``(p, phi)``."""
+    (a, D, c), rhs, pvar, tvar, _ = _system(co, film, cav, p_known, ps, model)
+    u = cyclic_block_solve(a, D, c, rhs)
+    return jnp.where(pvar, u, p_known), jnp.where(tvar, u * ps, 1.0)
+
+
+
+def _known(mesh, cav, p_cav):
+    """Pressure where it is not an unknown: ``p_cav`` on the cavitated set, the held pressure in gap cells."""
+    nt, nz = mesh.n_theta, mesh.n_z
+    film = jnp.broadcast_to((mesh.fixed < 0.5)[:, None], (nt, nz))
+    p_fix = jnp.broadcast_to(mesh.p_fixed[:, None], (nt, nz))
+    return jnp.where(film, jnp.where(cav, p_cav, 0.0), p_fix)
+
+
+@functools.partial(jax.custom_jvp, nondiff_argnums=(4,))
+def _fixed_set(args, cavf, p, phi, model):
+    """``(p, phi)`` of the film with the set ``cavf > 0.5`` fixed, given its solution; derivatives implicit.
+
+    ``args = (mesh, d, v, omega_bar, radius, length, clearance, viscosity, p_cav)``. The value is the given
+    solution (no solve); the JVP differentiates the equations ``G(u, args) = 0`` at fixed unknowns ``u``
+    and applies the factorised matrix once: ``du = -G_u^-1 G_args dargs`` for all tangents together.
+    """
+    return p, phi
+
+
+@_fixed_set.defjvp
+def _fixed_set_jvp(model, primals, tangents):
+    args, cavf, p_in, phi_in = primals
+    dargs = tangents[0]
+    p, phi = _fixed_set(args, cavf, p_in, phi_in, model)        # differentiable again (higher orders)
+    mesh = args[0]
+    nt, nz = mesh.n_theta, mesh.n_z
+    cav = cavf > 0.5
+    film = jnp.broadcast_to((mesh.fixed < 0.5)[:, None], (nt, nz))
+    ps = _pressure_scale(args[3], args[2], args[4], args[6], args[7])
+    co, _ = _operators(*args[:8])
+    (a, D, c), _, pvar, tvar, eq = _system(co, film, cav, _known(mesh, cav, args[8]), ps, model)
+
+    def residual(ar):                   # scaled film equations at the fixed unknowns
+        co_, _ = _operators(*ar[:8])
+        pk = _known(ar[0], cav, ar[8])
+        return jnp.where(eq, _apply(co_, jnp.where(pvar, p, pk), phi) / co["Ld"], 0.0), pk
+
+    _, (dres, dpk) = jax.jvp(residual, (args,), (dargs,))
+    du = cyclic_block_apply(cyclic_block_factor(a, D, c), -dres)
+    return (p, phi), (jnp.where(pvar, du, dpk), jnp.where(tvar, du * ps, 0.0))
 
 def _new_set(p, phi, lam, film, p_cav, ps, model):
     if model == JFO:
@@ -228,37 +274,44 @@ def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, 
     d = jnp.asarray(d, float)
     v = jnp.asarray(v, float)
     film = jnp.broadcast_to((mesh.fixed < 0.5)[:, None], (nt, nz))
-    p_fix = jnp.broadcast_to(mesh.p_fixed[:, None], (nt, nz))
 
     def known(cav, pc):
-        return jnp.where(film, jnp.where(cav, pc, 0.0), p_fix)
+        return _known(mesh, cav, pc)
 
     sg = jax.lax.stop_gradient
-    args = (mesh, d, v, omega_bar, radius, length, clearance, viscosity)
-    co0, _ = _operators(*sg(args))
-    ps0 = sg(_pressure_scale(omega_bar, v, radius, clearance, viscosity))
-    pc0 = sg(jnp.asarray(p_cav, float))
+    args = (mesh, d, v, jnp.asarray(omega_bar, float), jnp.asarray(radius, float), jnp.asarray(length, float),
+            jnp.asarray(clearance, float), jnp.asarray(viscosity, float), jnp.asarray(p_cav, float))
+    sa = sg(args)
+    co0, _ = _operators(*sa[:8])
+    ps0 = _pressure_scale(sa[3], sa[2], sa[4], sa[6], sa[7])
+    pc0 = sa[8]
     if cavitated0 is None:      # cold start: the diverging film (where the wedge and squeeze terms draw fluid out)
         cav = film & (_apply(co0, jnp.zeros((nt, nz)), jnp.ones((nt, nz))) > 0) & (maxiter > 0)
     else:
         cav = jnp.asarray(cavitated0, bool) & film
 
     def body(c):
-        it, cav, _ = c
-        p, phi, lam = _linear_solve(co0, film, cav, known(cav, pc0), ps0, model)
+        it, cav, _, _, _, _ = c
+        p, phi = _linear_solve(co0, film, cav, known(cav, pc0), ps0, model)
+        lam = jnp.where(film, _apply(co0, p, phi) / co0["Ld"], 0.0)
         new = _new_set(p, phi, lam, film, pc0, ps0, model)
-        return it + 1, new, jnp.any(new != cav)
+        return it + 1, new, jnp.any(new != cav), p, phi, cav
 
     def cond(c):
-        it, _, changed = c
-        return (it < maxiter) & changed
+        return (c[0] < maxiter) & c[2]
 
-    it, cav, changed = jax.lax.while_loop(cond, body, (jnp.zeros((), jnp.int32), cav, jnp.asarray(True)))
-    cav = sg(cav)
-    co, h = _operators(*args)
-    ps = _pressure_scale(omega_bar, v, radius, clearance, viscosity)
-    p, phi, _ = _linear_solve(co, film, cav, known(cav, jnp.asarray(p_cav, float)), ps, model)
-    changed = changed & (maxiter > 0)
+    if maxiter > 0:
+        z = jnp.zeros((nt, nz))
+        it, _, changed, p_, phi_, cav = jax.lax.while_loop(
+            cond, body, (jnp.zeros((), jnp.int32), cav, jnp.asarray(True), z, z + 1.0, cav))
+    else:                       # full film: one solve
+        it, changed = jnp.zeros((), jnp.int32), jnp.asarray(False)
+        p_, phi_ = _linear_solve(co0, film, cav, known(cav, pc0), ps0, model)
+    # (p_, phi_) solve the film with the set ``cav`` they were computed with; their derivatives are those of that
+    # linear problem (the implicit function theorem at a non-degenerate active set), from one more application
+    # of the factorised matrix per tangent (:func:`_fixed_set`)
+    p, phi = _fixed_set(args, cav.astype(float), p_, phi_, model)
+    h = clearance * mesh.h0 - (d[0] * jnp.cos(mesh.theta) + d[1] * jnp.sin(mesh.theta))[:, None]
     result = jnp.where(changed, RESULTS.max_iterations_reached, RESULTS.successful).astype(jnp.int32)
     dth = 2.0 * math.pi / nt
     dz = 0.5 * length / nz
@@ -266,7 +319,7 @@ def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, 
     w = 2.0 * radius * dth * dz                                   # both halves of the bearing
     ps_ = jnp.sum(pr, axis=1)
     force = -w * jnp.stack([jnp.sum(ps_ * jnp.cos(mesh.theta)), jnp.sum(ps_ * jnp.sin(mesh.theta))])
-    return FilmSolution(pressure=pr, fraction=phi, h=h, force=force, cavitated=cav,
+    return FilmSolution(pressure=pr, fraction=phi, h=h, force=force, cavitated=cav.astype(bool),
                         result=result, iterations=it)
 
 
