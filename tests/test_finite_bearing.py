@@ -154,17 +154,17 @@ def _unbalance_orbit_error(rotor, brg, w, me):
 @pytest.mark.slow
 def test_small_unbalance_orbit_matches_linearised_finite_bearings():
     """Rigid rotor on two plain finite bearings (24 x 3, direct solves) at 500 rad/s with a small unbalance
-    (1e-4 kg m at the disk: orbit ~ 0.6 um = 0.006 c): the nonlinear transient, started on the linear steady
+    (2e-5 kg m at the disk: orbit ~ 0.11 um = 0.001 c): the nonlinear transient, started on the linear steady
     orbit of the rotor linearised with the bearings' exact K, C at the static equilibrium, stays on it: over
-    3 revolutions the largest deviation is within 2 % of the linear amplitude at every journal and disk DOF
-    and the last revolution's amplitude within 2 % (measured 0.3 % and 0.2 %). A wrong K or C puts the start
-    off the nonlinear orbit and rings the lightly damped rigid modes (a 10 % stiffness error gives about
-    10 %). Slow: about 70 s, mostly compiling the direct-solve transient and equilibrium."""
+    3 revolutions the largest deviation is within 1 % of the linear amplitude at every journal and disk DOF
+    and the last revolution's amplitude within 1 % (measured 0.33 % and 0.22 %; at 5x the unbalance the
+    deviation is 2.9 %, the film's nonlinearity). Slow: about 70 s on a quiet machine (220 s loaded), mostly
+    compiling the direct-solve transient and equilibrium."""
     rotor = stiff_rotor()
-    err, Q = _unbalance_orbit_error(rotor, _plain_pair(rotor), 500.0, 1e-4)
-    assert abs(Q[rotor.dof_index(2, "x")]) < 0.01 * 1e-4                     # small orbit
-    assert err[:, 0].max() < 0.02
-    np.testing.assert_allclose(err[:, 1], 1.0, atol=0.02)
+    err, Q = _unbalance_orbit_error(rotor, _plain_pair(rotor), 500.0, 2e-5)
+    assert abs(Q[rotor.dof_index(2, "x")]) < 0.002 * 1e-4                    # small orbit
+    assert err[:, 0].max() < 0.01
+    np.testing.assert_allclose(err[:, 1], 1.0, atol=0.01)
 
 
 def test_small_orbit_film_force_matches_coefficients():
