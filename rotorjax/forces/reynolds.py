@@ -71,7 +71,7 @@ import jax.numpy as jnp
 
 from .._pytree import pytree_dataclass
 from .._results import RESULTS
-from ._blocksolve import cyclic_block_apply, cyclic_block_factor, cyclic_block_solve
+from ._blocksolve import film_apply, film_factor
 
 __all__ = ["FilmSolution", "solve_reynolds", "film_outputs", "SWIFT_STIEBER", "JFO", "FULL_FILM"]
 
@@ -187,7 +187,7 @@ def _system(co, film, cav, p_known, ps, model):
 def _linear_solve(co, film, cav, p_known, ps, model):
     """Solve the film with the cavitated set ``cav`` fixed (:func:`_system`); returns ``(p, phi)``."""
     (a, D, c), rhs, pvar, tvar, _ = _system(co, film, cav, p_known, ps, model)
-    u = cyclic_block_solve(a, D, c, rhs)
+    u = film_apply(film_factor(a, D, c), rhs)
     return jnp.where(pvar, u, p_known), jnp.where(tvar, u * ps, 1.0)
 
 
@@ -230,7 +230,7 @@ def _fixed_set_jvp(model, primals, tangents):
         return jnp.where(eq, _apply(co_, jnp.where(pvar, p, pk), phi) / co["Ld"], 0.0), pk
 
     _, (dres, dpk) = jax.jvp(residual, (args,), (dargs,))
-    du = cyclic_block_apply(cyclic_block_factor(a, D, c), -dres)
+    du = film_apply(film_factor(a, D, c), -dres)
     return (p, phi), (jnp.where(pvar, du, dpk), jnp.where(tvar, du * ps, 0.0))
 
 def _new_set(p, phi, lam, film, p_cav, ps, model):
