@@ -11,7 +11,14 @@ minutes per speed on a loaded machine) and scaled to the grid.
 Part 2: the 40-element benchmark rotor (benchmarks/_common.py) on two plain finite bearings (24 x 3 mesh),
 gravity, constant speed: Newmark steps per second after compilation (``rj.transient`` with the film solved
 at every Newton iteration), then the same with the bearings replaced by their tabulated surrogates
-(:func:`rotorjax.forces.film_surrogate`, 33 x 33).
+(:func:`rotorjax.forces.film_surrogate`, 33 x 33), and the surrogate run on a modal basis
+(:func:`rotorjax.transient_basis`, 12 modes plus the port shapes).
+
+Floor, measured in the same run (the machine is shared, so only ratios mean something): one film solve of
+the same 24 x 3 matrix by ``scipy.sparse.linalg.splu`` (factor + solve), and a linear Newmark step of the
+40-element rotor written in numpy (one precomputed matrix-vector product per step, a Python loop). rotorjax's
+film-force call (both bearings, forward-mode Jacobian included, as Newmark's Newton uses it) is timed beside
+them.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bearings.py [--quick]
 """
@@ -79,7 +86,56 @@ def coefficients(n_speeds, ross_speeds):
         print("    rotorjax C", np.array2string(Cm[k], precision=4), "ROSS C", np.array2string(cr, precision=4))
 
 
-def transient_rate(n_steps, surrogate=False):
+def _median_time(f, reps=5, inner=20):
+    ts = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        for _ in range(inner):
+            f()
+        ts.append((time.perf_counter() - t0) / inner)
+    return float(np.median(ts))
+
+
+def floor():
+    """scipy film solve, numpy linear Newmark step, and rotorjax's film force + Jacobian call (module docstring)."""
+    import scipy.sparse as sps
+    import scipy.sparse.linalg as spla
+    from rotorjax.forces._blocksolve import _dense
+    from rotorjax.forces.reynolds import _known, _operators, _system
+    b = FiniteJournalBearing(0, radius=0.025, length=0.025, clearance=50e-6, viscosity=0.02, n_theta=24, n_z=3)
+    mesh = b.mesh()
+    d, v = jnp.array([0.2e-4, -0.35e-4]), jnp.array([1e-4, -2e-4])
+    sol = b.solve(d, v, 300.0)
+    co, _ = _operators(mesh, d, v, 150.0, b.radius, b.length, b.clearance, b.viscosity)
+    film = jnp.broadcast_to((mesh.fixed < 0.5)[:, None], (24, 3))
+    (a, Dm, c), rhs, _, _, _ = _system(co, film, sol.cavitated, _known(mesh, sol.cavitated, 0.0), 1.0, "swift_stieber")
+    A = sps.csc_matrix(np.asarray(_dense(a, Dm, c)))
+    r = np.asarray(rhs).ravel()
+    t_sp = _median_time(lambda: spla.splu(A).solve(r), inner=200)
+    rotor = build_rotor(40)
+    s = rj.assemble(rotor, 300.0)
+    M, K, Dd = (np.asarray(x) for x in (s.M, s.K, s.C + 300.0 * s.G))
+    h = 1e-4
+    A_ = M / (0.25 * h * h) + Dd / (0.5 * h) + K
+    W = np.linalg.solve(A_, np.concatenate([M / (0.25 * h * h) + Dd / (0.5 * h), -Dd, np.eye(M.shape[0])], 1))
+    x = np.zeros(W.shape[1])
+    t_np = _median_time(lambda: W @ x, inner=2000)
+
+    @jax.jit
+    def fj(dp, vp):
+        g = lambda x: jax.vmap(lambda di, vi: b.force(di, vi, 300.0, 0.0))(x.reshape(2, 2), vp)  # noqa: E731
+        F, lin = jax.linearize(g, dp)
+        return F, jax.vmap(lin)(jnp.tile(jnp.eye(2), (1, 2)))
+    dp, vp = jnp.concatenate([d, d * 0.9]), jnp.stack([v, v])
+    jax.block_until_ready(fj(dp, vp))
+    t_rj = _median_time(lambda: jax.block_until_ready(fj(dp, vp)), inner=200)
+    print(f"floor: scipy splu film solve (72 unknowns, factor + solve) {t_sp * 1e6:.0f} us; numpy linear Newmark step "
+          f"(40 elements, {M.shape[0]} DOFs) {t_np * 1e6:.0f} us")
+    print(f"rotorjax film force + Jacobian, two bearings, {int(sol.iterations)} active-set iterations each: "
+          f"{t_rj * 1e6:.0f} us per call (= {t_rj / (2 * t_sp):.1f} scipy solves per bearing)")
+
+
+def transient_rate(n_steps, surrogate=False, reduced=False):
     rotor = build_rotor(40)
     brg = [FiniteJournalBearing(n, radius=0.025, length=0.025, clearance=50e-6, viscosity=0.02, n_theta=24, n_z=3)
            for n in (0, 40)]
@@ -94,8 +150,11 @@ def transient_rate(n_steps, surrogate=False):
     q0[rotor.dof_index(20, "x")] += 1e-6
     dt = 1e-4
 
+    basis = rj.transient_basis(rotor, 12, brg, speed=w) if reduced else None
+
     def run(n):
-        r = transient(rotor, np.arange(n + 1) * dt, speed=w, elements=brg, gravity=9.81, q0=q0, probes=[(20, "x")])
+        r = transient(rotor, np.arange(n + 1) * dt, speed=w, elements=brg, gravity=9.81, q0=q0, probes=[(20, "x")],
+                      basis=basis)
         jax.block_until_ready(r.q)
         return r
     with COMPILE as ct:
@@ -104,6 +163,8 @@ def transient_rate(n_steps, surrogate=False):
     r = run(n_steps)
     t = time.perf_counter() - t0
     what = "surrogates of two finite bearings" if surrogate else "two finite bearings (24 x 3, direct solves)"
+    if reduced:
+        what += f", modal basis ({basis.shape[1]} coordinates)"
     print(f"transient: 40-element rotor on {what}: {n_steps / t:.0f} Newmark steps/s "
           f"({n_steps} steps in {t:.2f} s, compile {ct.total:.1f} s, status {r.status_name})")
 
@@ -119,5 +180,7 @@ if __name__ == "__main__":
     if a.only != "transient":
         coefficients(a.speeds, a.ross_speeds or (2 if a.quick else 5))
     if a.only != "coefficients":
+        floor()
         transient_rate(200 if a.quick else 2000)
         transient_rate(2000 if a.quick else 20000, surrogate=True)
+        transient_rate(2000 if a.quick else 20000, surrogate=True, reduced=True)

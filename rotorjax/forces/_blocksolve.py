@@ -24,6 +24,7 @@ independent of ``N``; differentiable (forward and reverse).
 """
 from __future__ import annotations
 
+import numpy as np
 import jax
 import jax.numpy as jnp
 
@@ -126,13 +127,15 @@ def cyclic_block_solve(a, D, c, r):
 
 
 def _dense(a, D, c):
-    """The periodic block-tridiagonal matrix as a dense (N m, N m) array."""
+    """The periodic block-tridiagonal matrix as a dense (N m, N m) array (one scatter at precomputed indices)."""
     N, m = a.shape
-    eN, em = jnp.eye(N), jnp.eye(m)
-    nxt, prv = jnp.roll(eN, 1, axis=1), jnp.roll(eN, -1, axis=1)        # (i, i+1) and (i, i-1), periodic
-    A = (jnp.einsum("ij,ikl->ikjl", eN, D) + jnp.einsum("ij,ik,kl->ikjl", nxt, c, em)
-         + jnp.einsum("ij,ik,kl->ikjl", prv, a, em))
-    return A.reshape(N * m, N * m)
+    n = N * m
+    i = np.arange(N)[:, None] * m + np.arange(m)[None, :]                  # (N, m) row of each unknown
+    rows = np.concatenate([np.repeat(i.reshape(-1), m), i.reshape(-1), i.reshape(-1)])
+    cols = np.concatenate([np.repeat(i[:, None, :], m, axis=1).reshape(-1),      # D_k[r, s] at (k m + r, k m + s)
+                           np.roll(i, -1, axis=0).reshape(-1), np.roll(i, 1, axis=0).reshape(-1)])
+    vals = jnp.concatenate([D.reshape(-1), c.reshape(-1), a.reshape(-1)])
+    return jnp.zeros(n * n, vals.dtype).at[rows * n + cols].add(vals).reshape(n, n)
 
 
 def film_factor(a, D, c):
