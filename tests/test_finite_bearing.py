@@ -1,9 +1,10 @@
 """FiniteJournalBearing as a bearing: published coefficient tables, and a rotor on two finite bearings.
 
-Lund & Thomsen (1978) two-axial-groove table (the L/D = 1 rows quoted in issue 15; ROSS 3.1's
-tests/test_fluid_film_literature.py also transcribes L/D = 0.5 rows, not run here yet), the equilibrium of a rigid rotor under gravity (each bearing
-carries half the weight), transient orbits that settle towards that equilibrium, and a tabulated surrogate
-against direct solves.
+Lund & Thomsen (1978) two-axial-groove tables (the L/D = 1 rows quoted in issue 15, the L/D = 0.5 rows as
+transcribed in ROSS 3.1's tests/test_fluid_film_literature.py), the equilibrium of a rigid rotor under gravity
+(each bearing carries half the weight), transient orbits that settle towards that equilibrium, small orbits
+(lone bearing and rotor) against the linearised coefficients, the onset of oil whirl against the linearised
+threshold, and a tabulated surrogate against direct solves.
 """
 import math
 
@@ -18,8 +19,14 @@ from rotorjax.forces import FiniteJournalBearing, axial_groove_pads, bearing_coe
 
 from helpers import STEEL
 
-# Lund & Thomsen (1978): (S, eps, phi deg, Kxx, Kxy, Kyx, Kyy, Bxx, Bxy, Byy); x along the load
+# Lund & Thomsen (1978): (S, eps, phi deg, Kxx, Kxy, Kyx, Kyy, Bxx, Bxy, Byy); x along the load. The L/D = 0.5
+# rows as transcribed in ROSS 3.1's tests/test_fluid_film_literature.py (LT_TWO_AXIAL_GROOVE[0.5]).
 LT = {
+    0.5: [(1.656, 0.244, 65.85, 1.69, 5.06, -2.20, 1.95, 9.93, 2.15, 4.80),
+          (0.917, 0.372, 57.45, 2.12, 4.01, -1.30, 1.85, 7.70, 2.06, 3.23),
+          (0.580, 0.477, 51.01, 2.67, 3.70, -0.78, 1.75, 6.96, 1.94, 2.40),
+          (0.379, 0.570, 45.43, 3.33, 3.64, -0.43, 1.68, 6.76, 1.87, 1.89),
+          (0.244, 0.655, 40.25, 4.21, 3.74, -0.13, 1.64, 6.87, 1.82, 1.54)],
     1.0: [(0.991, 0.150, 70.58, 1.56, 7.29, -2.16, 1.52, 14.66, 1.58, 4.49),
           (0.235, 0.460, 49.27, 2.19, 3.57, -0.80, 1.55, 7.36, 1.89, 2.19),
           (0.108, 0.650, 39.72, 3.45, 3.34, -0.23, 1.44, 6.89, 1.72, 1.43)],
@@ -27,12 +34,14 @@ LT = {
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("ld", [1.0])
+@pytest.mark.parametrize("ld", [0.5, 1.0])
 def test_lund_thomsen_two_axial_groove_tables(ld):
     """Two 20-degree axial grooves at the horizontal split, vertical load, Swift-Stieber, mesh 144 x 10 (half
     length): eccentricity within 0.01, attitude within 0.5 degrees, each coefficient within 6 % (measured at
-    L/D = 1: at most 3.5 %, Kyx of the middle row). The rows are solved in one vmapped call (the same load at
-    the speeds that give the tabulated Sommerfeld numbers). Slow: one 30 s compile."""
+    L/D = 1: at most 3.5 %, Kyx of the middle row; at L/D = 0.5: at most 3.7 %, eps 0.0015, attitude 0.17 deg,
+    except the smallest entry, Kyx = -0.13 at S = 0.244, off by 0.027: hence an absolute floor of 0.03 there,
+    ROSS's own test of these rows allows 0.06). The rows are solved in one vmapped call (the same load at
+    the speeds that give the tabulated Sommerfeld numbers). Slow: one 30 s compile per L/D."""
     D, mu, c = 0.1, 0.02, 100e-6
     L = ld * D
     b = FiniteJournalBearing(0, radius=D / 2, length=L, clearance=c, viscosity=mu,
@@ -47,7 +56,7 @@ def test_lund_thomsen_two_axial_groove_tables(ld):
     np.testing.assert_allclose(np.degrees(np.asarray(out["attitude"])), rows[:, 2], atol=0.5)
     K, B = np.asarray(out["K_bar"]), np.asarray(out["C_bar"])
     got = np.stack([K[:, 0, 0], K[:, 0, 1], K[:, 1, 0], K[:, 1, 1], B[:, 0, 0], B[:, 0, 1], B[:, 1, 1]], 1)
-    np.testing.assert_allclose(got, rows[:, 3:], rtol=0.06)
+    np.testing.assert_allclose(got, rows[:, 3:], rtol=0.06, atol={0.5: 0.03, 1.0: 0.0}[ld])
 
 
 def stiff_rotor():

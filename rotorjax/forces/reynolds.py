@@ -50,16 +50,23 @@ for JFO, ``phi`` on ``A``); solve, update ``A`` from the min-function, stop when
 budget (``maxiter``) for ``jit``; a warm start passes the previous active set.
 Failure is reported as ``RESULTS.max_iterations_reached``.
 
-Derivatives: the loop runs on ``stop_gradient`` values; the solution is then
-recomputed by one linear solve *with the converged active set fixed*, which
-is the implicit-function-theorem derivative of the complementarity solution
-at a non-degenerate point (strict complementarity). Force Jacobians
-(stiffness, damping) and parameter gradients therefore are exact
+Derivatives: the loop runs on ``stop_gradient`` values and returns the solution
+of its last linear solve together with the active set it was solved with. The
+derivatives are those of that linear problem *with the set fixed*, which is the
+implicit-function-theorem derivative of the complementarity solution at a
+non-degenerate point (strict complementarity): a custom JVP (``_fixed_set``)
+differentiates the film equations ``G(u, args) = 0`` at the fixed unknowns and
+applies the factorised matrix once for all tangents, ``du = -G_u^-1 G_args dargs``
+(no second primal solve, no differentiation through the elimination; the rule
+is itself differentiable, so second derivatives such as ``dK/dc`` hold). Force
+Jacobians (stiffness, damping) and parameter gradients therefore are exact
 derivatives of the discrete solution, not of the iterations.
 
 Linear algebra: the unknowns are ordered axial-fastest, so the matrix is
-block-tridiagonal-periodic with diagonal coupling blocks, solved by the cyclic
-block Thomas algorithm of :mod:`rotorjax.forces._blocksolve` (O(n_theta n_z^3)).
+block-tridiagonal-periodic with diagonal coupling blocks. Up to 200 unknowns
+it is assembled densely (one scatter) and factorised by LAPACK's LU, which is
+faster there than any sweep; larger meshes use the cyclic block Thomas algorithm
+of :mod:`rotorjax.forces._blocksolve` (O(n_theta n_z^3)).
 """
 from __future__ import annotations
 
