@@ -167,8 +167,8 @@ def test_small_unbalance_orbit_matches_linearised_finite_bearings():
     orbit of the rotor linearised with the bearings' exact K, C at the static equilibrium, stays on it: over
     3 revolutions the largest deviation is within 1 % of the linear amplitude at every journal and disk DOF
     and the last revolution's amplitude within 1 % (measured 0.33 % and 0.22 %; at 5x the unbalance the
-    deviation is 2.9 %, the film's nonlinearity). Slow: about 70 s on a quiet machine (220 s loaded), mostly
-    compiling the direct-solve transient and equilibrium."""
+    deviation is 2.9 %, the film's nonlinearity). Slow: about 50 s on a loaded machine, mostly compiling the
+    direct-solve transient and equilibrium."""
     rotor = stiff_rotor()
     err, Q = _unbalance_orbit_error(rotor, _plain_pair(rotor), 500.0, 2e-5)
     assert abs(Q[rotor.dof_index(2, "x")]) < 0.002 * 1e-4                    # small orbit
@@ -214,7 +214,7 @@ def test_oil_whirl_onset_follows_linearised_threshold():
     1 um (0.01 c): at 0.9 x threshold the kick decays (by more than 3x in 0.2 s); at 1.2 x it grows
     (more than 10x in 0.2 s, measured 23x) as a sub-synchronous whirl at 0.45..0.55 x speed. (It goes on
     growing to eccentricity ~0.85 by 0.4 s, past the table's validated range, where the run stops.) Slow:
-    about 90 s, mostly compiling the equilibrium and threshold machinery."""
+    about 60 s on a loaded machine, mostly compiling the equilibrium and threshold machinery."""
     from rotorjax.forces import film_surrogate
     rotor = stiff_rotor()
     brg = _plain_pair(rotor)
