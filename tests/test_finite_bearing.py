@@ -59,6 +59,41 @@ def test_lund_thomsen_two_axial_groove_tables(ld):
     np.testing.assert_allclose(got, rows[:, 3:], rtol=0.06, atol={0.5: 0.03, 1.0: 0.0}[ld])
 
 
+# Lund & Thomsen (1978) elliptical (two-lobe) bearing, preload 0.5, L/D = 1, load through the lower lobe, as
+# transcribed in ROSS 3.1's tests/test_fluid_film_literature.py (LT_ELLIPTICAL); S, eps, K, B on the PAD clearance.
+LT_ELLIPTICAL = [(0.211, 0.260, 87.79, 6.65, 4.36, -3.21, 0.86, 13.09, -2.23, 3.70),
+                 (0.161, 0.304, 83.29, 5.63, 3.84, -2.32, 1.01, 10.75, -1.02, 3.07),
+                 (0.120, 0.350, 81.80, 4.99, 3.54, -1.52, 1.14, 9.04, -0.01, 2.49),
+                 (0.097, 0.381, 78.65, 4.82, 3.46, -1.01, 1.21, 8.26, 0.56, 2.10)]
+
+
+@pytest.mark.slow
+def test_lund_thomsen_elliptical_table():
+    """Elliptical bore (lobed_pads: two 160-degree lobes, preload 0.5, grooves of 20 degrees at the horizontal
+    split), pad clearance 200 um (assembled 100 um), L/D = 1, vertical load, mesh 144 x 10: Lund & Thomsen's
+    groups use the pad clearance ``C_p = c / (1 - m)`` (``eps = e / C_p``, ``K = k C_p / W``, ``B = b C_p w / W``).
+    Eccentricity within 0.005 (measured 0.0012), attitude within 0.2 degrees (measured 0.05) but 2.5 degrees on
+    the S = 0.161 row (measured 2.0: its printed angle breaks the table's trend, as ROSS's test notes),
+    coefficients within 2 % + 0.04 (measured: at most 1.2 % on every entry above 1, 0.031 absolute on the
+    small Bxy; ROSS's test allows 6 % + 0.06). Slow: about 70 s on a loaded machine, one compile."""
+    from rotorjax.forces import lobed_pads
+    D, mu, cp, m = 0.1, 0.02, 200e-6, 0.5
+    c = cp * (1 - m)
+    b = FiniteJournalBearing(0, radius=D / 2, length=D, clearance=c, viscosity=mu,
+                             pads=lobed_pads(2, m, 0.5, math.radians(20.0)), n_theta=144, n_z=10)
+    W = 2000.0
+    rows = np.array(LT_ELLIPTICAL)
+    speeds = rows[:, 0] * W / (mu * D * D * (D / 2 / cp) ** 2) * 2 * np.pi
+    out = bearing_coefficients(b, jnp.array([0.0, -W]), jnp.asarray(speeds))
+    assert np.all(np.asarray(out["result"]) == 0)
+    K, B = np.asarray(out["K_bar"]) * cp / c, np.asarray(out["C_bar"]) * cp / c
+    got = np.stack([K[:, 0, 0], K[:, 0, 1], K[:, 1, 0], K[:, 1, 1], B[:, 0, 0], B[:, 0, 1], B[:, 1, 1]], 1)
+    eps = np.asarray(out["eccentricity"]) * c / cp
+    phi = np.degrees(np.asarray(out["attitude"]))
+    np.testing.assert_allclose(eps, rows[:, 1], atol=0.005)
+    assert np.all(np.abs(phi - rows[:, 2]) < np.array([0.2, 2.5, 0.2, 0.2]))
+    np.testing.assert_allclose(got, rows[:, 3:], rtol=0.02, atol=0.04)
+
 def stiff_rotor():
     """Short stiff rotor (0.5 m x 0.1 m, central disk, 46.8 kg), as in test_forces."""
     els = [rj.ShaftElement(L=0.125, outer_diameter=0.1, material=STEEL) for _ in range(4)]
