@@ -44,7 +44,7 @@ print(rotor.n_nodes, "nodes,", rotor.n_dof, "DOFs, mass", round(float(rotor.mass
     md("## Modes at one speed\n`rj.modal` returns damped and undamped frequencies, damping, log decrement and whirl."),
     code("""
 m = rj.modal(rotor, float(to_rads(3000.0, "rpm")), n_modes=6)
-print(m.table(unit="Hz"))
+print(m.table(freq_unit="Hz"))
 """),
     md("""
 ## Campbell diagram and critical speeds
@@ -116,7 +116,7 @@ and the close-clearance check (response below 75 % of the diametral clearance) a
 """),
     code("""
 rep = api684_report(res, node, (lo, hi), clearances={3: 3e-4})
-print(rep.table(unit="rpm"))
+print(rep.table(speed_unit="rpm"))
 """),
 ]
 

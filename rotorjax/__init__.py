@@ -8,6 +8,7 @@ import importlib as _importlib
 
 from . import _config  # noqa: F401  (enables float64 and the persistent compilation cache)
 from . import forces, io
+from .io import read_ground_motion_csv
 from ._results import RESULTS, ResultError, ResultWarning
 from .units import hz_to_rads, rads_to_hz, rads_to_rpm, rpm_to_rads
 # model
@@ -24,11 +25,11 @@ from .analysis.linear import (BACKWARD, FORWARD, MIXED, STABILITY_TOL, CampbellR
 from .analysis.time import (Equilibrium, TransientResult, bearing_tables, coast_down, highest_frequency,
                             linearize_element, linearized_bearings, linearized_rotor, run_up, static_equilibrium,
                             transient, transient_basis)
-# moving base: ground motion, manoeuvres, seismic outputs
+# moving base: ground motion, manoeuvres, seismic outputs (recorded ground motion: rotorjax.io)
 from .analysis.base import (BaseMotion, RigidRotor, SeismicResult, base_motion_force, base_motion_load,
                             base_motion_matrices, base_transient, bearing_response, kanai_tajimi, manoeuvre,
                             manoeuvre_campbell, manoeuvre_static, manoeuvre_system, mass_properties,
-                            read_ground_motion_csv, rigid_basis, rigid_rotor, rocking_from_translation,
+                            rigid_basis, rigid_rotor, rocking_from_translation,
                             seismic_response)
 
 __version__ = "0.1.0"

@@ -57,7 +57,7 @@ def report_sections(rotor, speeds, unit="rpm", n_modes=8, operating=None, title=
     head = (f"{title}: {rotor.n_nodes} nodes, {rotor.n_elements} elements, {rotor.n_dof} DOFs, "
             f"mass {float(rotor.mass):.4g} kg\noperating range {from_rads(lo, unit):.6g} - {from_rads(hi, unit):.6g} "
             f"{unit}\n\nmodes at the maximum continuous speed (frequencies in Hz)\n")
-    out.append(("Model and modes", head + m.table(unit="Hz"), None))
+    out.append(("Model and modes", head + m.table(freq_unit="Hz"), None))
     # 2. Campbell
     cr = campbell(rotor, w, n_modes=n_modes, harmonics=(1,))
     fig = plt.figure(figsize=(9, 6))
@@ -93,7 +93,7 @@ def report_sections(rotor, speeds, unit="rpm", n_modes=8, operating=None, title=
     fig = plt.figure(figsize=(9, 6))
     res.plot(node, "major", unit=unit, operating=(lo, hi), peaks=True, ax=fig.add_subplot(111))
     u_txt = ", ".join(f"{1e6 * float(u.amount):.4g} g mm at node {u.node}" for u in unb)
-    out.append(("Unbalance response (API 684)", f"standard unbalance 6350 W/N: {u_txt}\n\n" + rep.table(unit=unit),
+    out.append(("Unbalance response (API 684)", f"standard unbalance 6350 W/N: {u_txt}\n\n" + rep.table(speed_unit=unit),
                 fig))
     # 5. stability
     thr = stability_threshold(rotor, w, n_modes=n_modes, campbell_result=cr)

@@ -32,7 +32,7 @@ import jax.numpy as jnp
 from jax.core import Tracer  # type: ignore[attr-defined]
 
 __all__ = ["is_traced", "real", "check", "error_if", "finite", "positive", "nonnegative", "check_array",
-           "integer", "show", "grid", "speeds_array"]
+           "integer", "show", "grid", "time_grid"]
 
 
 def is_traced(x):
@@ -243,6 +243,23 @@ def grid(name, values, *, order="increasing", strictly_positive=False, unit="rad
     return values
 
 
-def speeds_array(name, speeds):
-    """Validate a speed grid: non-empty, finite, non-negative, strictly increasing (see :func:`grid`)."""
-    return grid(name, speeds)
+def time_grid(where, t, hint=""):
+    """``t`` as a float array, or a ValueError naming ``where``: 1-D, >= 2 finite samples, strictly increasing,
+    equally spaced (``hint`` is appended to the spacing error)."""
+    try:
+        t = np.asarray(t, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}: expected an array of time samples [s], got {t!r}") from None
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError(f"{where}: expected a 1-D array of at least 2 time samples, got shape {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise ValueError(f"{where}: time samples must be finite, got {show(t)}")
+    dif = np.diff(t)
+    if np.any(dif <= 0):
+        i = int(np.nonzero(dif <= 0)[0][0])
+        raise ValueError(f"{where}: times must be strictly increasing; t[{i + 1}] = {t[i + 1]!r} <= t[{i}] = {t[i]!r}")
+    sp = (t[-1] - t[0]) / (t.size - 1)
+    if np.max(np.abs(dif - sp)) > 1e-6 * sp:
+        raise ValueError(f"{where}: times must be equally spaced (spacing from {dif.min():.6g} to "
+                         f"{dif.max():.6g} s){hint}")
+    return t

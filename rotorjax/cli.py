@@ -28,7 +28,8 @@ import numpy as np
 
 from . import __version__
 from ._config import use_fast_cpu_compile
-from .analysis import Unbalance, campbell, critical_speed_map, modal, stability_threshold, unbalance_response
+from ._whirl import WHIRL_NAMES
+from . import analysis      # analyses are looked up on the package at call time (tests stub them there)
 from .analysis.time.speed import run_up
 from .analysis.time.transient import transient
 from .io import is_ross_file, load_model, load_ross
@@ -37,7 +38,7 @@ from .units import from_rads, to_rads
 
 __all__ = ["main", "parse_range", "build_parser"]
 
-_UNITS = ("rpm", "rad/s", "Hz")
+_UNITS = ("rpm", "rad/s", "Hz")      # rotorjax.units.SPEED_UNITS, in the order of the help text
 
 
 def parse_range(text, name="--speeds", log=False):
@@ -188,8 +189,8 @@ def _cmd_campbell(args):
             raise ValueError(f"--harmonics: orders must be positive and finite, got {h:g}")
     output = _output_path(args.output) if args.output else None
     rotor = _load(args.model)
-    res = campbell(rotor, to_rads(speeds, args.unit), n_modes=_modes(args.modes, rotor), harmonics=harmonics)
-    print(res.table(unit=args.unit, freq_unit=args.freq_unit))
+    res = analysis.campbell(rotor, to_rads(speeds, args.unit), n_modes=_modes(args.modes, rotor), harmonics=harmonics)
+    print(res.table(speed_unit=args.unit, freq_unit=args.freq_unit))
     if output:
         _save_plot(lambda: res.plot(harmonics=harmonics, unit=args.unit, freq_unit=args.freq_unit), output)
     return 0
@@ -203,19 +204,18 @@ def _cmd_modal(args):
     if not (np.isfinite(speed) and speed >= 0):
         raise ValueError(f"--speed: must be a finite non-negative number, got {args.speed!r}")
     rotor = _load(args.model)
-    res = modal(rotor, float(to_rads(speed, args.unit)), n_modes=_modes(args.modes, rotor))
+    res = analysis.modal(rotor, float(to_rads(speed, args.unit)), n_modes=_modes(args.modes, rotor))
     freq_unit = args.freq_unit or args.unit
     if freq_unit != args.unit:
         print(f"speed {speed:g} {args.unit}; frequencies in {freq_unit}")
-    print(res.table(unit=freq_unit))
+    print(res.table(freq_unit=freq_unit))
     return 0
 
 
 def _cmd_threshold(args):
     speeds = _nonnegative_speeds(parse_range(args.speeds, "--speeds"), "--speeds")
     rotor = _load(args.model)
-    r = stability_threshold(rotor, to_rads(speeds, args.unit), n_modes=_modes(args.modes, rotor))
-    names = {1: "forward", -1: "backward", 0: "mixed"}
+    r = analysis.stability_threshold(rotor, to_rads(speeds, args.unit), n_modes=_modes(args.modes, rotor))
     fu = args.freq_unit
     if r.status == "stable":
         print(f"stable: no tracked mode becomes unstable between {speeds[0]:g} and {speeds[-1]:g} {args.unit}")
@@ -224,7 +224,7 @@ def _cmd_threshold(args):
         ratio = r.whirl_ratio
         ratio = f", whirl/speed ratio {ratio:.4g}" if np.isfinite(ratio) else ""
         print(f"{what}: {float(from_rads(r.speed, args.unit)):.6g} {args.unit} "
-              f"(mode {r.mode}, {names.get(int(r.whirl), 'mixed')} whirl, whirl frequency "
+              f"(mode {r.mode}, {WHIRL_NAMES.get(int(r.whirl), 'mixed')} whirl, whirl frequency "
               f"{float(from_rads(r.whirl_frequency, fu)):.6g} {fu}{ratio})")
     return 0
 
@@ -244,7 +244,7 @@ def _cmd_ucs(args):
     rotor = _load(args.model)
     if not rotor.n_bearings:
         raise ValueError(f"{args.model}: the model has no bearings; a critical speed map varies bearing stiffness")
-    res = critical_speed_map(rotor, ks, n_modes=args.modes, bearings=bearings)
+    res = analysis.critical_speed_map(rotor, ks, n_modes=args.modes, bearings=bearings)
     sp = np.asarray(from_rads(np.asarray(res.speeds), args.unit))
     wh = np.asarray(res.whirl)
     tag = {1: "F", -1: "B", 0: "M"}
@@ -277,7 +277,7 @@ def _parse_unbalances(items, rotor):
             raise ValueError(f"--unbalance: expected NODE:ME[:PHASE_DEG] (me in kg m), got {text!r}") from None
         if len(parts) > 3 or not 0 <= node < rotor.n_nodes:
             raise ValueError(f"--unbalance: node {node} does not exist (0..{rotor.n_nodes - 1}) in {text!r}")
-        out.append(Unbalance(node=node, amount=me, phase=float(np.deg2rad(ph))))
+        out.append(analysis.Unbalance(node=node, amount=me, phase=float(np.deg2rad(ph))))
     return out
 
 
@@ -300,12 +300,12 @@ def _cmd_unbalance(args):
         unb = standard_unbalances(rotor, hi)
         print("API 684 standard unbalance U = 6350 W/N g mm (W = rotor mass): " + ", ".join(
             f"{1e6 * float(u.amount):.4g} g mm at node {u.node}" for u in unb))
-    res = unbalance_response(rotor, w, unb)
+    res = analysis.unbalance_response(rotor, w, unb)
     node = args.node if args.node is not None else unb[0].node
     if not 0 <= node < rotor.n_nodes:
         raise ValueError(f"--node: node {node} does not exist (0..{rotor.n_nodes - 1})")
     rep = api684_report(res, node, (lo, hi), clear)
-    print(rep.table(unit=args.unit))
+    print(rep.table(speed_unit=args.unit))
     if args.output:
         _save_plot(lambda: res.plot(node, "major", unit=args.unit, operating=(lo, hi), peaks=True), args.output)
     if args.polar:

@@ -6,7 +6,7 @@ A basis ``T`` (n_dof x m) maps generalised coordinates to the free DOFs,
 
 * :func:`guyan`: static condensation onto master DOFs (Guyan 1965).  Exact for
   slave DOFs that carry no mass, damping or gyroscopic terms, e.g. the massless
-  shaft of the Jeffcott rotor in thesis 002 section 2.3 ("a static reduced system
+  shaft of the Jeffcott rotor in hydropower thesis 2022 section 2.3 ("a static reduced system
   where the disk's degrees of freedom are the master degrees of freedom").
 * :func:`modal_basis`: the lowest undamped modes of ``(K_sym(Omega_ref), M)``
   from one symmetric ``eigh``, augmented with static attachment shapes at the

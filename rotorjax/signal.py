@@ -7,7 +7,7 @@ window's coherent gain is divided out), so orbit sizes read directly off the
 plot. The full (two-sided) spectrum of the complex signal ``x + i y``
 separates forward (``w > 0``) and backward (``w < 0``) whirl.
 
-Bifurcation diagrams follow paper 004 (Fig. 16): for each speed of a grid the
+Bifurcation diagrams follow Zheng et al. 2021 (Fig. 16): for each speed of a grid the
 response is sampled once per revolution after the transient has died out;
 the whole grid runs as one ``jax.vmap`` of :func:`rotorjax.transient`, each
 speed on its own time grid ``t_k = 2 pi k / W`` so the samples fall exactly

@@ -14,15 +14,16 @@ ROOT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
 # and the state space of linear) -> base (moving base, which runs transients and Campbell diagrams).
 LAYERS = [
     ("ground floor", ("_config", "_pytree", "_validate", "_limits", "_results", "_banded", "_blocktri",
-                      "_excitation", "_whirl", "units", "linalg", "progress")),
+                      "_excitation", "_whirl", "_deprecate", "units", "linalg", "progress")),
     ("model", ("model",)),
     ("forces, reduction", ("forces", "reduction")),
     ("analysis.linear", ("analysis.linear",)),
     ("analysis.time", ("analysis.time",)),
     ("analysis.base", ("analysis.base",)),
     ("analysis", ("analysis",)),
+    ("io", ("io",)),
     ("design, uq, signal", ("design", "uq", "signal")),
-    ("io, plot", ("io", "plot")),
+    ("plot", ("plot",)),
     ("cli", ("cli", "_report")),
 ]
 # The one sanctioned upward import: a result's ``.plot()`` convenience method imports ``rotorjax.plot``

@@ -169,7 +169,7 @@ def test_csv_round_trip_and_bad_input(rotor, clean, tmp_path):
         read_orbit_csv(bad, 100.0, (), probes=[(3, "x"), (3, "y")])
     ok = dict(t=T[:4], speed=100.0, unbalances=(), probes=((3, "x"),), values=np.zeros((4, 1)))
     for change, msg in ((dict(t=None), r"OrbitMeasurement\.t: expected a 1-D array"),
-                        (dict(t=T[[0, 2, 1, 3]]), r"OrbitMeasurement\.t: time must be strictly increasing"),
+                        (dict(t=T[[0, 2, 1, 3]]), r"OrbitMeasurement\.t: times must be strictly increasing"),
                         (dict(t=np.array([0.0, 1.0, 3.0, 4.0])), r"OrbitMeasurement\.t: .*equally spaced"),
                         (dict(values=np.zeros((3, 1))), r"OrbitMeasurement\.values: shape \(3, 1\) does not match"),
                         (dict(probes=((3, "z"),)), r"OrbitMeasurement\.probes: dof must be 'x' or 'y', got 'z'"),

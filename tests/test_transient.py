@@ -286,7 +286,7 @@ def test_bad_input_is_refused_with_clear_errors():
     transient(R6, t, speed=W, dt=5e-5, method="rk4")          # 5e-5 * 51948 = 2.6 < 2.8: accepted
     with pytest.raises(ValueError, match=r"transient\.t: times must be strictly increasing; t\[3\]"):
         transient(R6, np.array([0.0, 1e-3, 2e-3, 2e-3]), speed=W)
-    with pytest.raises(ValueError, match=r"transient\.t: output times must be equally spaced"):
+    with pytest.raises(ValueError, match=r"transient\.t: times must be equally spaced"):
         transient(R6, np.array([0.0, 1e-3, 3e-3]), speed=W)
     with pytest.raises(ValueError, match=r"transient\.gamma"):
         transient(R6, t, speed=W, gamma=0.4)

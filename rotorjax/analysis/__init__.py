@@ -13,7 +13,7 @@ from .linear import (BACKWARD, FORWARD, MIXED, CampbellResult, CriticalSpeed, Cr
                      unbalance_response)
 from .base import (BaseMotion, RigidRotor, SeismicResult, base_motion_force, base_motion_load, base_motion_matrices,
                    base_transient, bearing_response, kanai_tajimi, manoeuvre, manoeuvre_campbell, manoeuvre_static,
-                   manoeuvre_system, mass_properties, read_ground_motion_csv, rigid_basis, rigid_rotor,
+                   manoeuvre_system, mass_properties, rigid_basis, rigid_rotor,
                    rocking_from_translation, seismic_response)
 
 __all__ = [
@@ -26,5 +26,5 @@ __all__ = [
     # moving base
     "BaseMotion", "RigidRotor", "SeismicResult", "base_motion_force", "base_motion_load", "base_motion_matrices",
     "base_transient", "bearing_response", "kanai_tajimi", "manoeuvre", "manoeuvre_campbell", "manoeuvre_static",
-    "manoeuvre_system", "mass_properties", "read_ground_motion_csv", "rigid_basis", "rigid_rotor",
+    "manoeuvre_system", "mass_properties", "rigid_basis", "rigid_rotor",
     "rocking_from_translation", "seismic_response"]

@@ -11,6 +11,7 @@ import jax
 import jax.numpy as jnp
 
 from .._results import RESULTS, HasResult, check_result
+from ..io.measurements import parse_probe
 from ..progress import as_progress
 
 __all__ = ["COEFFS", "DIRECT", "IdentificationResult", "parse_probe", "probe_index", "check_bearings", "scaled_start",
@@ -58,17 +59,6 @@ class IdentificationResult(HasResult):
         for k in self.names:
             lines.append(f"{k[0]:7d} {k[1]:>5} {self.coefficients[k]:14.6g} {self.std[k]:12.3g}")
         return "\n".join(lines)
-
-
-def parse_probe(where, p):
-    """``(node, dof)`` of one probe entry, ``dof`` in 'x', 'y'; ValueError naming ``where`` otherwise."""
-    try:
-        node, dof = p
-    except (TypeError, ValueError):
-        raise ValueError(f"{where}: entries must be (node, dof) pairs, got {p!r}") from None
-    if dof not in ("x", "y"):
-        raise ValueError(f"{where}: dof must be 'x' or 'y', got {dof!r} (probe {p!r})")
-    return node, dof
 
 
 def probe_index(rotor, probes):

@@ -28,6 +28,7 @@ import math
 
 import numpy as np
 
+from .._deprecate import renamed
 from ..analysis.linear.modal import modal
 from ..analysis.linear.unbalance import Unbalance, api684_required_margin, peaks
 from ..units import from_rads
@@ -200,11 +201,12 @@ class API684Report:
                 return False
         return all(c.ok for c in self.clearances)
 
-    def table(self, unit="rpm"):
+    def table(self, speed_unit="rpm", *, unit=None):
         """A text table: peaks (speed, amplitude pk-pk, AF, SM, required SM, pass) and clearances."""
-        lo, hi = (float(from_rads(v, unit)) for v in self.operating)
-        rows = [f"API 684 unbalance response at node {self.node}, operating range {lo:.6g} - {hi:.6g} {unit}",
-                f"{'peak [' + unit + ']':>14} {'amp [um pp]':>12} {'AF':>8} {'side':>7} {'SM [%]':>8} "
+        speed_unit = renamed("API684Report.table", "unit", unit, "speed_unit", speed_unit)
+        lo, hi = (float(from_rads(v, speed_unit)) for v in self.operating)
+        rows = [f"API 684 unbalance response at node {self.node}, operating range {lo:.6g} - {hi:.6g} {speed_unit}",
+                f"{'peak [' + speed_unit + ']':>14} {'amp [um pp]':>12} {'AF':>8} {'side':>7} {'SM [%]':>8} "
                 f"{'req. SM [%]':>11} {'pass':>5}"]
         for p, side, req in self.peaks:
             af = "-" if p.af is None else f"{p.af:.3g}"
@@ -213,16 +215,16 @@ class API684Report:
             ok = "-" if side == "inside" or req is None else ("yes" if p.margin >= req else "NO")
             if side == "inside":
                 ok = "NO"
-            rows.append(f"{float(from_rads(p.speed, unit)):14.6g} {2e6 * p.amplitude:12.4g} {af:>8} {side:>7} "
+            rows.append(f"{float(from_rads(p.speed, speed_unit)):14.6g} {2e6 * p.amplitude:12.4g} {af:>8} {side:>7} "
                         f"{sm:>8} {rq:>11} {ok:>5}")
         if not self.peaks:
             rows.append("  (no response peak in the speed range)")
         if self.clearances:
             rows.append(f"{'clearance node':>14} {'clear. [um]':>12} {'75% [um]':>9} {'max pp [um]':>12} "
-                        f"{'at [' + unit + ']':>12} {'pass':>5}")
+                        f"{'at [' + speed_unit + ']':>12} {'pass':>5}")
             for c in self.clearances:
                 rows.append(f"{c.node:14d} {1e6 * c.clearance:12.4g} {1e6 * c.limit:9.4g} {1e6 * c.response:12.4g} "
-                            f"{float(from_rads(c.speed, unit)):12.6g} {'yes' if c.ok else 'NO':>5}")
+                            f"{float(from_rads(c.speed, speed_unit)):12.6g} {'yes' if c.ok else 'NO':>5}")
         return "\n".join(rows)
 
 

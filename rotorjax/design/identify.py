@@ -10,7 +10,7 @@ the measurements, by weighted least squares
 with theta the scaled parameters: direct coefficients (kxx, kyy, cxx, cyy) as
 ``log(c / c_ref)`` so that they stay positive (the bounds of the problem), cross
 coefficients as ``c / c_ref``.  The model response is
-:func:`rotorjax.unbalance_response` (thesis 000 eq. 3.64-3.65), differentiated by
+:func:`rotorjax.unbalance_response` (Hassan 2000 eq. 3.64-3.65), differentiated by
 ``jax.jacfwd``.  Solvers: Levenberg-Marquardt (default; Gauss-Newton with a
 Marquardt-scaled damping, Nocedal & Wright 2006 section 10.3) or any optax
 optimiser on the same loss.  The covariance of the estimate is
@@ -31,9 +31,6 @@ The first column names its unit (``speed[rad/s]``, ``speed[rpm]`` or
 """
 from __future__ import annotations
 
-import csv
-import dataclasses
-import re
 import time
 
 import numpy as np
@@ -42,37 +39,14 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from ..analysis.linear.forced import unbalance_response
-from ..units import from_rads, to_rads
+from ..io.csv import read_unbalance_csv, write_unbalance_csv
+from ..io.measurements import UnbalanceMeasurement
 from ._fit import (COEFFS, IdentificationResult, check_bearings, make_result, physical, probe_index, scaled_start,
                    solve_least_squares, with_coefficients)
 from .identify_orbit import OrbitMeasurement, identify_bearings_orbit
 
 __all__ = ["UnbalanceMeasurement", "IdentificationResult", "identify_bearings", "read_unbalance_csv",
            "write_unbalance_csv"]
-
-
-@dataclasses.dataclass(frozen=True)
-class UnbalanceMeasurement:
-    """Measured synchronous responses of one unbalance load case.
-
-    Attributes
-    ----------
-    speeds : (n_speeds,) [rad/s]
-    unbalances : sequence of Unbalance
-        The known unbalance of this run.
-    probes : tuple of (node, dof)
-        Probe locations, ``dof`` in ``'x', 'y'``.
-    values : (n_speeds, n_probes) complex amplitudes [m] (motion ``Re(A e^{i W t})``).
-    sigma : float or array, optional
-        Standard deviation of the noise on each real and imaginary part [m];
-        None: estimated from the residual.
-    """
-
-    speeds: np.ndarray
-    unbalances: tuple
-    probes: tuple
-    values: np.ndarray
-    sigma: object = None
 
 
 def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, start=None, method="lm",
@@ -160,73 +134,3 @@ def identify_bearings(rotor, measurements, bearings=(0,), coefficients=COEFFS, s
     return make_result(rotor, names, x, direct, ref, jac_f(x), r0, sig_all, known_sigma, cost, it, t0, code, throw)
 
 
-_COL = re.compile(r"^(x|y)@(\d+)\.(re|im)$")
-_SPEED = re.compile(r"^speed\[(rad/s|rpm|hz)\]$", re.IGNORECASE)
-
-
-def read_unbalance_csv(path, unbalances, sigma=None):
-    """Read a measured unbalance response (layout in the module docstring).
-
-    Parameters
-    ----------
-    path : str or path
-    unbalances : sequence of Unbalance
-        The unbalance of the run.
-    sigma : float, optional
-        Noise level [m].
-
-    Returns
-    -------
-    UnbalanceMeasurement
-
-    Raises
-    ------
-    ValueError
-        Missing or malformed columns (naming them), a probe with only one of .re / .im, a speed column
-        without a unit, non-numeric values.
-    """
-    with open(path, newline="") as fh:
-        rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
-    if not rows:
-        raise ValueError(f"{path}: empty file")
-    head = [h.strip() for h in rows[0]]
-    m = _SPEED.match(head[0])
-    if not m:
-        raise ValueError(f"{path}: first column must be 'speed[rad/s]', 'speed[rpm]' or 'speed[Hz]' "
-                         f"(the unit must be stated), got {head[0]!r}")
-    unit = m.group(1)
-    probes, cols = [], {}
-    for j, h in enumerate(head[1:], start=1):
-        mm = _COL.match(h)
-        if not mm:
-            raise ValueError(f"{path}: column {j + 1} {h!r} is not of the form '<x|y>@<node>.<re|im>'")
-        key = (int(mm.group(2)), mm.group(1))
-        cols.setdefault(key, {})[mm.group(3)] = j
-        if key not in probes:
-            probes.append(key)
-    for key in probes:
-        for part in ("re", "im"):
-            if part not in cols[key]:
-                raise ValueError(f"{path}: missing column '{key[1]}@{key[0]}.{part}'")
-    if not probes:
-        raise ValueError(f"{path}: no probe columns")
-    try:
-        data = np.asarray([[float(c) for c in r] for r in rows[1:]], dtype=float)
-    except ValueError as e:
-        raise ValueError(f"{path}: non-numeric value ({e})") from None
-    if data.ndim != 2 or data.shape[1] != len(head):
-        raise ValueError(f"{path}: every row needs {len(head)} values")
-    speeds = to_rads(data[:, 0], unit)
-    vals = np.stack([data[:, cols[k]["re"]] + 1j * data[:, cols[k]["im"]] for k in probes], axis=1)
-    return UnbalanceMeasurement(speeds=speeds, unbalances=tuple(unbalances), probes=tuple(probes), values=vals,
-                                sigma=sigma)
-
-
-def write_unbalance_csv(path, measurement, unit="rpm"):
-    """Write an :class:`UnbalanceMeasurement` in the layout read by :func:`read_unbalance_csv`."""
-    head = [f"speed[{unit}]"] + [f"{d}@{n}.{p}" for n, d in measurement.probes for p in ("re", "im")]
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(head)
-        for s, row in zip(np.asarray(measurement.speeds), np.asarray(measurement.values)):
-            w.writerow([repr(float(from_rads(s, unit)))] + [repr(float(v)) for z in row for v in (z.real, z.imag)])

@@ -42,9 +42,7 @@ unbalance and noise level are not in the file (arguments of the reader).
 """
 from __future__ import annotations
 
-import csv
 import dataclasses
-import re
 import time
 
 import numpy as np
@@ -52,142 +50,17 @@ import jax
 import jax.numpy as jnp
 
 from .._config import require_x64
-from .._validate import show
 from ..analysis.time.ports import gravity_load, gravity_vector, load_vector
 from ..analysis.time.transient import ConstantSpeed, transient
-from ..analysis.linear.unbalance import Unbalance
 from ..model.assembly import assemble
-from ._fit import (COEFFS, probe_index, check_bearings, parse_probe, make_result, physical, scaled_start,
+from ..io.csv import read_orbit_csv, write_orbit_csv
+from ..io.measurements import OrbitMeasurement
+from ._fit import (COEFFS, probe_index, check_bearings, make_result, physical, scaled_start,
                    solve_least_squares, with_coefficients)
 
 __all__ = ["OrbitMeasurement", "identify_bearings_orbit", "orbit_residuals", "read_orbit_csv", "write_orbit_csv"]
 
 INITIAL = ("rest", "equilibrium")
-_TIME = re.compile(r"^t\[(s|ms)\]$")
-_PROBE = re.compile(r"^(x|y)@(\d+)$")
-_TIME_UNIT = {"s": 1.0, "ms": 1e-3}
-
-
-def check_time(where, t):
-    """``t`` as a float array, or a ValueError: 1-D, >= 2 finite samples, strictly increasing, equally spaced."""
-    try:
-        t = np.asarray(t, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{where}: expected an array of time samples [s], got {t!r}") from None
-    if t.ndim != 1 or t.size < 2:
-        raise ValueError(f"{where}: expected a 1-D array of at least 2 time samples, got shape {t.shape}")
-    if not np.all(np.isfinite(t)):
-        raise ValueError(f"{where}: time samples must be finite, got {show(t)}")
-    dif = np.diff(t)
-    if np.any(dif <= 0):
-        i = int(np.nonzero(dif <= 0)[0][0])
-        raise ValueError(f"{where}: time must be strictly increasing; t[{i + 1}] = {t[i + 1]!r} <= t[{i}] = {t[i]!r}")
-    sp = (t[-1] - t[0]) / (t.size - 1)
-    if np.max(np.abs(dif - sp)) > 1e-6 * sp:
-        raise ValueError(f"{where}: time samples must be equally spaced (spacing from {dif.min():.6g} to "
-                         f"{dif.max():.6g} s)")
-    return t
-
-
-def _check_probes(where, probes):
-    out = []
-    for p in probes:
-        node, dof = parse_probe(where, p)
-        if not isinstance(node, (int, np.integer)) or node < 0:
-            raise ValueError(f"{where}: node must be a non-negative integer, got {node!r} (probe {p!r})")
-        out.append((int(node), str(dof)))
-    if not out:
-        raise ValueError(f"{where}: give at least one probe")
-    if len(set(out)) != len(out):
-        raise ValueError(f"{where}: repeated probe in {out}")
-    return tuple(out)
-
-
-@dataclasses.dataclass(frozen=True)
-class OrbitMeasurement:
-    """Measured probe displacements of one run at constant speed (validated on construction).
-
-    Attributes
-    ----------
-    t : (n_t,) equally spaced, strictly increasing time samples [s]; the model starts at ``t[0]``.
-    speed : float, constant speed [rad/s].
-    unbalances : sequence of Unbalance (or ``(node, me, phase)`` tuples), the known unbalance of the run.
-    probes : tuple of (node, dof), ``dof`` in ``'x', 'y'``.
-    values : (n_t, n_probes) displacements [m].
-    sigma : float or array broadcastable to ``values``, optional
-        Noise standard deviation [m]; None: estimated from the residual.
-    gravity : float or (2,), optional
-        ``g`` [m/s^2] along -y or ``(gx, gy)`` acting on the model (as for :func:`rotorjax.transient`).
-    loads : list of (node, dof, value) or (n_dof,) array, optional
-        Constant loads on the model [N, N m].
-    t_skip : int
-        Samples at the start excluded from the fit (the start-up transient).
-    """
-
-    t: np.ndarray
-    speed: float
-    unbalances: tuple
-    probes: tuple
-    values: np.ndarray
-    sigma: object = None
-    gravity: object = None
-    loads: object = None
-    t_skip: int = 0
-
-    def __post_init__(self):
-        def put(name, value):
-            object.__setattr__(self, name, value)
-        put("t", check_time("OrbitMeasurement.t", self.t))
-        try:
-            speed = float(self.speed)
-        except (TypeError, ValueError):
-            raise ValueError(f"OrbitMeasurement.speed: expected one constant speed [rad/s], got {self.speed!r}") \
-                from None
-        if not np.isfinite(speed):
-            raise ValueError(f"OrbitMeasurement.speed: must be finite, got {self.speed!r}")
-        put("speed", speed)
-        put("unbalances", tuple(u if isinstance(u, Unbalance) else Unbalance(*u) for u in self.unbalances))
-        put("probes", _check_probes("OrbitMeasurement.probes", self.probes))
-        vals = np.asarray(self.values, dtype=float)
-        if vals.shape != (self.t.size, len(self.probes)):
-            raise ValueError(f"OrbitMeasurement.values: shape {vals.shape} does not match {self.t.size} time samples "
-                             f"x {len(self.probes)} probes")
-        if not np.all(np.isfinite(vals)):
-            raise ValueError(f"OrbitMeasurement.values: must be finite, got {show(vals)}")
-        put("values", vals)
-        if self.sigma is not None:
-            sig = np.asarray(self.sigma, dtype=float)
-            try:
-                np.broadcast_to(sig, vals.shape)
-            except ValueError:
-                raise ValueError(f"OrbitMeasurement.sigma: shape {sig.shape} does not broadcast to the values' "
-                                 f"{vals.shape}") from None
-            if not np.all(sig > 0) or not np.all(np.isfinite(sig)):
-                raise ValueError(f"OrbitMeasurement.sigma: must be positive and finite, got {show(sig)}")
-            put("sigma", sig)
-        if self.gravity is not None:
-            g = np.asarray(self.gravity, dtype=float)
-            if g.shape not in ((), (2,)) or not np.all(np.isfinite(g)):
-                raise ValueError(f"OrbitMeasurement.gravity: expected a finite g [m/s^2] (along -y) or (gx, gy), "
-                                 f"got {show(self.gravity)}")
-            put("gravity", np.array([0.0, -float(g)]) if g.ndim == 0 else g)
-        if not (isinstance(self.t_skip, (int, np.integer)) and 0 <= self.t_skip < self.t.size):
-            raise ValueError(f"OrbitMeasurement.t_skip: must be an integer in 0..{self.t.size - 1} (samples "
-                             f"excluded at the start), got {self.t_skip!r}")
-        put("t_skip", int(self.t_skip))
-
-    @property
-    def fitted(self):
-        """(n_t - t_skip, n_probes) the samples that enter the fit [m]."""
-        return self.values[self.t_skip:]
-
-    @property
-    def weights(self):
-        """(n_t - t_skip, n_probes) ``sigma`` of every fitted sample; the RMS of the fitted signal when unknown."""
-        v = self.fitted
-        if self.sigma is None:
-            return np.full(v.shape, np.sqrt(np.mean(v ** 2)) or 1.0)
-        return np.broadcast_to(self.sigma, self.values.shape)[self.t_skip:]
 
 
 # ------------------------------------------------------------------------------------------------ model
@@ -366,76 +239,5 @@ def identify_bearings_orbit(rotor, measurements, bearings=(0,), coefficients=COE
 
 
 # ------------------------------------------------------------------------------------------------ files
-def read_orbit_csv(path, speed, unbalances, sigma=None, probes=None, t_skip=0, gravity=None, loads=None):
-    """Read measured orbits (layout in the module docstring).
-
-    Parameters
-    ----------
-    path : str or path
-    speed : float
-        Constant speed of the run [rad/s].
-    unbalances : sequence of Unbalance
-        The known unbalance of the run.
-    sigma : float or array, optional
-        Noise level [m].
-    probes : sequence of (node, dof), optional
-        Columns to read, in this order (default: every probe column of the file).
-    t_skip, gravity, loads :
-        As for :class:`OrbitMeasurement`.
-
-    Returns
-    -------
-    OrbitMeasurement
-
-    Raises
-    ------
-    ValueError
-        A time column without its unit, malformed or repeated probe columns, a requested probe not in the
-        file, rows of the wrong length, non-numeric values, non-monotonic or unequally spaced time.
-    """
-    with open(path, newline="") as fh:
-        rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
-    if not rows:
-        raise ValueError(f"{path}: empty file")
-    head = [h.strip() for h in rows[0]]
-    m = _TIME.match(head[0])
-    if not m:
-        raise ValueError(f"{path}: first column must be 't[s]' or 't[ms]' (the unit must be stated), got {head[0]!r}")
-    cols = {}
-    for j, h in enumerate(head[1:], start=1):
-        mm = _PROBE.match(h)
-        if not mm:
-            raise ValueError(f"{path}: column {j + 1} {h!r} is not of the form '<x|y>@<node>'")
-        key = (int(mm.group(2)), mm.group(1))
-        if key in cols:
-            raise ValueError(f"{path}: column {h!r} appears twice")
-        cols[key] = j
-    if not cols:
-        raise ValueError(f"{path}: no probe columns (expected 'x@<node>', 'y@<node>' after {head[0]!r})")
-    probes = tuple(cols) if probes is None else _check_probes("read_orbit_csv.probes", probes)
-    for node, dof in probes:
-        if (node, dof) not in cols:
-            raise ValueError(f"{path}: missing column '{dof}@{node}' (the file has {head[1:]})")
-    for i, r in enumerate(rows[1:], start=2):
-        if len(r) != len(head):
-            raise ValueError(f"{path}: line {i} has {len(r)} values, the header {len(head)} columns")
-    try:
-        data = np.asarray([[float(c) for c in r] for r in rows[1:]], dtype=float).reshape(-1, len(head))
-    except ValueError as e:
-        raise ValueError(f"{path}: non-numeric value ({e})") from None
-    t = check_time(f"{path}: column {head[0]!r}", data[:, 0] * _TIME_UNIT[m.group(1)])
-    return OrbitMeasurement(t=t, speed=speed, unbalances=tuple(unbalances), probes=probes,
-                            values=data[:, [cols[p] for p in probes]], sigma=sigma, gravity=gravity, loads=loads,
-                            t_skip=t_skip)
 
 
-def write_orbit_csv(path, measurement, unit="s"):
-    """Write an :class:`OrbitMeasurement` in the layout read by :func:`read_orbit_csv` (time in ``unit``: s, ms)."""
-    if unit not in _TIME_UNIT:
-        raise ValueError(f"write_orbit_csv.unit: use 's' or 'ms', got {unit!r}")
-    head = [f"t[{unit}]"] + [f"{d}@{n}" for n, d in measurement.probes]
-    with open(path, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(head)
-        for tk, row in zip(np.asarray(measurement.t) / _TIME_UNIT[unit], np.asarray(measurement.values)):
-            w.writerow([repr(float(tk))] + [repr(float(v)) for v in row])

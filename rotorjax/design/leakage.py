@@ -2,7 +2,7 @@
 
 Fluid leakage in turbine stages and seals acts on the rotor as cross-coupled
 stiffness ``kxy = q, kyx = -q`` at the stage (Alford 1965; Wang & Shih, ASME J. Vib.
-Acoust. 112, 1990, cited in thesis 000 chapter 2 and its recommendation 3), with
+Acoust. 112, 1990, cited in Hassan 2000 chapter 2 and its recommendation 3), with
 Alford's estimate ``q = T beta / (D H)`` (stage torque T, efficiency factor beta,
 pitch diameter D, blade height H).  With the force ``f = -K d`` this destabilises
 forward whirl.

@@ -34,7 +34,7 @@ from .._config import require_x64
 from ..progress import as_progress
 from ._results import OptimisationResult
 from .leakage import leakage_threshold, max_real_part
-from .separation import _auto_seeds, _check_seeds, _optimise_separated, separation_band, separation_objective
+from .separation import auto_seeds, check_seeds, optimise_separated, separation_band, separation_objective
 
 __all__ = ["OptimisationResult", "optimise_diameters", "project_diameters", "shaft_mass_of",
            "separation_objective", "separation_band"]     # the last two live in rotorjax.design.separation
@@ -194,7 +194,7 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
             penalty = math.nan
         if not (math.isfinite(penalty) and penalty > 0):
             raise ValueError(f"optimise_diameters.penalty: must be positive, got {penalty!r}")
-        seeds = _check_seeds(critical)
+        seeds = check_seeds(critical)
     s = rotor0.shaft
     a = np.asarray(s.rho * s.inertia * math.pi / 4 * s.L)[idx]
     m_init = float(rotor0.shaft_mass)
@@ -217,11 +217,11 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
     x = project(jnp.ones_like(d0j))
     if separation is not None:
         if seeds is None:
-            seeds = _auto_seeds(rotor0, critical, band[1], basis)
+            seeds = auto_seeds(rotor0, critical, band[1], basis)
         if not seeds:
             raise ValueError("optimise_diameters.critical: no critical speed to track (the sweep found none); "
                              "pass the seeds (CriticalSpeed)")
-        return _optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, steps,
+        return optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, steps,
                                    learning_rate, optimizer, basis, q_guess, tol, float(penalty), rotor0, m_init,
                                    m_max, t0, progress)
 

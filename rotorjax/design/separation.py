@@ -189,7 +189,7 @@ def separation_objective(model, speed, elements, d, seeds, separation, margin=0.
                   backoff, mult, penalty, q_scale, basis, q_guess)[0]
 
 
-def _check_seeds(critical):
+def check_seeds(critical):
     """``None`` for a sweep (``critical`` None or an int >= 1), else the list of seeds (checked)."""
     if critical is None:
         return None
@@ -211,7 +211,7 @@ def _check_seeds(critical):
     return seeds
 
 
-def _auto_seeds(rotor, critical, upper, basis):
+def auto_seeds(rotor, critical, upper, basis):
     """Forward synchronous critical speeds of ``rotor`` from a Campbell sweep over ``[0, 2 upper]``."""
     m = rotor.n_dof if basis is None else basis.shape[1]
     n = None if critical is None else int(critical)
@@ -263,7 +263,7 @@ def _model_step(dq_s, J, c, mult, rho, alpha):
     return p
 
 
-def _optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, steps, learning_rate,
+def optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, steps, learning_rate,
                         optimizer, basis, q_guess, tol, penalty, rotor0, m_init, m_max, t0, progress=None):
     """Projected steps on the augmented Lagrangian of the separation constraint (see optimise_diameters)."""
     lower, upper = band

@@ -17,14 +17,14 @@ Elements
 ShortJournalBearing
     Short (Ocvirk) plain journal bearing, pi-film cavitation.
 SqueezeFilmDamper
-    Short-bearing pi-film squeeze-film damper with optional centring spring (paper 004 eq. 14).
+    Short-bearing pi-film squeeze-film damper with optional centring spring (Zheng et al. 2021 eq. 14).
 BallBearing, intershaft_ball_bearing
-    Ball bearing with clearance, Hertz contact and cage rotation; inter-shaft form (paper 004 eq. 13, 15).
+    Ball bearing with clearance, Hertz contact and cage rotation; inter-shaft form (Zheng et al. 2021 eq. 13, 15).
 FiniteJournalBearing, bearing_equilibrium, bearing_coefficients
     Finite-length fluid-film bearing: Reynolds equation by finite volumes, Swift-Stieber or JFO cavitation
     (:mod:`rotorjax.forces.reynolds`), bores as data (:mod:`rotorjax.forces.film_geometry`).
 TiltingPadBearing
-    n-pad tilting-pad bearing with position-dependent coefficients (thesis 002 eq. 28-39).
+    n-pad tilting-pad bearing with position-dependent coefficients (hydropower thesis 2022 eq. 28-39).
 LinearBearingForce, from_bearing, from_rotor_bearing
     Linear 8-coefficient bearings, and wrappers of :class:`rotorjax.Bearing`.
 """

@@ -1,6 +1,6 @@
-"""Rolling-element (ball) bearing with radial clearance and Hertzian contact (paper 004 eq. 13 and 15).
+"""Rolling-element (ball) bearing with radial clearance and Hertzian contact (Zheng et al. 2021 eq. 13 and 15).
 
-Paper 004 eq. (13a-e): with ``N_b`` rolling elements at angles
+Zheng et al. 2021 eq. (13a-e): with ``N_b`` rolling elements at angles
 
     theta_j = 2 pi (j - 1) / N_b + theta_cage,    theta_cage' = omega_cage,
     omega_cage = (omega_in r_in + omega_out r_out) / (r_in + r_out)      (13e)
@@ -143,7 +143,7 @@ class BallBearing(ForceElement):
 
 
 def intershaft_ball_bearing(inner_node, outer_node, **params):
-    """The inter-shaft (intermediate) ball bearing of paper 004 eq. (15).
+    """The inter-shaft (intermediate) ball bearing of Zheng et al. 2021 eq. (15).
 
     Inner ring on ``inner_node`` (its shaft's speed), outer ring on
     ``outer_node``; ``params`` as for :class:`BallBearing`.

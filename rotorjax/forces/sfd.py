@@ -1,4 +1,4 @@
-"""Squeeze-film damper: short-bearing pi-film forces (paper 004 eq. 14), with or without a centring spring.
+"""Squeeze-film damper: short-bearing pi-film forces (Zheng et al. 2021 eq. 14), with or without a centring spring.
 
 The damper journal (the outer race of a rolling bearing, kept from spinning
 by pins) only squeezes the film, so Reynolds' short-bearing equation of
@@ -7,7 +7,7 @@ by pins) only squeezes the film, so Reynolds' short-bearing equation of
     F = mu R L^3 int_{G < 0} G(theta) (cos, sin)(theta) / h^3 d theta,
     G = -x' cos(theta) - y' sin(theta),  h = c - x cos(theta) - y sin(theta).
 
-Paper 004 eq. (14a-e) writes the same forces in terms of ``epsilon``,
+Zheng et al. 2021 eq. (14a-e) writes the same forces in terms of ``epsilon``,
 ``epsilon'``, ``psi'`` and the pi-film Sommerfeld integrals ``I1..I3`` (the
 extracted text is garbled: the prefactor ``mu R L^3 / (c^2 sqrt(x^2+y^2))``
 and the structure ``x (eps' I2 + eps psi' I1) + y (...)`` are readable); the

@@ -1,6 +1,6 @@
-"""Tilting-pad journal bearing with position-dependent coefficients (thesis 002 section 2.5, eq. 28-39, App. A).
+"""Tilting-pad journal bearing with position-dependent coefficients (hydropower thesis 2022 section 2.5, eq. 28-39, App. A).
 
-Thesis 002 models an ``n``-pad tilting-pad bearing by stiffness and damping
+The hydropower thesis 2022 models an ``n``-pad tilting-pad bearing by stiffness and damping
 matrices given in a frame ``(xi, eta)`` that follows the journal's angular
 position ``alpha`` (eq. 28-29):
 
@@ -41,18 +41,15 @@ the same after one pad pitch); the tests verify it.
 """
 from __future__ import annotations
 
-import math
-
-import numpy as np
 import jax.numpy as jnp
 
 from .._pytree import pytree_dataclass
 from .._validate import check, finite, positive
+from ..units import PER_RADS
 from .linear import ForceElement, check_node_fields
 
 __all__ = ["TiltingPadBearing"]
 
-_UNITS = {"rad/s": 1.0, "rpm": 60.0 / (2.0 * math.pi), "hz": 1.0 / (2.0 * math.pi)}
 
 
 def _poly_table(name, value):
@@ -130,8 +127,8 @@ class TiltingPadBearing(ForceElement):
                 raise ValueError(f"TiltingPadBearing.{f}: expected (mean, std) with std > 0, got {getattr(self, f)!r}")
             check(f"TiltingPadBearing.{f}", v, lambda xp, x: x[1] > 0, "expected (mean, std) with std > 0")
             object.__setattr__(self, f, jnp.asarray(v))
-        if self.speed_unit.lower() not in _UNITS:
-            raise ValueError(f"TiltingPadBearing.speed_unit: use one of {sorted(_UNITS)}, got {self.speed_unit!r}")
+        if self.speed_unit.lower() not in PER_RADS:
+            raise ValueError(f"TiltingPadBearing.speed_unit: use one of {sorted(PER_RADS)}, got {self.speed_unit!r}")
 
     def _position(self, d):
         x, y = d[0], d[1]
@@ -146,7 +143,7 @@ class TiltingPadBearing(ForceElement):
     def local_coefficients(self, speed, eps, cos_na, sin_na):
         """``K_beta, C_beta`` (2x2) in the rotating frame (eq. 34-36) from ``cos(n alpha)``, ``sin(n alpha)``."""
         r1 = 1.0 if self.speed_ratio is None else self.speed_ratio
-        w = r1 * speed * _UNITS[self.speed_unit.lower()]
+        w = r1 * speed * PER_RADS[self.speed_unit.lower()]
         e = eps * (100.0 if self.eps_percent else 1.0)
         wh = (w - self.speed_norm[0]) / self.speed_norm[1]
         eh = (e - self.eps_norm[0]) / self.eps_norm[1]

@@ -24,13 +24,11 @@ import numpy as np
 
 from .._limits import check_memory
 from ..model import Bearing, Disk, Material, NodalElement, Rotor, ShaftElement, Support, magnetic_pull, point_mass
-from ..units import to_rads
+from ..units import SPEED_UNITS, to_rads
 
 __all__ = ["load_model", "loads_model", "model_from_dict", "SPEED_UNITS"]
 
-SPEED_UNITS = ("rad/s", "rpm", "Hz")
 _DOFS = ("x", "y", "alpha", "beta")
-_MISSING = object()
 
 _TOP_KEYS = ("name", "description", "units", "materials", "shaft", "disks", "bearings", "point_masses", "nodal",
              "magnetic_pull", "fixed")

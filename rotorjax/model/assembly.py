@@ -174,7 +174,7 @@ def assemble_parts(rotor: "Rotor", speed: float | jax.Array | None = None) -> di
     C = _scatter(n, ed, s.eta_v[:, None, None] * mats["Kbs"]
                  + s.rayleigh_alpha[:, None, None] * mats["M"] + s.rayleigh_beta[:, None, None] * mats["K"])
     Kc1 = _scatter(n, ed, (ratio_el * s.eta_v)[:, None, None] * mats["Kskew"])
-    # hysteretic: equivalent circulatory coefficient eta_h / sqrt(1 + eta_h^2)  (thesis 000 eq. 3.55)
+    # hysteretic: equivalent circulatory coefficient eta_h / sqrt(1 + eta_h^2)  (Hassan 2000 eq. 3.55)
     h = jnp.sign(ratio_el) * s.eta_h / jnp.sqrt(1.0 + s.eta_h**2)
     Kh = _scatter(n, ed, h[:, None, None] * mats["Kskew"])
     if len(topo.disk_nodes):

@@ -2,7 +2,7 @@
 
 A bearing acts on the translations (x, y) of a node, towards ground, towards a second node (an
 inter-shaft bearing), or through a support (pedestal) with its own mass, stiffness and damping
-(thesis 000 section 3.4 and case 6: coefficients tabulated at 2400, 6000 and 9600 rpm).  The force on
+(Hassan 2000 section 3.4 and case 6: coefficients tabulated at 2400, 6000 and 9600 rpm).  The force on
 the journal is ``f = -K d - C d' - M d''`` with ``d`` the journal displacement relative to the other
 side (ground, ``node2`` or the support).
 

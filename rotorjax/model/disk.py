@@ -1,4 +1,4 @@
-"""Rigid disk (thesis 000 eq. 3.56; thesis 002 eq. 12-13, 21-23)."""
+"""Rigid disk (Hassan 2000 eq. 3.56; hydropower thesis 2022 eq. 12-13, 21-23)."""
 from __future__ import annotations
 
 import math
@@ -15,7 +15,7 @@ __all__ = ["Disk", "disk_matrices"]
 def disk_matrices(m, Id, Ip):
     """Mass and gyroscopic matrices of a rigid disk on DOFs (x, y, alpha, beta).
 
-    ``M = diag(m, m, Id, Id)`` and ``G[2, 3] = Ip = -G[3, 2]`` (thesis 002 eq. 12-13),
+    ``M = diag(m, m, Id, Id)`` and ``G[2, 3] = Ip = -G[3, 2]`` (hydropower thesis 2022 eq. 12-13),
     so that ``M q'' + Omega G q' + K q = 0`` gives forward whirl rising with speed.
     """
     z = jnp.zeros_like(m)
@@ -55,7 +55,7 @@ class Disk(PyTree):
 
     @classmethod
     def from_geometry(cls, node, material, width, outer_diameter, inner_diameter=0.0, name=""):
-        """Disk from its geometry (thesis 002 eq. 21-23, hollow form).
+        """Disk from its geometry (hydropower thesis 2022 eq. 21-23, hollow form).
 
         ``m = rho pi w (R^2 - r^2)``, ``Ip = m (R^2 + r^2) / 2``,
         ``Id = m (R^2 + r^2) / 4 + m w^2 / 12``.

@@ -47,7 +47,7 @@ def point_mass(node, m, name=""):
 
 
 def magnetic_pull(node, k_m, offset, rim_length, name="magnetic pull"):
-    """Unbalanced magnetic pull stiffness K_MAG (thesis 002 eq. 40-41).
+    """Unbalanced magnetic pull stiffness K_MAG (hydropower thesis 2022 eq. 40-41).
 
     ``K_MAG = k_m [[1, 0, 0, l], [0, 1, -l, 0], [0, -l, Gamma, 0], [l, 0, 0, Gamma]]``
     with ``Gamma = ((h/2 + l)^3 + (h/2 - l)^3) / (3 h)``.
@@ -58,7 +58,7 @@ def magnetic_pull(node, k_m, offset, rim_length, name="magnetic pull"):
         Node of the shaft at the rotor spider.
     k_m : float
         Scalar magnetic stiffness [N/m]; negative for a destabilising pull
-        (thesis 002 uses -0.2 GN/m). See :func:`magnetic_stiffness` for eq. 42.
+        (hydropower thesis 2022 uses -0.2 GN/m). See :func:`magnetic_stiffness` for eq. 42.
     offset : float
         Distance l [m] from the node to the centre of the rotor rim.
     rim_length : float
@@ -74,7 +74,7 @@ def magnetic_pull(node, k_m, offset, rim_length, name="magnetic pull"):
 
 
 def magnetic_stiffness(S_s, r_s, h, p, air_gap, mu0=4e-7 * np.pi):
-    """Scalar magnetic stiffness ``k_m = mu0 S_s^2 r_s^3 h pi / (2 p^2 dr^2)`` (thesis 002 eq. 42).
+    """Scalar magnetic stiffness ``k_m = mu0 S_s^2 r_s^3 h pi / (2 p^2 dr^2)`` (hydropower thesis 2022 eq. 42).
 
     The attraction is destabilising, so use ``-magnetic_stiffness(...)`` as ``k_m``.
     """

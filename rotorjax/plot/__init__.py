@@ -18,36 +18,24 @@ plot_bode, plot_polar, plot_orbit, plot_frf
     Forced response (:class:`~rotorjax.ForcedResponse`, :class:`~rotorjax.FRFResult`):
     Bode, polar (Nyquist), orbits at one speed, receptance FRFs.
 """
+# linear analyses: Campbell diagrams, mode shapes, the undamped critical speed map
 from .campbell import plot_campbell, plot_campbell_log_dec
 from .modes import node_amplitudes, plot_mode_shape
 from .ucs import plot_critical_speed_map
-
-__all__ = ["plot_campbell", "plot_campbell_log_dec", "plot_mode_shape", "node_amplitudes",
-           "plot_critical_speed_map"]
-
-from .forced import plot_bode, plot_frf, plot_orbit, plot_polar  # noqa: E402
-
-__all__ += ["plot_bode", "plot_polar", "plot_orbit", "plot_frf"]
-
+# forced response: Bode, polar, orbits at one speed, receptance FRFs
+from .forced import plot_bode, plot_frf, plot_orbit, plot_polar
 # transient results (rotorjax.TransientResult, rotorjax.signal): time histories, orbits with clearance circles,
 # amplitude spectra with order lines, run-up waterfalls, Poincare sections, bifurcation diagrams
-from .transient import (plot_bifurcation, plot_poincare, plot_spectrum, plot_time, plot_waterfall,  # noqa: E402
+from .transient import (plot_bifurcation, plot_poincare, plot_spectrum, plot_time, plot_waterfall,
                         plot_orbit as plot_transient_orbit)
-
-__all__ += ["plot_time", "plot_transient_orbit", "plot_spectrum", "plot_waterfall", "plot_poincare",
-            "plot_bifurcation"]
-
-# industry checks: the API 617 Level I chart
-from .api import plot_level1  # noqa: E402
-
-__all__ += ["plot_level1"]
-
-# fluid-film bearings: the pressure field of a finite-length bearing solution
-from .bearing import plot_film_pressure  # noqa: E402
-
-__all__ += ["plot_film_pressure"]
-
+# industry checks (the API 617 Level I chart); fluid-film bearings (the pressure field of a finite bearing)
+from .api import plot_level1
+from .bearing import plot_film_pressure
 # uncertainty (rotorjax.uq): Campbell and Bode with percentile bands, histograms, Sobol' indices
-from .uq import plot_bode_bands, plot_campbell_bands, plot_histogram, plot_sobol  # noqa: E402
+from .uq import plot_bode_bands, plot_campbell_bands, plot_histogram, plot_sobol
 
-__all__ += ["plot_campbell_bands", "plot_bode_bands", "plot_histogram", "plot_sobol"]
+__all__ = ["plot_campbell", "plot_campbell_log_dec", "plot_mode_shape", "node_amplitudes", "plot_critical_speed_map",
+           "plot_bode", "plot_polar", "plot_orbit", "plot_frf",
+           "plot_time", "plot_transient_orbit", "plot_spectrum", "plot_waterfall", "plot_poincare", "plot_bifurcation",
+           "plot_level1", "plot_film_pressure",
+           "plot_campbell_bands", "plot_bode_bands", "plot_histogram", "plot_sobol"]

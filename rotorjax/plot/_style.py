@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ..units import from_rads
+from ..units import UNIT_NAMES, from_rads
 
 __all__ = ["WHIRL_STYLE", "UNSTABLE_COLOR", "unit_name", "new_axes", "whirl_runs", "plot_whirl_line", "whirl_handles",
            "fmt_value", "annotate_points"]
@@ -22,13 +22,12 @@ WHIRL_STYLE = {
 UNSTABLE_COLOR = "#d62728"
 
 
-_UNIT_NAMES = {"rad/s": "rad/s", "rpm": "rpm", "hz": "Hz"}
 
 
 def unit_name(unit):
     """Display spelling of a speed/frequency unit (validated through :func:`from_rads`)."""
     from_rads(1.0, unit)  # raises a clear ValueError for unknown units
-    return _UNIT_NAMES[unit.lower()]
+    return UNIT_NAMES[unit.lower()]
 
 
 def new_axes(ax, figsize=(8.0, 5.5), projection=None):

@@ -23,22 +23,20 @@ import math
 
 import numpy as np
 
-from ..units import from_rads
+from ..units import LENGTH_NAMES, LENGTH_SCALE, from_rads
 from ._style import WHIRL_STYLE, annotate_points, fmt_value, new_axes, unit_name
 
 __all__ = ["plot_bode", "plot_polar", "plot_orbit", "plot_frf"]
 
-_LENGTH = {"m": 1.0, "mm": 1e3, "um": 1e6}
-_LENGTH_NAME = {"m": "m", "mm": "mm", "um": "\u00b5m"}
 _ORBIT_MEASURES = ("major", "minor", "forward", "backward")
 AMP_COLOR = "#1f5fa8"
 PHASE_COLORS = ("#1f5fa8", "#c0392b")
 
 
 def _length(unit):
-    if unit not in _LENGTH:
-        raise ValueError(f"length_unit: use one of {sorted(_LENGTH)}, got {unit!r}")
-    return _LENGTH[unit], _LENGTH_NAME[unit]
+    if unit not in LENGTH_SCALE:
+        raise ValueError(f"length_unit: use one of {sorted(LENGTH_SCALE)}, got {unit!r}")
+    return LENGTH_SCALE[unit], LENGTH_NAMES[unit]
 
 
 def _dof_label(dof):

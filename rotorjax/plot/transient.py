@@ -200,7 +200,7 @@ def plot_poincare(q, v=None, ax=None, x=None, label=None, ref=None):
 
 
 def plot_bifurcation(speeds, samples, ax=None, unit="rpm", column=0, label="x", status=None):
-    """Bifurcation diagram: once-per-revolution samples of one column against speed (paper 004 Fig. 16).
+    """Bifurcation diagram: once-per-revolution samples of one column against speed (Zheng et al. 2021 Fig. 16).
 
     ``speeds`` (n_s,) [rad/s], ``samples`` (n_s, n_keep, n_probe) from
     :func:`rotorjax.signal.bifurcation`. One point per revolution: a single

@@ -25,7 +25,7 @@ from .._pytree import pytree_dataclass
 __all__ = ["Distribution", "Normal", "LogNormal", "Uniform", "TruncatedNormal", "Samples", "Joint",
            "as_joint"]
 
-_EPS = 1e-15   # clip of the uniform variable away from 0 and 1 before an inverse CDF
+EPS = 1e-15   # clip of the uniform variable away from 0 and 1 before an inverse CDF
 
 
 def _arr(x):
@@ -55,11 +55,11 @@ class Distribution:
 
     def from_normal(self, z):
         """Physical value of a standard normal germ ``z`` (shape ``shape``, or batched in front)."""
-        return self.from_uniform(jnp.clip(ndtr(z), _EPS, 1 - _EPS))
+        return self.from_uniform(jnp.clip(ndtr(z), EPS, 1 - EPS))
 
     def from_uniform(self, u):
         """Physical value of a uniform variable ``u`` in (0, 1) (inverse CDF)."""
-        return self.from_normal(ndtri(jnp.clip(u, _EPS, 1 - _EPS)))
+        return self.from_normal(ndtri(jnp.clip(u, EPS, 1 - EPS)))
 
     def from_germ(self, xi):
         """Physical value of this distribution's polynomial-chaos germ (``N(0,1)`` or ``U(-1,1)``)."""
@@ -189,7 +189,7 @@ class TruncatedNormal(Distribution):
     def from_uniform(self, u):
         pa = ndtr((self.low - self.mean) / self.std)
         pb = ndtr((self.high - self.mean) / self.std)
-        p = jnp.clip(pa + u * (pb - pa), _EPS, 1 - _EPS)
+        p = jnp.clip(pa + u * (pb - pa), EPS, 1 - EPS)
         return jnp.clip(self.mean + self.std * ndtri(p), self.low, self.high)
 
     def from_normal(self, z):
@@ -298,7 +298,7 @@ class Joint:
 
     def from_uniform(self, u):
         """Map points of the unit hypercube ``u`` (shape ``(..., d)``) to parameters (through the copula)."""
-        u = jnp.clip(jnp.asarray(u, dtype=float), _EPS, 1 - _EPS)
+        u = jnp.clip(jnp.asarray(u, dtype=float), EPS, 1 - EPS)
         if self.chol is not None:
             return self.transform(ndtri(u))
         xi = jnp.stack([ndtri(u[..., j]) if g == "hermite" else 2 * u[..., j] - 1

@@ -29,7 +29,7 @@ from . import statistics as _stats
 from .distributions import as_joint
 from ._batch import evaluate
 from .executors import run_chunks
-from .sampling import METHODS, _check_n, germ_samples
+from .sampling import METHODS, check_n, germ_samples
 
 __all__ = ["MonteCarloResult", "monte_carlo", "evaluate", "chunk_germs"]
 
@@ -180,9 +180,9 @@ def monte_carlo(fn, distributions, n, key, *, method="mc", batch_size=64, chunk_
     -------
     MonteCarloResult
     """
-    n = _check_n(n)
-    chunk_size = _check_n(chunk_size, "chunk_size")
-    _check_n(batch_size, "batch_size")
+    n = check_n(n)
+    chunk_size = check_n(chunk_size, "chunk_size")
+    check_n(batch_size, "batch_size")
     if method not in METHODS:
         raise ValueError(f"method: expected one of {METHODS}, got {method!r}")
     if not callable(fn):

@@ -15,14 +15,14 @@ import jax
 import jax.numpy as jnp
 from jax.scipy.special import ndtri
 
-from .distributions import _EPS, as_joint
+from .distributions import EPS, as_joint
 
 __all__ = ["METHODS", "unit_samples", "germ_samples", "sample"]
 
 METHODS = ("mc", "lhs", "sobol")
 
 
-def _check_n(n, name="n"):
+def check_n(n, name="n"):
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise ValueError(f"{name}: expected a positive integer number of samples, got {n!r}")
     return int(n)
@@ -46,7 +46,7 @@ def unit_samples(d, n, key, method="mc"):
     -------
     (n, d) array
     """
-    n = _check_n(n)
+    n = check_n(n)
     if method in ("mc", "lhs"):
         return _unit_jax(key, n, int(d), method)
     elif method == "sobol":
@@ -59,7 +59,7 @@ def unit_samples(d, n, key, method="mc"):
         u = jnp.asarray(qmc.Sobol(d, scramble=True, seed=seed).random(n))
     else:
         raise ValueError(f"method: expected one of {METHODS}, got {method!r}")
-    return jnp.clip(u, _EPS, 1 - _EPS)
+    return jnp.clip(u, EPS, 1 - EPS)
 
 
 @partial(jax.jit, static_argnums=(1, 2, 3))
@@ -71,7 +71,7 @@ def _unit_jax(key, n, d, method):
         kp, ku = jax.random.split(key)
         perms = jnp.argsort(jax.random.uniform(kp, (n, d)), axis=0)
         u = (perms + jax.random.uniform(ku, (n, d), dtype=float)) / n
-    return jnp.clip(u, _EPS, 1 - _EPS)
+    return jnp.clip(u, EPS, 1 - EPS)
 
 
 @partial(jax.jit, static_argnums=(1,))

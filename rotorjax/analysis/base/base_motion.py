@@ -1,6 +1,6 @@
-"""Rotor on a moving base: seismic excitation and aircraft manoeuvres (issue 6).
+"""Rotor on a moving base: seismic excitation and aircraft manoeuvres.
 
-Formulation (derived here; compared with paper 003 eq. 6 and paper 004 eq. 3-11)
+Formulation (derived here; compared with the seismic-analysis paper eq. 6 and Zheng et al. 2021 eq. 3-11)
 --------------------------------------------------------------------------------
 The base frame B carries the bearings; its reference point O is on the rotor axis at axial coordinate
 ``origin``. ``a`` is the absolute acceleration of O, ``w`` and ``wd`` the angular velocity and acceleration
@@ -9,7 +9,7 @@ undisturbed directions). A centre-line point at ``z`` (from O) is at ``r = (x, y
 tilted by ``(alpha, beta)`` (rotorjax's DOFs, ``beta = x'``, ``alpha = -y'``) and spinning at ``Omega``
 relative to B. Everything is linear in ``(x, y, alpha, beta)``.
 
-Translation (paper 004 eq. 3, 8): ``T = 1/2 mu |v_O + w x r + r'|^2`` gives ``mu (r'' + 2 w x r' + wd x r
+Translation (Zheng et al. 2021 eq. 3, 8): ``T = 1/2 mu |v_O + w x r + r'|^2`` gives ``mu (r'' + 2 w x r' + wd x r
 + w x (w x r)) = -mu a + elastic``; its lateral components (``z' = 0``; the axial ones go to the thrust
 bearing)::
 
@@ -26,9 +26,9 @@ relative spin constant (its lateral part cancels that of ``Ip (n.w_a)' n``, as t
     beta:  Id beta''  - g alpha' + (kz - D wx^2) beta + (D wx wy + Id wdz) alpha = -Id wdy + h wx
 
 ``D = Ip - Id``, ``h = Ip Omega + D wz``, ``g = Ip Omega + (Ip - 2 Id) wz``, ``kz = wz h``. For ``wz = 0`` the
-loads are paper 003 eq. 6 (``I_T`` times the base angular acceleration, ``I_P omega`` times the base rate)
-and the rotational rows of paper 004 F_db (eq. 7) and F_eb (eq. 10, ``rho I (2 Omega wx - wdy)``: ``Ip = 2 rho
-I``). Paper 004 drops ``wz`` from the rotational energy (eq. 5), so it has neither the ``wz`` terms nor the
+loads are the seismic-analysis paper eq. 6 (``I_T`` times the base angular acceleration, ``I_P omega`` times the base rate)
+and the rotational rows of Zheng et al. 2021 F_db (eq. 7) and F_eb (eq. 10, ``rho I (2 Omega wx - wdy)``: ``Ip = 2 rho
+I``). Zheng et al. 2021 drops ``wz`` from the rotational energy (eq. 5), so it has neither the ``wz`` terms nor the
 tilt stiffness ``-D w^2`` (order ``Id w^2``, small beside bending stiffness); both are kept here. For a
 constant ``wz`` these are the inertial disk equations with absolute spin ``Omega + wz`` seen from a frame
 turning at ``wz`` (tests). A Lagrangian in the Euler angles (alpha, beta) gives the same equations but
@@ -50,7 +50,7 @@ polar inertia (``G1``: gyroscopic matrix with unit speed ratios), ``Ms = G J`` (
     f_B = -Mt (ax r_x + ay r_y + (wdy + wx wz) r_zx + (wy wz - wdx) r_zy) - Md (wdy r_zx - wdx r_zy)
           + (Omega Ms + wz Dm) (wx r_zx + wy r_zy)
 
-and ``M q'' + (C + Omega G + C_B) q' + (K + K_B) q = f + f_B``. Paper 004: for a disk these are eq. 7
+and ``M q'' + (C + Omega G + C_B) q' + (K + K_B) q = f + f_B``. Zheng et al. 2021: for a disk these are eq. 7
 (C_db, K_db with its first entry read as ``-m (wy^2 + wz^2)``, F_db with ``Xdd_B - wz Yd_B + wy Zd_B = ax``,
 the acceleration of O for a body-frame velocity ``v_B``); for shaft elements eq. 9-10 with ``2 wz Mt J = 2
 rho A wz H1`` once the minus signs lost in the extracted H1 are restored (H1 is skew), H2..H5 the
@@ -79,22 +79,22 @@ import jax.numpy as jnp
 from ..._config import require_x64
 from ..._pytree import StaticArray, pytree_dataclass
 from ..._results import RESULTS, ResultError, message
-from ..._validate import check_array, finite, positive, show, speeds_array
+from ..._validate import check_array, finite, grid, positive, show
 from ...model.assembly import _index_maps, assemble, assemble_parts
 from ...model.rotor import Rotor
+from ...units import G0
 from ..linear._tracking import n_candidates, track_modes
 from ..linear.campbell import CampbellResult
 from ..linear.state_space import linear_model, node_xy_index
 from ..linear._modes import modal_core, modal_quantities
 from ..time.ports import gravity_load, load_vector
 from ..time.rk4 import RK4_LIMIT, highest_frequency
-from ..time.transient import _time_grid, as_profile, transient
+from ..time.transient import output_grid, as_profile, transient
 from ..linear.unbalance import Unbalance
 
 __all__ = ["BaseMotion", "base_motion_matrices", "base_motion_load", "base_motion_force", "base_transient",
            "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "TABLE3", "G0"]
 
-G0 = 9.80665   # standard gravity [m/s^2]
 _Z3 = (0.0, 0.0, 0.0)
 
 
@@ -179,7 +179,7 @@ class BaseMotion:
         return avg(self.accel), avg(self.omega), avg(self.omega_dot)
 
 
-def _vec3(name, v):
+def vec3(name, v):
     """A finite (3,) vector (checked outside tracing)."""
     if not _tracing(v) and np.shape(v) != (3,):
         raise ValueError(f"{name}: expected a 3-vector (x, y, z components), got shape {np.shape(v)}")
@@ -306,8 +306,8 @@ def base_motion_matrices(rotor, omega, omega_dot=_Z3, speed=0.0, origin=0.0):
     (as ``rotor.nodes_pos``, per shaft)."""
     require_x64()
     _check(rotor, None, "base_motion_matrices")
-    C, K0, K1 = _mats_jit(rotor, _vec3("base_motion_matrices.omega", omega),
-                          _vec3("base_motion_matrices.omega_dot", omega_dot), jnp.asarray(origin, float))
+    C, K0, K1 = _mats_jit(rotor, vec3("base_motion_matrices.omega", omega),
+                          vec3("base_motion_matrices.omega_dot", omega_dot), jnp.asarray(origin, float))
     return C, K0 + jnp.asarray(speed, float) * K1
 
 
@@ -317,8 +317,8 @@ def base_motion_load(rotor, accel, omega=_Z3, omega_dot=_Z3, speed=0.0, origin=0
     Arguments as :func:`base_motion_matrices`, plus ``accel`` (3,) [m/s^2] of the base reference point."""
     require_x64()
     _check(rotor, None, "base_motion_load")
-    return _added_jit(rotor, _vec3("base_motion_load.accel", accel), _vec3("base_motion_load.omega", omega),
-                      _vec3("base_motion_load.omega_dot", omega_dot), jnp.asarray(speed, float),
+    return _added_jit(rotor, vec3("base_motion_load.accel", accel), vec3("base_motion_load.omega", omega),
+                      vec3("base_motion_load.omega_dot", omega_dot), jnp.asarray(speed, float),
                       jnp.asarray(origin, float))[2]
 
 
@@ -419,7 +419,7 @@ def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, d
             raise ValueError(f"base_transient.omega_ref: expected (omega, omega_dot), shape (2, 3), got "
                              f"{np.shape(omega_ref)}")
         omega_ref = jnp.asarray(check_array("base_transient.omega_ref", omega_ref), float)
-    _, _, _, k = _time_grid(t, dt, substeps)
+    _, _, _, k = output_grid(t, dt, substeps)
     q0 = kwargs.get("q0")
     equilibrium = isinstance(q0, str)
     if equilibrium:
@@ -515,7 +515,7 @@ def manoeuvre_campbell(rotor, motion, speeds, n_modes=8, origin=0.0):
     """
     require_x64()
     _check(rotor, motion, "manoeuvre_campbell", constant=True)
-    speeds_array("manoeuvre_campbell.speeds", speeds)
+    grid("manoeuvre_campbell.speeds", speeds)
     if not 1 <= int(n_modes) <= rotor.n_dof:
         raise ValueError(f"manoeuvre_campbell.n_modes: must be between 1 and {rotor.n_dof}, got {n_modes}")
     ix, iy = node_xy_index(rotor)
@@ -524,7 +524,7 @@ def manoeuvre_campbell(rotor, motion, speeds, n_modes=8, origin=0.0):
     return CampbellResult(topology=rotor.topology, **out)
 
 
-# Paper 004 Table 3 as printed: manoeuvre, overload [g], Zd_B [m/s], w_By [rad/s], Yd_B [m/s], w_Bz [rad/s].
+# Zheng et al. 2021 Table 3 as printed: manoeuvre, overload [g], Zd_B [m/s], w_By [rad/s], Yd_B [m/s], w_Bz [rad/s].
 TABLE3 = {1: ("Hovering", 10, 12.12, 8.08, 0.0, 0.0), 2: ("Hovering", 20, 17.15, 11.43, 0.0, 0.0),
           3: ("Hovering", 30, 21.0, 14.0, 0.0, 0.0), 4: ("Rolling", 10, 0.0, 0.0, 12.12, 8.08),
           5: ("Rolling", 20, 0.0, 0.0, 17.15, 11.43), 6: ("Rolling", 30, 0.0, 0.0, 21.0, 14.0),
@@ -534,7 +534,7 @@ _PITCH = {"hovering": 0.0, "rolling": 90.0, "synthetic": 30.0}
 
 
 def manoeuvre(name, overload, radius=1.5, pitch=None, g=G0):
-    """A steady manoeuvre of paper 004 (Table 3, section 3.1) as a constant :class:`BaseMotion`.
+    """A steady manoeuvre of Zheng et al. 2021 (Table 3, section 3.1) as a constant :class:`BaseMotion`.
 
     The rig turns the rotor on an arm of radius ``R`` about a spindle at ``wa = sqrt(n g / R)``, the rotor
     axis pitched by ``p`` from the flight direction towards the spindle axis: ``Hovering`` ``p = 0``,

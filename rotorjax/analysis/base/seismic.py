@@ -1,13 +1,13 @@
-"""Seismic analysis of a rotor-bearing system (issue 6, paper 003).
+"""Seismic analysis of a rotor-bearing system (the seismic-analysis paper).
 
 What a seismic analyst reads off a transient of a rotor on linear bearings shaken by its base
 (:func:`rotorjax.analysis.base.base_motion.base_transient`): the bearing reaction forces, the peak journal
-displacement against the bearing clearance and the minimum film thickness (paper 003, introduction: "examine
+displacement against the bearing clearance and the minimum film thickness (the seismic-analysis paper, introduction: "examine
 the required minimum fluid film thickness, withstand the bearing reaction forces").
 
-Rigid-body model (paper 003 eq. 1-5)
+Rigid-body model (the seismic-analysis paper eq. 1-5)
 ------------------------------------
-:func:`rigid_rotor` builds the rigid rotor of paper 003 (mass ``m``, diametral and polar moments ``Id, Ip``
+:func:`rigid_rotor` builds the rigid rotor of the seismic-analysis paper (mass ``m``, diametral and polar moments ``Id, Ip``
 about the centre of mass at ``z_G``, bearings at ``z_i``) as an ordinary :class:`rotorjax.Rotor` -- a disk at
 ``G`` carrying ``m, Id, Ip`` on massless (``inertia=False``) shaft elements reaching the bearings -- together
 with a *rigid-body basis* ``T`` (:func:`rigid_basis`): ``x_k = x_G + (z_k - z_G) beta``, ``y_k = y_G - (z_k -
@@ -15,15 +15,15 @@ z_G) alpha``, ``alpha_k = alpha``, ``beta_k = beta`` (rotorjax's ``beta = x'``, 
 runs in the 4 coordinates ``(x_G, y_G, alpha, beta)`` through ``transient(basis=T)``. Nelson's shape functions
 reproduce rigid motion exactly, so the massless elements store no energy (``T^T K_shaft T = 0`` up to
 round-off, independent of their stiffness: no conditioning issue) and the projection is exact: ``T^T M T =
-diag(m, m, Id, Id)``, ``T^T G T`` the ``Ip`` gyroscopic block and ``T^T K_b T`` paper 003 eq. 2-3 (bearing
+diag(m, m, Id, Id)``, ``T^T G T`` the ``Ip`` gyroscopic block and ``T^T K_b T`` the seismic-analysis paper eq. 2-3 (bearing
 forces and their moments ``(z_i - z_G) F_i`` about ``G``). The moving-base terms (Coriolis, base-rotation
 loads and stiffness of :mod:`rotorjax.analysis.base.base_motion`) are projected by the same ``T``: by virtual
 work the constrained equations of a rigid body are the Galerkin projection of those of its parts, so
 base_motion applies unchanged and the rigid model is the stiff-beam limit of the beam model (tests).
 
-Paper 003 case (:func:`paper003_models`, values not in the paper are stated there)
+The seismic-analysis paper case (:func:`paper003_models`, values not in the paper are stated there)
 -----------------------------------------------------------------------------------
-Paper 003 gives the masses (rotor 24,000 kg, flywheel 5,000 kg), moments (4.57e3 and 2,500 kg m^2, read as
+The seismic-analysis paper gives the masses (rotor 24,000 kg, flywheel 5,000 kg), moments (4.57e3 and 2,500 kg m^2, read as
 polar moments), speed (3000 rpm), length (8.5 m, 19 elements) and the El Centro record, nothing else.
 """
 from __future__ import annotations
@@ -237,7 +237,7 @@ def bearing_response(rotor, result, bearings=None, clearance=None, offset=None):
     Returns
     -------
     SeismicResult
-        ``reaction = -(K(W) u + C(W) u')`` (paper 003 eq. 4, 7), ``u`` the journal displacement relative to
+        ``reaction = -(K(W) u + C(W) u')`` (the seismic-analysis paper eq. 4, 7), ``u`` the journal displacement relative to
         ground or to its support, coefficients at the stored speed ``W(t)``.
     """
     require_x64()
@@ -290,7 +290,7 @@ def mass_properties(rotor):
 
 @dataclasses.dataclass(frozen=True)
 class RigidRotor:
-    """Rigid rotor of paper 003 (module docstring): ``rotor`` (disk at ``G`` on massless elements; its own
+    """Rigid rotor of the seismic-analysis paper (module docstring): ``rotor`` (disk at ``G`` on massless elements; its own
     mass matrix is singular, always use it with ``basis``) and the rigid-body ``basis`` (n_dof, 4) about ``G``
     (coordinates ``x_G, y_G, alpha, beta``). Positions are absolute; the rotor's node 0 sits at ``z0`` (the
     first bearing or ``G``), which :func:`seismic_response` subtracts from its ``origin``."""
@@ -386,20 +386,20 @@ def rocking_from_translation(motion, wave_speed):
 
 
 def paper003_record(duration=10.0, dt=0.005, pga=0.35 * G0, vertical=2.0 / 3.0, wave_speed=500.0, seed=0):
-    """Synthetic stand-in for the El Centro record of paper 003: ``(translation, translation + rocking)``.
+    """Synthetic stand-in for the El Centro record of the seismic-analysis paper: ``(translation, translation + rocking)``.
 
     Kanai-Tajimi ground motion for firm soil (``omega_g = 15.6 rad/s, zeta_g = 0.6``, Kanai 1957 / Tajimi
     1960 as used by :func:`kanai_tajimi`), horizontal along base x with peak ``pga`` [m/s^2] (0.35 g, the
     order of El Centro 1940 N-S, 0.32 g), vertical along y at ``vertical`` times it (the customary 2/3), the
     Jennings-Housner-Tsai envelope; the rocking of :func:`rocking_from_translation` with an apparent wave speed
-    ``wave_speed`` [m/s] (a stated, plausible value for firm soil; paper 003 gives none).
+    ``wave_speed`` [m/s] (a stated, plausible value for firm soil; the seismic-analysis paper gives none).
     """
     tr = kanai_tajimi(duration, dt, pga=pga, axes=(1.0, vertical, 0.0), seed=seed)
     return tr, rocking_from_translation(tr, wave_speed)
 
 
 def paper003_models(n_elements=19, k=1e9, c=1e6, flywheel_node=17, bearing_nodes=(2, 15)):
-    """Beam and rigid models of paper 003's rotor: ``(beam Rotor, RigidRotor, origin)``.
+    """Beam and rigid models of the seismic-analysis paper's rotor: ``(beam Rotor, RigidRotor, origin)``.
 
     From the paper: 8.5 m, 24,000 kg rotor of polar moment 4.57e3 kg m^2, 5,000 kg flywheel of polar moment
     2,500 kg m^2, 19 elements. Stated here (not in the paper): a uniform hollow steel shaft (E = 210 GPa, rho

@@ -1,6 +1,6 @@
 """The dynamic-stiffness solve behind every forced response: ``D(W, w) X = B`` at each point of a sweep.
 
-``D = K(W) - w^2 M + i w (C(W) + W G)`` (thesis 002 eq. 6-10 in second-order form).  Each point is
+``D = K(W) - w^2 M + i w (C(W) + W G)`` (hydropower thesis 2022 eq. 6-10 in second-order form).  Each point is
 equilibrated (``D -> S D S``, ``S = diag(|K| + w^2 |M| + w |C|)^{-1/2}``), LU-factorised once and its
 1-norm reciprocal condition number estimated from the same factors with one extra right-hand side
 (Dixon 1983: ``||A^-1||_1 >= ||A^-1 r||_1 / ||r||_1`` for a fixed random unimodular ``r``).

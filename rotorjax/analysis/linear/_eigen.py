@@ -4,7 +4,7 @@ The state-space eigenvalues of ``A(Omega)`` are the roots of the quadratic eigen
 
     T(lambda) x = (lambda^2 M + lambda D(Omega) + K(Omega)) x = 0,
 
-``D = C + Cb(Omega) + Omega G``, ``K = K0 + Kh + Omega Kc1 + Kb(Omega)`` (thesis 000 eq. 3.61-3.62).
+``D = C + Cb(Omega) + Omega G``, ``K = K0 + Kh + Omega Kc1 + Kb(Omega)`` (Hassan 2000 eq. 3.61-3.62).
 A Ritz basis (:func:`rotorjax.reduction.modal_basis`) gives a starting pair ``(lambda0, x0)``; each
 pair is refined on the FULL matrices by Newton's method for nonlinear eigenproblems with the
 normalisation ``c^H x = 1`` (Ruhe 1973, SIAM J. Numer. Anal. 10, eq. 3.3; "nonlinear inverse

@@ -13,8 +13,9 @@ import numpy as np
 import jax.numpy as jnp
 
 from ..._config import require_x64
+from ..._deprecate import renamed
 from ..._pytree import StaticArray, pytree_dataclass
-from ..._validate import speeds_array
+from ..._validate import grid
 from ...units import from_rads
 from ._modes import unstable_mask
 from ._sweep import auto_batch, campbell_jit, campbell_refined, n_ritz, resolve_method, result_code, ritz_basis
@@ -125,23 +126,24 @@ class CampbellResult:
         :attr:`ModalResult.stable` and :func:`~rotorjax.stability_threshold`)."""
         return unstable_mask(self.eigenvalues, self.wn)
 
-    def table(self, unit="rpm", freq_unit="Hz", every=None):
+    def table(self, speed_unit="rpm", freq_unit="Hz", every=None, *, unit=None):
         """Text table of tracked damped frequencies (rows: speeds) and the critical speeds."""
+        speed_unit = renamed("CampbellResult.table", "unit", unit, "speed_unit", speed_unit)
         sp = np.asarray(self.speeds)
         wd = np.asarray(self.wd)
         step = every or max(1, len(sp) // 20)
         names = {1: "F", -1: "B", 0: "M"}
         mw = self.mode_whirl
-        head = f"{'speed [' + unit + ']':>14} " + " ".join(f"{'mode ' + str(j) + names[int(mw[j])]:>11}" for j in range(wd.shape[1]))
+        head = f"{'speed [' + speed_unit + ']':>14} " + " ".join(f"{'mode ' + str(j) + names[int(mw[j])]:>11}" for j in range(wd.shape[1]))
         lines = [f"damped natural frequencies [{freq_unit}]", head]
         for i in list(range(0, len(sp), step)) + ([len(sp) - 1] if (len(sp) - 1) % step else []):
-            lines.append(f"{float(from_rads(sp[i], unit)):14.6g} " + " ".join(
+            lines.append(f"{float(from_rads(sp[i], speed_unit)):14.6g} " + " ".join(
                 f"{float(from_rads(x, freq_unit)):11.5g}" for x in wd[i]))
         if self.critical:
             lines.append("")
             lines.append("critical speeds")
             shafts = any(getattr(c, "shaft", None) is not None for c in self.critical)
-            lines.append(f"{'harmonic':>8} {'mode':>5} {'whirl':>8} {'speed [' + unit + ']':>14} "
+            lines.append(f"{'harmonic':>8} {'mode':>5} {'whirl':>8} {'speed [' + speed_unit + ']':>14} "
                          f"{'freq [' + freq_unit + ']':>12} {'log dec':>9}"
                          + (f" {'shaft':>5} {'whirl/shaft':>11}" if shafts else ""))
             for c in self.critical:
@@ -149,7 +151,7 @@ class CampbellResult:
                 if shafts:
                     sh = "-" if c.shaft is None else str(c.shaft)
                     extra = f" {sh:>5} {c.shaft_whirl_name:>11}"
-                lines.append(f"{c.harmonic:8.3g} {c.mode:5d} {c.whirl_name:>8} {float(from_rads(c.speed, unit)):14.6g} "
+                lines.append(f"{c.harmonic:8.3g} {c.mode:5d} {c.whirl_name:>8} {float(from_rads(c.speed, speed_unit)):14.6g} "
                              f"{float(from_rads(c.frequency, freq_unit)):12.6g} {c.log_dec:9.4g}" + extra)
         return "\n".join(lines)
 
@@ -196,7 +198,7 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None, 
     CampbellResult
     """
     require_x64()
-    speeds_array("campbell.speeds", speeds)
+    grid("campbell.speeds", speeds)
     speeds = jnp.atleast_1d(jnp.asarray(speeds, dtype=float))
     check_basis("campbell.basis", rotor, basis)
     m = rotor.n_dof if basis is None else basis.shape[1]

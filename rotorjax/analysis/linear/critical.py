@@ -1,15 +1,15 @@
 """Critical speeds, stability threshold and the undamped critical speed map.
 
 * Critical speeds: crossings of a tracked mode's damped frequency with the
-  excitation line ``k * Omega`` (thesis 002 section 3.1; thesis 000 section 5.2.1),
+  excitation line ``k * Omega`` (hydropower thesis 2022 section 3.1; Hassan 2000 section 5.2.1),
   bracketed on the Campbell grid and refined by safeguarded Newton iteration
   using the exact ``d lambda / d Omega`` from the eigenvalue derivative rule.
   On a multi-shaft rotor an excitation may follow any shaft: ``(k, s)`` is
   ``k`` times shaft ``s``'s speed, the line ``k |r_s| Omega`` (``r_s`` its speed
   ratio), turning with that shaft, i.e. backward relative to the reference
-  spin for a counter-rotating shaft (paper 004 section 4, ``lambda = -1.6``).
+  spin for a counter-rotating shaft (Zheng et al. 2021 section 4, ``lambda = -1.6``).
 * Stability threshold: the first speed where a mode's real part crosses zero
-  (thesis 000 section 5.2.1, Table 5.3), refined the same way.
+  (Hassan 2000 section 5.2.1, Table 5.3), refined the same way.
 * Undamped critical speed map: synchronous whirl ``omega = Omega`` of the
   undamped rotor satisfies ``(K - Omega^2 (M - i G)) phi = 0`` with ``M - iG``
   Hermitian, one Hermitian eigenproblem per stiffness, vectorised over the

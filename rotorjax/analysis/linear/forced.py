@@ -8,9 +8,9 @@ is ``q(t) = Re(Q e^{i w t})`` with the dynamic stiffness
 
     D(W, w) Q = F,    D = K(W) - w^2 M + i w (C(W) + W G)
 
-(thesis 002 eq. 6-10 in second-order form: eq. 10 is the same system written for
+(hydropower thesis 2022 eq. 6-10 in second-order form: eq. 10 is the same system written for
 the real state amplitudes ``a, b`` of ``r = a sin(w t) + b cos(w t)``;
-thesis 000 eq. 3.64-3.65 and section 4.6 solve it as a complex static
+Hassan 2000 eq. 3.64-3.65 and section 4.6 solve it as a complex static
 problem).  ``W`` is the rotor (reference) speed: it sets the gyroscopic term,
 the speed-dependent bearings and the circulatory internal-damping terms;
 ``w`` is the excitation frequency (``w = W`` for unbalance, times the
@@ -47,11 +47,12 @@ import jax
 import jax.numpy as jnp
 
 from ..._config import require_x64
+from ..._deprecate import renamed
 from ..._pytree import pytree_dataclass
 from ..._limits import check_memory
 from ..._results import RESULTS, HasResult
 from ..._validate import grid, show
-from ...units import from_rads
+from ...units import LENGTH_SCALE, from_rads
 from ...model.rotor import DOF_NAMES
 from ._dynamic_stiffness import auto_batch, solver_parts, sweep
 from .state_space import node_xy_index
@@ -64,11 +65,6 @@ RCOND_TOL = 1e-13       # points with an estimated reciprocal condition number b
 
 
 # ------------------------------------------------------------------ validation
-def _grid(name, values):
-    """Validate a 1-D grid of speeds/frequencies (one helper for all: :func:`rotorjax._validate.grid`)."""
-    return grid(name, values)
-
-
 def _scalar_speed(name, value):
     if isinstance(value, jax.core.Tracer):
         return value
@@ -278,18 +274,19 @@ class ForcedResponse(HasResult):
         """Index of the grid point nearest to ``value`` (speed or frequency, rad/s)."""
         return int(np.argmin(np.abs(np.asarray(self.x_axis) - float(value))))
 
-    def table(self, node, dof="major", unit="rpm", every=None, length_unit="um"):
+    def table(self, node, dof="major", speed_unit="rpm", every=None, length_unit="um", *, unit=None):
         """Text table of amplitude and phase at ``node`` over the sweep."""
-        f = {"m": 1.0, "mm": 1e3, "um": 1e6}[length_unit]
+        speed_unit = renamed("ForcedResponse.table", "unit", unit, "speed_unit", speed_unit)
+        f = LENGTH_SCALE[length_unit]
         x = np.asarray(self.x_axis)
         a = self.amplitude(node, dof) * f
         ph = np.degrees(self.phase(node, "x" if isinstance(dof, str) and dof not in DOF_NAMES else dof))
         step = every or max(1, len(x) // 20)
         name = "speed" if self.kind == "unbalance" else "frequency"
-        lines = [f"{name + ' [' + unit + ']':>16} {'amp ' + str(dof) + ' [' + length_unit + ']':>18} "
+        lines = [f"{name + ' [' + speed_unit + ']':>16} {'amp ' + str(dof) + ' [' + length_unit + ']':>18} "
                  f"{'phase [deg]':>12} singular"]
         for i in range(0, len(x), step):
-            lines.append(f"{float(from_rads(x[i], unit)):16.6g} {a[i]:18.6g} {ph[i]:12.2f} "
+            lines.append(f"{float(from_rads(x[i], speed_unit)):16.6g} {a[i]:18.6g} {ph[i]:12.2f} "
                          f"{bool(np.asarray(self.singular)[i])}")
         return "\n".join(lines)
 
@@ -377,7 +374,7 @@ def unbalance_response(rotor, speeds, unbalances, basis=None, batch=None, rcond_
 
     Solves ``(K(W) - w^2 M + i w (C(W) + W G)) Q = w^2 f0`` at each speed ``W``
     with ``w = |r| W`` (``r``: speed ratio of the unbalanced shaft) and ``f0``
-    the unbalance load of thesis 000 eq. 3.57-3.60 (force convention in
+    the unbalance load of Hassan 2000 eq. 3.57-3.60 (force convention in
     :mod:`rotorjax.analysis.linear.unbalance`: ``Fx = m e w^2 e^{i phi}``,
     ``Fy = -i m e w^2 e^{i phi}``). Speed-dependent bearings are evaluated
     at each speed.
@@ -412,7 +409,7 @@ def unbalance_response(rotor, speeds, unbalances, basis=None, batch=None, rcond_
         Bad speeds (negative, NaN), unbalance on a missing node or element, mismatched basis.
     """
     require_x64()
-    _grid("unbalance_response.speeds", speeds)
+    grid("unbalance_response.speeds", speeds)
     unbalances = check_unbalances(rotor, unbalances)
     speeds = jnp.atleast_1d(jnp.asarray(speeds, dtype=float))
     _check_basis("unbalance_response", rotor, basis)
@@ -426,7 +423,7 @@ def harmonic_response(rotor, speed, frequencies, forces, basis=None, batch=None,
                       method="auto"):
     """Steady response to harmonic forces at frequencies other than the rotor speed.
 
-    Example: thesis 000 Appendix B case 5, ``F = 10 sin(100 t)`` kN in ``y`` at
+    Example: Hassan 2000 Appendix B case 5, ``F = 10 sin(100 t)`` kN in ``y`` at
     1000 rpm: ``harmonic_response(rotor, rpm_to_rads(1000), 100.0,
     [(node, 'y', 1e4, -pi/2)])`` (``sin(w t) = cos(w t - pi/2)``).
 
@@ -453,7 +450,7 @@ def harmonic_response(rotor, speed, frequencies, forces, basis=None, batch=None,
     """
     require_x64()
     _scalar_speed("harmonic_response.speed", speed)
-    _grid("harmonic_response.frequencies", frequencies)
+    grid("harmonic_response.frequencies", frequencies)
     F = _force_vector(rotor, forces)
     freqs = jnp.atleast_1d(jnp.asarray(frequencies, dtype=float))
     _check_basis("harmonic_response", rotor, basis)
@@ -487,7 +484,7 @@ def frequency_response(rotor, speed, frequencies, input_dof, output_dof, basis=N
     """
     require_x64()
     _scalar_speed("frequency_response.speed", speed)
-    _grid("frequency_response.frequencies", frequencies)
+    grid("frequency_response.frequencies", frequencies)
     ins, ii = _dof_indices(rotor, "frequency_response.input_dof", input_dof)
     outs, oi = _dof_indices(rotor, "frequency_response.output_dof", output_dof)
     freqs = jnp.atleast_1d(jnp.asarray(frequencies, dtype=float))

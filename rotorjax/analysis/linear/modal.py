@@ -1,4 +1,4 @@
-"""Complex modal analysis at one speed (thesis 002 eq. 1-5; thesis 000 eq. 3.61-3.63).
+"""Complex modal analysis at one speed (hydropower thesis 2022 eq. 1-5; Hassan 2000 eq. 3.61-3.63).
 
 The eigenvalues ``lambda = -zeta wn + i wd`` of the state matrix come in
 conjugate pairs; each oscillatory mode is reported once (``wd > 0``).  Real
@@ -21,9 +21,10 @@ import jax
 import jax.numpy as jnp
 
 from ..._config import require_x64
+from ..._deprecate import renamed
 from ..._pytree import StaticArray, pytree_dataclass
 from ..._validate import finite
-from ..._whirl import BACKWARD, FORWARD, MIXED
+from ..._whirl import BACKWARD, FORWARD, MIXED, WHIRL_NAMES
 from ...units import from_rads
 from ._modes import STABILITY_TOL, modal_core, modal_quantities, unstable_mask, whirl_of
 from ._sweep import campbell_refined, resolve_method
@@ -80,17 +81,17 @@ class ModalResult:
         ``Re(lambda) <= 1e-9 |lambda|``; rigid-body modes are neutral)."""
         return not bool(np.any(unstable_mask(self.eigenvalues, self.wn)[np.asarray(self.valid)]))
 
-    def table(self, unit="rad/s"):
-        """A text table of the modes (frequencies in ``unit``)."""
-        names = {1: "forward", -1: "backward", 0: "mixed"}
-        lines = [f"speed {float(from_rads(self.speed, unit)):.6g} {unit}",
-                 f"{'mode':>4} {'wd [' + unit + ']':>14} {'wn [' + unit + ']':>14} {'zeta':>10} {'log dec':>10} whirl"]
+    def table(self, freq_unit="rad/s", *, unit=None):
+        """A text table of the modes (frequencies in ``freq_unit``)."""
+        freq_unit = renamed("ModalResult.table", "unit", unit, "freq_unit", freq_unit)
+        lines = [f"speed {float(from_rads(self.speed, freq_unit)):.6g} {freq_unit}",
+                 f"{'mode':>4} {'wd [' + freq_unit + ']':>14} {'wn [' + freq_unit + ']':>14} {'zeta':>10} {'log dec':>10} whirl"]
         for i in range(len(np.asarray(self.wd))):
             if not bool(np.asarray(self.valid)[i]):
                 continue
-            lines.append(f"{i:4d} {float(from_rads(self.wd[i], unit)):14.6g} {float(from_rads(self.wn[i], unit)):14.6g} "
+            lines.append(f"{i:4d} {float(from_rads(self.wd[i], freq_unit)):14.6g} {float(from_rads(self.wn[i], freq_unit)):14.6g} "
                          f"{float(self.damping_ratio[i]):10.4g} {float(self.log_dec[i]):10.4g} "
-                         f"{names[int(self.whirl[i])]}")
+                         f"{WHIRL_NAMES[int(self.whirl[i])]}")
         return "\n".join(lines)
 
     def plot(self, mode=0, rotor=None, ax=None):

@@ -1,6 +1,6 @@
 """The linear model in state-space form, with M^-1 applied once.
 
-``A(Omega)`` of thesis 002 eq. 1-5 / thesis 000 eq. 3.62 is affine in the
+``A(Omega)`` of hydropower thesis 2022 eq. 1-5 / Hassan 2000 eq. 3.62 is affine in the
 speed except for the (few) tabulated bearing coefficients, so
 :func:`linear_model` forms ``M^-1 [K0, C0, G, Kc1]`` once and each speed adds
 only the low-rank bearing terms ``M^-1 P^T K_b(Omega) P``.  The same object
@@ -130,7 +130,7 @@ def speed_matrices(lm, speed):
 
 
 def state_matrix(lm, speed):
-    """State matrix ``A(Omega)`` for ``z' = A z``, ``z = [q, q']`` (thesis 002 eq. 1-5)."""
+    """State matrix ``A(Omega)`` for ``z' = A z``, ``z = [q, q']`` (hydropower thesis 2022 eq. 1-5)."""
     MiK, MiD = speed_matrices(lm, speed)
     m = MiK.shape[0]
     return jnp.block([[jnp.zeros((m, m)), jnp.eye(m)], [-MiK, -MiD]])

@@ -1,5 +1,5 @@
 """Stability threshold: the first speed at which a tracked mode's real part crosses zero
-(thesis 000 section 5.2.1, Table 5.3), bracketed on a Campbell grid and refined by safeguarded Newton."""
+(Hassan 2000 section 5.2.1, Table 5.3), bracketed on a Campbell grid and refined by safeguarded Newton."""
 from __future__ import annotations
 
 import dataclasses

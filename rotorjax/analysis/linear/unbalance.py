@@ -8,7 +8,7 @@ An unbalance ``m e`` [kg m] at angle ``phi`` [rad] on a shaft spinning at
 
     F(t) = m e w^2 (cos(w t + phi), sin(w t + phi))
 
-on the shaft (thesis 000 eq. 3.60 and 3.64: ``F = Q_c cos(w t) + Q_s sin(w t)``).
+on the shaft (Hassan 2000 eq. 3.60 and 3.64: ``F = Q_c cos(w t) + Q_s sin(w t)``).
 With the complex convention ``f(t) = Re(F e^{i w t})`` used throughout
 :mod:`rotorjax.analysis.linear.forced` this is
 
@@ -20,7 +20,7 @@ in the same convention (frequency ``|r| W``) is ``Fx = m e w^2 e^{-i phi}``,
 ``Fy = +i m e w^2 e^{-i phi}``.  Steady state at constant speed is assumed: the
 tangential force of an angular acceleration (``m e W'``) is not included.
 
-A distributed unbalance over a shaft element follows thesis 000 eq. 3.57-3.59:
+A distributed unbalance over a shaft element follows Hassan 2000 eq. 3.57-3.59:
 the mass-centre eccentricity varies linearly along the element,
 ``e(s) = e_L (1 - s/L) + e_R s/L`` in each of the two transverse directions,
 which in complex form is ``c(s) = e_L e^{i phi_L} (1 - s/L) + e_R e^{i phi_R} s/L``.
@@ -28,7 +28,7 @@ The consistent nodal force is the virtual-work integral of eq. 3.57,
 ``Q = w^2 int_0^L N_t(s)^T mu c(s) ds`` with ``N_t`` the element's (Nelson
 Timoshenko) translational shape functions and ``mu`` its mass per unit length,
 evaluated by Gauss quadrature exactly like the element mass matrix
-(:mod:`rotorjax.model.shaft`); it reproduces the closed form of thesis 000
+(:mod:`rotorjax.model.shaft`); it reproduces the closed form of Hassan 2000
 Appendix A.2 (checked in ``tests/test_forced.py``).
 """
 from __future__ import annotations
@@ -139,7 +139,7 @@ class Unbalance:
 
     @classmethod
     def distributed(cls, element, eccentricity, phase=0.0):
-        """Distributed unbalance with a linear eccentricity (thesis 000 eq. 3.59).
+        """Distributed unbalance with a linear eccentricity (Hassan 2000 eq. 3.59).
 
         Parameters
         ----------
@@ -219,9 +219,9 @@ def _element_load(rotor, e, c):
     mu = s.inertia[e] * (rho * A + s.added_mass[e])
     xi = jnp.asarray(_GXI)
     Nt = _shape(xi, L, phi)[0]                       # (4, n_gauss) translational shape functions
-    cs = c[0] * (1.0 - xi) + c[1] * xi                # thesis 000 eq. 3.59 (linear distribution)
+    cs = c[0] * (1.0 - xi) + c[1] * xi                # Hassan 2000 eq. 3.59 (linear distribution)
     wq = jnp.asarray(_GW) * L * mu * cs              # quadrature weights times the load density
-    qx = (Nt.T @ _PX).T @ wq                          # thesis 000 eq. 3.57-3.58: int N_t^T mu c(s) ds
+    qx = (Nt.T @ _PX).T @ wq                          # Hassan 2000 eq. 3.57-3.58: int N_t^T mu c(s) ds
     qy = (Nt.T @ _PY).T @ wq
     return qx, qy
 

@@ -27,7 +27,7 @@ import jax.numpy as jnp
 from ..._config import require_x64
 from ..._pytree import StaticArray, pytree_dataclass
 from ..._results import RESULTS, HasResult
-from ..._validate import speeds_array
+from ..._validate import grid
 from ...model.assembly import assemble
 from .ports import check_elements, clearance_ratios, element_forces, gravity_load, length_scale, load_vector, \
     port_matrix
@@ -238,7 +238,7 @@ def bearing_tables(rotor, elements, speeds, gravity=None, loads=None, t=0.0, tol
     """
     require_x64()
     elements = check_elements(rotor, elements)
-    speeds_array("bearing_tables.speeds", speeds)
+    grid("bearing_tables.speeds", speeds)
     sp = np.atleast_1d(np.asarray(speeds, float))
     M = assemble(rotor, 0.0).M
     f0 = gravity_load(rotor, M, gravity) + load_vector(rotor, loads)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..._config import require_x64
-from ..._validate import speeds_array
+from ..._validate import grid
 from ...model.bearing import Bearing
 from ...model.edit import add_bearings
 from .equilibrium import bearing_tables
@@ -53,7 +53,7 @@ def linearized_bearings(rotor, elements, speeds, gravity=None, loads=None, t=0.0
     """
     require_x64()
     sp = np.atleast_1d(np.asarray(speeds, float))
-    speeds_array("linearized_bearings.speeds", speeds)
+    grid("linearized_bearings.speeds", speeds)
     tab = bearing_tables(rotor, elements, sp, gravity, loads, t)
     conv = np.asarray(tab["converged"])
     if not conv.all():

@@ -1,7 +1,7 @@
 """Implicit Newmark-beta step with Newton iterations on the nonlinear port forces.
 
 Newmark (1959); the predictor/corrector form used here is the standard one
-(Geradin & Rixen, *Mechanical Vibrations*, 2015, section 7.3; paper 004
+(Geradin & Rixen, *Mechanical Vibrations*, 2015, section 7.3; Zheng et al. 2021
 section 3 uses Newmark-beta with Newton-Raphson):
 
     q1 = q~ + beta h^2 a1,        q~ = q + h v + h^2 (1/2 - beta) a

@@ -1,6 +1,6 @@
 """Explicit fixed-step classical Runge-Kutta (RK4) step for second-order systems.
 
-Thesis 000 section 3.11.c (eq. 3.66-3.71) integrates ``M x'' + C x' + K x = F(t)``
+Hassan 2000 section 3.11.c (eq. 3.66-3.71) integrates ``M x'' + C x' + K x = F(t)``
 with ``g_i = dt x''_i`` (the accelerations at four stages) and
 
     x1 = x0 + dt (x0' + (g1 + g2 + g3) / 6),     x1' = x0' + (g1 + 2 g2 + 2 g3 + g4) / 6,

@@ -1,6 +1,6 @@
 """Transient response: ``lax.scan`` integrators with nonlinear bearing forces.
 
-Equations of motion (free DOFs, thesis 002 eq. 11-14 with time-varying speed):
+Equations of motion (free DOFs, hydropower thesis 2022 eq. 11-14 with time-varying speed):
 
     M q'' + (C(W) + W G) q' + K(W) q = f_g + f_c + f_u(t) + f_ext(t) + sum_e U_e F_e(U_e^T q, U_e^T q', W, t)
 
@@ -46,7 +46,7 @@ from ..._config import fast_compile_jit, require_x64
 from ..._limits import check_memory
 from ..._pytree import StaticArray, pytree_dataclass
 from ..._results import RESULTS, HasResult, ResultWarning, check_result
-from ..._validate import finite, positive
+from ..._validate import finite, positive, time_grid
 from ...model.assembly import _bearing_blocks
 from ..linear.state_space import reduced_parts
 from .newmark import newmark_matrices, newmark_step
@@ -213,7 +213,7 @@ def _unbalance_force(pl, prof, t, th):
 
     With ``r = |speed ratio|``, ``w = r W``: ``F = Re(f0 (w^2 - i r W') e^{i r th})``, i.e. for a point
     unbalance ``me (w^2 cos a + w' sin a, w^2 sin a - w' cos a)``, ``a = r th + phase`` (Friswell et al.
-    2010 eq. 3.118 with the angular-acceleration term; thesis 000 eq. 3.64 at constant speed).
+    2010 eq. 3.118 with the angular-acceleration term; Hassan 2000 eq. 3.64 at constant speed).
     """
     r = pl["unb_ratio"]
     c = ((r * prof.speed(t)) ** 2 - 1j * r * prof.accel(t)) * jnp.exp(1j * r * th)
@@ -391,7 +391,7 @@ def _tracing(*xs):
     return any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves(xs))
 
 
-def _time_grid(t, dt, substeps):
+def output_grid(t, dt, substeps):
     """Validate the output grid; returns ``(t0, spacing, n_out, k)``."""
     if _tracing(t):
         ta = jnp.asarray(t, float)
@@ -400,19 +400,8 @@ def _time_grid(t, dt, substeps):
         if dt is not None and not _tracing(dt):
             raise ValueError("transient.dt: with traced output times give substeps= instead of dt=")
         return ta[0], ta[1] - ta[0], ta.shape[0], int(substeps or 1)
-    ta = np.asarray(t, dtype=float)
-    if ta.ndim != 1 or ta.size < 2:
-        raise ValueError(f"transient.t: expected a 1-D array of at least 2 output times, got shape {ta.shape}")
-    finite("transient.t", ta)
-    dif = np.diff(ta)
-    if np.any(dif <= 0):
-        i = int(np.nonzero(dif <= 0)[0][0])
-        raise ValueError(f"transient.t: times must be strictly increasing; t[{i + 1}] = {ta[i + 1]!r} <= "
-                         f"t[{i}] = {ta[i]!r}")
+    ta = time_grid("transient.t", t, hint="; integrate with dt= and store at equal intervals")
     sp = (ta[-1] - ta[0]) / (ta.size - 1)
-    if np.max(np.abs(dif - sp)) > 1e-6 * sp:
-        raise ValueError(f"transient.t: output times must be equally spaced (spacing from {dif.min():.6g} to "
-                         f"{dif.max():.6g} s); integrate with dt= and store at equal intervals")
     if dt is not None and substeps is not None:
         raise ValueError("transient: give dt= or substeps=, not both")
     if dt is not None:
@@ -505,7 +494,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     require_x64()
     if method not in ("newmark", "rk4"):
         raise ValueError(f"transient.method: use 'newmark' or 'rk4', got {method!r}")
-    t0, sp, n_out, k = _time_grid(t, dt, substeps)
+    t0, sp, n_out, k = output_grid(t, dt, substeps)
     elements = check_elements(rotor, elements)
     unbalance = tuple(u if isinstance(u, Unbalance) else Unbalance(*u) for u in unbalance)
     for i, u in enumerate(unbalance):
