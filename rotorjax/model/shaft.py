@@ -1,13 +1,13 @@
-"""Timoshenko shaft element (Nelson 1980; thesis 000 eq. 3.28-3.55, Appendix A).
+"""Timoshenko shaft element (Nelson 1980; Hassan 2000 eq. 3.28-3.55, Appendix A).
 
 Each node has four DOFs ``(x, y, alpha, beta)``: translations and rotations about
 the x and y axes.  In the x-z plane ``beta = +dx/dz`` and in the y-z plane
 ``alpha = -dy/dz`` (Euler-Bernoulli limit), the convention of Nelson (1980),
-Friswell et al. (2010) and thesis 002 eq. 12-14.
+Friswell et al. (2010) and hydropower thesis 2022 eq. 12-14.
 
 The element matrices are built from Nelson's Timoshenko shape functions
-(thesis 000 eq. 3.6-3.7; Nelson, J. Mech. Des. 102, 1980) by exact Gauss-Legendre
-quadrature of the energy integrals of thesis 000 eq. 3.33 (kinetic energy),
+(Hassan 2000 eq. 3.6-3.7; Nelson, J. Mech. Des. 102, 1980) by exact Gauss-Legendre
+quadrature of the energy integrals of Hassan 2000 eq. 3.33 (kinetic energy),
 3.38-3.42 (bending, shear and internal damping) and 3.49-3.53 (axial load and
 torque).  Integrating the shape functions, rather than typing the closed-form
 tables of Appendix A, keeps every matrix consistent with one definition; the
@@ -113,7 +113,6 @@ _SX = np.zeros((4, 8))
 _SX[[0, 1, 2, 3], [0, 3, 4, 7]] = 1.0
 _SY = np.zeros((4, 8))
 _SY[[0, 1, 2, 3], [1, 2, 5, 6]] = [1.0, -1.0, 1.0, -1.0]
-_J = np.array([[0.0, -1.0], [1.0, 0.0]])
 
 
 def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0, torque=0.0,
@@ -129,15 +128,15 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
     added_mass : float
         Extra translational mass per unit length [kg/m] (no rotary inertia).
     axial_force : float
-        Axial force P [N], tension positive (geometric stiffness, thesis 000 eq. 3.49-3.51).
+        Axial force P [N], tension positive (geometric stiffness, Hassan 2000 eq. 3.49-3.51).
     torque : float
-        Axial torque T [N m] (thesis 000 eq. 3.52-3.53, Zorzi & Nelson 1980).
+        Axial torque T [N m] (Hassan 2000 eq. 3.52-3.53, Zorzi & Nelson 1980).
     shear, rotary_inertia, gyroscopic : float
         Multipliers (1 on, 0 off): ``shear=0`` gives Rayleigh/Euler-Bernoulli
         bending, ``rotary_inertia=0`` drops the rotary inertia matrix,
         ``gyroscopic=0`` the gyroscopic matrix, ``inertia=0`` all of the
         element's inertia (a massless elastic element, as in the lumped models of
-        thesis 002 sections 2.3-2.4).
+        hydropower thesis 2022 sections 2.3-2.4).
     hutchinson : float
         0: Cowper's (1966) shear coefficient; 1: Hutchinson's (2001).
 
@@ -149,7 +148,7 @@ def shaft_element_matrices(L, do, di, E, G, rho, added_mass=0.0, axial_force=0.0
         ``K`` stiffness (bending + shear + axial + torque); ``Kbs`` bending +
         shear stiffness alone; ``Kskew`` the skew bending + shear matrix such
         that internal damping adds ``eta_v Kbs`` to C and
-        ``(eta_v Omega + eta_h') Kskew`` to K (thesis 000 eq. 3.48, 3.55).
+        ``(eta_v Omega + eta_h') Kskew`` to K (Hassan 2000 eq. 3.48, 3.55).
     """
     return element_matrices(L, do, di, do, di, E, G, rho, added_mass, axial_force, torque, shear, rotary_inertia,
                             gyroscopic, inertia, hutchinson)
@@ -192,7 +191,7 @@ def element_matrices(L, dol, dil, dor, dir_, E, G, rho, added_mass=0.0, axial_fo
         """sum_g w_g c_g P_g^T Q_g for rows P, Q (n_gauss, 8) and a coefficient (scalar or per point)."""
         return jnp.einsum("g,gi,gj->ij", w * c, P, Q)
 
-    # kinetic energy, thesis 000 eq. 3.31-3.33
+    # kinetic energy, Hassan 2000 eq. 3.31-3.33
     mt, mr = rho * Ag + added_mass, rotary_inertia * rho * Ig
     M = integ(mt, X, X) + integ(mt, Y, Y) + integ(mr, A_, A_) + integ(mr, B, B)
     # gyroscopic: G = R - R^T with R = Ip int Nr_alpha^T Nr_beta (eq. 3.33, 3.48); Ip = 2 rho I per length
