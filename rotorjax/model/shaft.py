@@ -12,7 +12,10 @@ quadrature of the energy integrals of Hassan 2000 eq. 3.33 (kinetic energy),
 torque).  Integrating the shape functions, rather than typing the closed-form
 tables of Appendix A, keeps every matrix consistent with one definition; the
 tests check the result against the closed-form Timoshenko stiffness and
-against analytic beam frequencies.
+against analytic beam frequencies.  A linearly tapered element is the same quadrature over
+the varying section (:func:`element_matrices`, one kernel for both kinds); it reproduces
+Genta & Gugliotta's (1988) closed-form conical element (:func:`tapered_element_matrices`)
+to rounding.
 """
 from __future__ import annotations
 
