@@ -349,7 +349,9 @@ def test_seismic_base_rotation_transient_against_scipy():
     q = np.asarray(res.q)
     for j in (1, 2, 3):
         assert np.max(np.abs(q[:, j] - ref[:, j])) < 5e-4 * np.max(np.abs(ref[:, j])), j
-    assert np.max(np.abs(q[:, 0])) == 0.0
+    # x is not excited (its equation is homogeneous with zero initial conditions): it stays at round-off of
+    # the other coordinates (1.6e-22 m here, where y is ~1e-5 m), never grows
+    assert np.max(np.abs(q[:, 0])) < 1e-14 * np.max(np.abs(q[:, 1:]))
 
 
 def test_table3_presets():
