@@ -20,6 +20,7 @@ import jax
 import jax.numpy as jnp
 
 from ._validate import grid
+from .progress import as_progress
 from .analysis.time.transient import transient
 
 __all__ = ["orbit", "window", "spectrum", "full_spectrum", "waterfall", "waterfall_grid", "poincare",
@@ -259,7 +260,8 @@ def poincare(result, probes=None, phase=0.0, start=None):
 
 
 def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64, elements=(), unbalance=(),
-                gravity=None, loads=None, basis=None, method="newmark", q0=None, store_velocity=False, **kw):
+                gravity=None, loads=None, basis=None, method="newmark", q0=None, store_velocity=False, progress=None,
+                **kw):
     """Bifurcation diagram: once-per-revolution samples at every speed of a grid, one ``vmap``.
 
     Each speed ``W`` runs ``n_rev`` revolutions on the time grid
@@ -276,6 +278,8 @@ def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64
     elements, unbalance, gravity, loads, basis, method, q0, store_velocity, **kw
         Passed to :func:`rotorjax.transient` (``q0='equilibrium'`` is not
         available here: give an array).
+    progress : None, True, 'text', 'tqdm' or a :mod:`rotorjax.progress` meter
+        One bar over the revolutions of the sweep (all speeds run in lockstep in one ``vmap``); default silent.
 
     Returns
     -------
@@ -288,12 +292,17 @@ def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64
     if not 1 <= int(n_keep) <= int(n_rev):
         raise ValueError(f"bifurcation.n_keep: between 1 and n_rev = {n_rev}, got {n_keep}")
     k = jnp.arange(int(n_rev) + 1, dtype=float)
+    meter = as_progress(progress)
 
     def one(w):
         res = transient(rotor, 2 * jnp.pi * k / w, speed=w, elements=elements, unbalance=unbalance, gravity=gravity,
                         loads=loads, basis=basis, method=method, q0=q0, substeps=int(steps_per_rev), probes=probes,
-                        store_velocity=store_velocity, check_dt=False, **kw)
+                        store_velocity=store_velocity, check_dt=False, progress=meter if meter.enabled else None,
+                        **kw)
         return res.q[-int(n_keep):], (res.v[-int(n_keep):] if store_velocity else None), res.status, res.fail_time
 
-    q, v, st, ft = jax.vmap(one)(sp)       # the engine's jit is reused (cached per configuration)
+    with meter.start(int(n_rev), "bifurcation"):
+        q, v, st, ft = jax.vmap(one)(sp)       # the engine's jit is reused (cached per configuration)
+        if meter.enabled:
+            jax.block_until_ready(q)
     return dict(speeds=sp, samples=q, velocities=v, status=st, fail_time=ft)

@@ -89,3 +89,15 @@ def test_least_squares_reports_loss_and_gradient_norm_per_iteration():
     assert losses[0] == pytest.approx(0.5 * float(r0 @ r0))
     assert calls[0][1]["grad_norm"] == pytest.approx(float(jnp.linalg.norm(jac(jnp.zeros(2)).T @ r0)))
     assert losses[-1] == pytest.approx(cost)
+
+
+def test_bifurcation_sweep_reports_one_bar_over_its_revolutions():
+    from rotorjax.signal import bifurcation
+    kw = dict(n_rev=4, n_keep=2, steps_per_rev=8, unbalance=[(2, 1e-4, 0.0)], q0=np.zeros(R.n_dof))
+    ref = bifurcation(R, [250.0, 300.0], [(2, "x")], **kw)
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        res = bifurcation(R, [250.0, 300.0], [(2, "x")], progress=TextProgress(updates=4), **kw)
+    text = err.getvalue()
+    assert "bifurcation" in text and "4/4" in text and text.endswith("\n"), text
+    np.testing.assert_array_equal(np.asarray(res["samples"]), np.asarray(ref["samples"]))

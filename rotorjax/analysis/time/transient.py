@@ -563,7 +563,10 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
         base, base_coef = tuple(base[:5]), base[5]
     pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, StaticArray(U), base)
     meter = as_progress(progress)
-    bar = meter.start(n_out - 1, "transient")
+    # traced (inside the caller's vmap or jit, e.g. a bifurcation sweep): the caller holds the bar, which the
+    # callbacks of the compiled run advance; a bar opened here would close at trace time
+    inner = _tracing((rotor, sp, q0, t0))
+    bar = meter.start(n_out - 1, "transient") if not inner else as_progress(None).start(0)
     obs, fin = _impl_jit(pl, rotor.bearings, bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),
                          jnp.asarray(t0, float), jnp.asarray(sp, float),
                          jnp.asarray(beta, float), jnp.asarray(gamma, float), jnp.asarray(newton_tol, float), md,
