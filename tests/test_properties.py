@@ -127,7 +127,10 @@ def _prop_gradient(rotor):
     f0, fp, fm = float(f(k0)), float(f(k0 + h)), float(f(k0 - h))
     right, left = (fp - f0) / h, (f0 - fm) / h
     lo, hi = min(right, left), max(right, left)
-    slack = 1e-6 * max(abs(lo), abs(hi)) + 1e-14 * abs(f0) / h
+    # round-off of the differences: a natural frequency from the state-space eig carries a relative error of
+    # up to ~1e-12 for a stiff model's lowest mode (backward error eps |A| against |lambda|); measured on a
+    # drawn rotor: derivative 1.07e-10 with one-sided differences 9e-15 apart and the rule 4e-15 outside them
+    slack = 1e-6 * max(abs(lo), abs(hi)) + 1e-12 * abs(f0) / h
     assert lo - slack <= g <= hi + slack, (g, lo, hi)
 
 
