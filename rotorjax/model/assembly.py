@@ -18,7 +18,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from .._config import require_x64
+from .._config import fast_compile_jit, require_x64
 from .._pytree import Leaf, PyTree, pytree_dataclass
 from .bearing import bearing_blocks
 from .disk import disk_matrices
@@ -212,7 +212,7 @@ def _assemble(rotor, speed):
                   speed=speed)
 
 
-_assemble_jit = jax.jit(_assemble)
+_assemble_jit = fast_compile_jit(_assemble)
 
 
 def assemble(rotor: "Rotor", speed: float | jax.Array = 0.0) -> System:

@@ -11,9 +11,10 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from ..._config import fast_compile_jit
 from ..._pytree import StaticArray
 from ._eigen import RESIDUAL_TOL, full_model, refine_pairs
-from ._modes import _select as select, modal_core, normalise, whirl_of
+from ._modes import _RIGID_TOL as RIGID_TOL, _select as select, normalise, whirl_of
 from ._tracking import fingerprint, mac, n_candidates
 from .state_space import linear_model, node_xy_index, state_matrix
 
@@ -24,17 +25,17 @@ __all__ = ["refine", "refine_all", "refine_v", "refine_full", "refine_full_v", "
 NEWTON_ITERS = 12
 
 
-def refine(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
-    """Safeguarded Newton on ``g = a Re(lambda) + b Im(lambda) - k Omega`` in [lo, hi].
+def refine(lm, lo, hi, s0, g_lo, ref, a, b, k, n_cand, ix, iy):
+    """Safeguarded Newton on ``g = a Re(lambda) + b Im(lambda) - k Omega`` in [lo, hi] (``g_lo`` = g at lo).
 
     The slope comes from first-order eigenvalue perturbation, ``d lambda_j / d Omega = (V^{-1} A'(Omega) V)_jj``
     (Lancaster 1964; Wilkinson 1965, section 2.8) with one LU solve per step, instead of differentiating the
     eigendecomposition: the refined roots are returned as numbers (never differentiated; the differentiable
     roots are :mod:`rotorjax.design.sensitivity`), and a Newton loop without the eig derivative rule compiles
     in a fraction of the time. ``a, b, k`` are traced, so critical speeds of every order and the threshold
-    speed share one compiled program.
+    speed share one compiled program, which holds one eigendecomposition (in the loop): the root returned is
+    the last point evaluated, with its eigenvalue and shape.
     """
-    ixj, iyj = jnp.asarray(ix), jnp.asarray(iy)
 
     def pick(s, ref):
         A, dA = jax.jvp(lambda t: state_matrix(lm, t), (s,), (jnp.ones_like(s),))
@@ -45,17 +46,14 @@ def refine(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
         j = jnp.argmax(mac(ref[:, None], q)[0])
         col = idx[j]
         dlam = jnp.linalg.solve(V, dA.astype(V.dtype) @ V[:, col])[col]
-        return w[col], dlam, q[:, j]
-
-    def g_of(s, ref):
-        lam, dlam, shape = pick(s, ref)
-        return a * jnp.real(lam) + b * jnp.imag(lam) - k * s, a * jnp.real(dlam) + b * jnp.imag(dlam) - k, shape
-
-    g_lo = g_of(lo, ref)[0]
+        rigid = jnp.abs(w[col]) < RIGID_TOL * jnp.sqrt(jnp.max(jnp.abs(A)))
+        return w[col], dlam, q[:, j], rigid
 
     def body(_, c):
-        s, lo, hi, g_lo, ref = c
-        g, dg, shape = g_of(s, ref)
+        s, lo, hi, g_lo, ref, _, _, _, _ = c
+        lam, dlam, shape, rigid = pick(s, ref)
+        g = a * jnp.real(lam) + b * jnp.imag(lam) - k * s
+        dg = a * jnp.real(dlam) + b * jnp.imag(dlam) - k
         same = jnp.sign(g) == jnp.sign(g_lo)
         lo2 = jnp.where(same, s, lo)
         hi2 = jnp.where(same, hi, s)
@@ -63,22 +61,23 @@ def refine(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
         step = s - g / jnp.where(dg == 0, 1e-300, dg)
         inside = (step > lo2) & (step < hi2)
         s_new = jnp.where(inside, step, 0.5 * (lo2 + hi2))
-        return s_new, lo2, hi2, g_lo2, shape
+        return s_new, lo2, hi2, g_lo2, shape, s, lam, rigid, shape
 
-    s, lo, hi, _, ref = jax.lax.fori_loop(0, NEWTON_ITERS, body, (s0, lo, hi, g_lo, ref))
-    r = modal_core(lm, s, n_cand, ixj, iyj)
-    j = jnp.argmax(mac(ref[:, None], r["shapes"])[0])
-    return s, r["eigenvalues"][j], r["rigid"][j], r["whirl"][j]
+    z = jnp.zeros((), complex)
+    init = (s0, lo, hi, g_lo, ref, s0, z, jnp.zeros((), bool), ref)
+    *_, s, lam, rigid, shape = jax.lax.fori_loop(0, NEWTON_ITERS, body, init)
+    whirl, _ = whirl_of(shape[:, None], jnp.asarray(ix), jnp.asarray(iy))
+    return s, lam, rigid, whirl[0]
 
 
-def refine_all(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy):
+def refine_all(lm, lo, hi, s0, g_lo, ref, a, b, k, n_cand, ix, iy):
     """:func:`refine` vmapped over brackets, on a built linear model (its program is shared)."""
     ix, iy = np.asarray(ix), np.asarray(iy)
-    f = jax.vmap(refine, in_axes=(None, 0, 0, 0, 1, None, None, None, None, None, None))
-    return f(lm, lo, hi, s0, ref, a, b, k, n_cand, ix, iy)
+    f = jax.vmap(refine, in_axes=(None, 0, 0, 0, 0, 1, None, None, None, None, None, None))
+    return f(lm, lo, hi, s0, g_lo, ref, a, b, k, n_cand, ix, iy)
 
 
-refine_v = jax.jit(refine_all, static_argnums=(8, 9, 10))
+refine_v = fast_compile_jit(refine_all, static_argnums=(9, 10, 11))
 
 
 _FULL_STEPS = 3      # eigenpair Newton steps per crossing iterate on the full model (warm start: quadratic)
@@ -121,7 +120,7 @@ def refine_full_all(rotor, lo, hi, s0, g_lo, lam0, x0, a, b, k, ix, iy):
     return f(fm, lo, hi, s0, g_lo, lam0, x0, a, b, k, np.asarray(ix), np.asarray(iy))
 
 
-refine_full_v = jax.jit(refine_full_all, static_argnums=(10, 11))
+refine_full_v = fast_compile_jit(refine_full_all, static_argnums=(10, 11))
 
 
 PAD = 8      # brackets are padded to a multiple of this to limit recompilation
@@ -166,8 +165,9 @@ def solve_brackets(rotor, res, basis, brackets, a, b, k):
         if ok.all():
             return np.asarray(s)[:nb], np.asarray(lam)[:nb], np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j
     s, lam, rigid, whirl = refine_v(linear_model(rotor, basis), jnp.asarray(pad(lo)), jnp.asarray(pad(hi)),
-                                    jnp.asarray(pad(s0)), jnp.asarray(pad(ref.T).T), jnp.float64(a), jnp.float64(b),
-                                    jnp.float64(k), n_cand, StaticArray(ix), StaticArray(iy))
+                                    jnp.asarray(pad(s0)), jnp.asarray(pad(g0)), jnp.asarray(pad(ref.T).T),
+                                    jnp.float64(a), jnp.float64(b), jnp.float64(k), n_cand, StaticArray(ix),
+                                    StaticArray(iy))
     return np.asarray(s)[:nb], np.asarray(lam)[:nb], np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j
 
 

@@ -7,6 +7,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from ..._config import fast_compile_jit
 from ..._results import RESULTS
 from ...model.assembly import bearing_port_matrix
 from ...reduction import _basis_stage1, _basis_stage2, modal_basis
@@ -39,7 +40,7 @@ def _campbell_arrays(lm, speeds, n_modes, ix, iy, batch):
                 whirl=take(r["whirl"]), whirl_ratio=take(r["whirl_ratio"]), modes=shapes, mac_min=mmin)
 
 
-campbell_jit = jax.jit(_campbell_arrays, static_argnums=(2, 3, 4, 5))
+campbell_jit = fast_compile_jit(_campbell_arrays, static_argnums=(2, 3, 4, 5))
 
 
 DENSE_MAX = 64          # models with at most this many DOFs keep the dense eig (measured, benchmarks/campbell.py)
@@ -86,7 +87,7 @@ def _refined_impl(rotor, speeds, lam0, x0, ix, iy):
                 modes=q, residual=res)
 
 
-refined_jit = jax.jit(_refined_impl, static_argnums=(4, 5))
+refined_jit = fast_compile_jit(_refined_impl, static_argnums=(4, 5))
 
 
 def _dense_start_impl(lm, speeds, n_cand, ix, iy):
@@ -94,7 +95,7 @@ def _dense_start_impl(lm, speeds, n_cand, ix, iy):
     return r["eigenvalues"], r["shapes"]
 
 
-_dense_start_jit = jax.jit(_dense_start_impl, static_argnums=(2, 3, 4))
+_dense_start_jit = fast_compile_jit(_dense_start_impl, static_argnums=(2, 3, 4))
 
 
 def _fallback(rotor, speeds, out, x0, ix, iy):

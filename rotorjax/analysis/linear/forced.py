@@ -46,7 +46,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from ..._config import require_x64
+from ..._config import fast_compile_jit, require_x64
 from ..._deprecate import renamed
 from ..._pytree import pytree_dataclass
 from ..._limits import check_memory
@@ -173,9 +173,9 @@ def _frf_impl(rotor, speed, freqs, inp, out, basis, batch, tol, method):
     return dict(frequencies=freqs, H=H, singular=sing, rcond=rc)
 
 
-_unbalance_jit = jax.jit(_unbalance_impl, static_argnums=(4, 5, 6))
-_harmonic_jit = jax.jit(_harmonic_impl, static_argnums=(5, 6, 7))
-_frf_jit = jax.jit(_frf_impl, static_argnums=(3, 4, 6, 7, 8))
+_unbalance_jit = fast_compile_jit(_unbalance_impl, static_argnums=(4, 5, 6))
+_harmonic_jit = fast_compile_jit(_harmonic_impl, static_argnums=(5, 6, 7))
+_frf_jit = fast_compile_jit(_frf_impl, static_argnums=(3, 4, 6, 7, 8))
 
 
 # ------------------------------------------------------------------ results

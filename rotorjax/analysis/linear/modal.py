@@ -20,7 +20,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from ..._config import require_x64
+from ..._config import fast_compile_jit, require_x64
 from ..._deprecate import renamed
 from ..._pytree import StaticArray, pytree_dataclass
 from ..._validate import finite
@@ -154,4 +154,4 @@ def _modal_impl(lm, speed, n_modes, ix, iy):
                 whirl=r["whirl"], whirl_ratio=r["whirl_ratio"], modes=r["shapes"], valid=r["valid"])
 
 
-_modal_jit = jax.jit(_modal_impl, static_argnums=(2, 3, 4))
+_modal_jit = fast_compile_jit(_modal_impl, static_argnums=(2, 3, 4))

@@ -13,7 +13,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from ..._config import require_x64
+from ..._config import fast_compile_jit, require_x64
 from ..._limits import check_memory
 from ..._pytree import pytree_dataclass
 from ...model.assembly import _bearing_blocks, _index_maps, assemble, assemble_parts, bearing_port_matrix
@@ -96,7 +96,7 @@ def _linear_model_impl(rotor, basis):
                        T=T, n_full=rotor.n_dof), jnp.diagonal(M)
 
 
-_linear_model_jit = jax.jit(_linear_model_impl)
+_linear_model_jit = fast_compile_jit(_linear_model_impl)
 
 
 def require_mass(rotor, basis=None, mass=True):

@@ -8,7 +8,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from ..._config import require_x64
+from ..._config import fast_compile_jit, require_x64
 from ..._pytree import StaticArray, pytree_dataclass
 from ..._results import RESULTS, ResultError
 from ..._validate import grid
@@ -152,4 +152,4 @@ def _ucs_impl(rotor, ks, bearings, n_modes, ix, iy):
     return jax.vmap(one)(ks)
 
 
-_ucs = jax.jit(_ucs_impl, static_argnums=(2, 3, 4, 5))
+_ucs = fast_compile_jit(_ucs_impl, static_argnums=(2, 3, 4, 5))
