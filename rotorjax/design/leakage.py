@@ -28,6 +28,7 @@ from .._validate import finite, positive
 from ..model.edit import add_nodal
 from ..model.nodal import NodalElement
 from ..model.rotor import Rotor
+from ..analysis.linear.state_space import linear_model, state_matrix
 from .sensitivity import eigenvalues_at
 
 __all__ = ["alford_coefficient", "LeakageModel", "add_leakage", "leakage_rotor", "leakage_threshold",
@@ -122,8 +123,25 @@ def max_real_part(model, q, speed, basis=None, rotor=None):
     return jnp.max(jnp.real(eigenvalues_at(model.at(q, rotor), speed, basis)))
 
 
+def _least_stable(model, rotor, speed, basis, q):
+    """Largest real part of the eigenvalues at leakage ``q`` and its slope ``d Re(lambda_j) / dq``.
+
+    The slope is first-order eigenvalue perturbation, ``d lambda_j = (V^{-1} dA V)_jj`` (Lancaster 1964; the
+    rule of :func:`rotorjax.linalg.eig` for a simple eigenvalue) on the plain LAPACK decomposition: the Newton
+    loop below is the primal only (derivatives of ``q*`` come from :func:`_qstar_jvp`), so the eig derivative
+    rule stays out of its compiled program.
+    """
+    A, dA = jax.jvp(lambda qq: state_matrix(linear_model(model.at(qq, rotor), basis), speed), (q,),
+                    (jnp.ones_like(q),))
+    w, V = jnp.linalg.eig(A)
+    j = jnp.argmax(jnp.real(w))
+    dlam = jnp.linalg.solve(V, dA.astype(V.dtype) @ V[:, j])[j]
+    return jnp.real(w[j]), jnp.real(dlam)
+
+
 def _solve(model, rotor, speed, basis, q0, n_iter):
-    g = lambda q: max_real_part(model, q, speed, basis, rotor)
+    g = lambda q: jnp.max(jnp.real(jnp.linalg.eigvals(state_matrix(linear_model(model.at(q, rotor), basis),
+                                                                   speed))))
     g0 = g(0.0)
 
     def grow(c):
@@ -134,7 +152,7 @@ def _solve(model, rotor, speed, basis, q0, n_iter):
 
     def body(c):
         lo, hi, q, dq, k = c
-        gq, dg = jax.jvp(g, (q,), (jnp.ones_like(q),))
+        gq, dg = _least_stable(model, rotor, speed, basis, q)
         lo, hi = jnp.where(gq < 0, q, lo), jnp.where(gq < 0, hi, q)
         step = q - gq / jnp.where(dg == 0, 1e-300, dg)
         q_new = jnp.where((step > lo) & (step < hi), step, 0.5 * (lo + hi))
@@ -171,6 +189,11 @@ def _qstar_jvp(model, n_iter, primals, tangents):
     return q, -dh_p / dh_q
 
 
+# one compiled program per leakage layout (the model without its rotor, hashable) and topology, reused by
+# every later call (central differences, a loop over designs) and by the transformations of it
+_qstar_jit = jax.jit(_qstar, static_argnums=(0, 4))
+
+
 def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=40, throw=True):
     """Threshold leakage cross-coupling ``q*`` [N/m] at ``speed``, differentiable.
 
@@ -200,7 +223,8 @@ def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=
     """
     require_x64()
     r = model.rotor if rotor is None else rotor
-    q = _qstar(model, r, jnp.asarray(speed, dtype=float), basis, int(n_iter), jnp.asarray(q_guess, dtype=float))
+    key = dataclasses.replace(model, rotor=None)        # slots and weights: static
+    q = _qstar_jit(key, r, jnp.asarray(speed, dtype=float), basis, int(n_iter), jnp.asarray(q_guess, dtype=float))
     if throw and not isinstance(q, jax.core.Tracer) and not np.isfinite(float(q)):
         raise ResultError(f"leakage_threshold: {message(RESULTS.nonfinite)} [result code {RESULTS.nonfinite}: "
                           f"nonfinite]; q* = {float(q)!r} at speed {float(speed):.6g} rad/s (no stable bracket "
