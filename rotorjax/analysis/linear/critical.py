@@ -20,6 +20,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+import jax
 import jax.numpy as jnp
 
 from ..._config import require_x64
@@ -29,6 +30,9 @@ from ._crossing import brackets, check_same_rotor, solve_brackets
 from ._modes import modal_quantities
 
 __all__ = ["CriticalSpeed", "critical_speeds", "excitations", "excitation_label"]
+
+# one compiled program, not a dozen eager element-wise ops each compiled on first use (about 0.5 s)
+_quantities = jax.jit(modal_quantities)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -141,7 +145,7 @@ def critical_speeds(rotor, campbell_result, harmonics=(1,), basis=None, whirl="a
         if r is None:
             continue
         s, lam, rigid, wh, j = r
-        wdv, _, zeta, ld = (np.asarray(x) for x in modal_quantities(jnp.asarray(lam), jnp.asarray(rigid)))
+        wdv, _, zeta, ld = (np.asarray(x) for x in _quantities(jnp.asarray(lam), jnp.asarray(rigid)))
         for n in range(len(s)):
             if whirl == "excitation" and int(wh[n]) * direction < 0:
                 continue
