@@ -138,8 +138,9 @@ def _root_jvp(a, b, k, primals, tangents):
     u = jnp.linalg.solve(V.T, jnp.zeros(w.shape, V.dtype).at[j].set(1.0))    # row j of V^{-1}
 
     def g_of(r, bs, t):
-        dlam = u @ (state_matrix(linear_model(r, bs), t).astype(V.dtype) @ v)
-        return a * jnp.real(dlam) + b * jnp.imag(dlam) - k * t, dlam
+        # u^T A v equals lambda_j at the root (u^T v = 1) and is linear in A: its tangent is u^T dA v
+        lam_lin = u @ (state_matrix(linear_model(r, bs), t).astype(V.dtype) @ v)
+        return a * jnp.real(lam_lin) + b * jnp.imag(lam_lin) - k * t, lam_lin
 
     (_, _), (dg_p, dlam_p) = jax.jvp(lambda r, bs: g_of(r, bs, s), (rotor, basis), (drotor, dbasis))
     (_, _), (dg_s, dlam_s) = jax.jvp(lambda t: g_of(rotor, basis, t), (s,), (jnp.ones_like(s),))
