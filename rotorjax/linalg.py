@@ -45,7 +45,7 @@ import jax.numpy as jnp
 from jax.extend.core import Primitive
 from jax.interpreters import ad, batching, mlir
 
-__all__ = ["eig"]
+__all__ = ["eig", "eigenvalue_slope"]
 
 _GAP_TOL = 1e-9
 
@@ -189,6 +189,16 @@ def _eig_jvp(primals, tangents):
     # keep the unit-norm convention to first order: remove d(|v|) along v
     dV = dV - V * jnp.real(jnp.sum(jnp.conj(V) * dV, axis=0))[None, :]
     return (w, V), (dw, dV)
+
+
+def eigenvalue_slope(V, dA, j):
+    """First-order change of the simple eigenvalue ``j``: ``d lambda_j = (V^{-1} dA V)_jj``.
+
+    ``V`` holds the right eigenvectors (columns) of ``A``, ``dA`` the change of ``A`` (Lancaster 1964;
+    Wilkinson 1965, section 2.8; the diagonal of the rule of :func:`eig`). One LU solve; no derivative of the
+    decomposition is traced, so Newton loops that need only the slope stay small.
+    """
+    return jnp.linalg.solve(V, dA.astype(V.dtype) @ V[:, j])[j]
 
 
 # jitted, so that an eager call or an eager jax.jvp / jax.grad of one (a Python loop over designs, a test)

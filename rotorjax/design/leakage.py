@@ -29,6 +29,7 @@ from ..model.edit import add_nodal
 from ..model.nodal import NodalElement
 from ..model.rotor import Rotor
 from ..analysis.linear.state_space import linear_model, state_matrix
+from ..linalg import eigenvalue_slope
 from .sensitivity import eigenvalues_at
 
 __all__ = ["alford_coefficient", "LeakageModel", "add_leakage", "leakage_rotor", "leakage_threshold",
@@ -135,8 +136,7 @@ def _least_stable(model, rotor, speed, basis, q):
                     (jnp.ones_like(q),))
     w, V = jnp.linalg.eig(A)
     j = jnp.argmax(jnp.real(w))
-    dlam = jnp.linalg.solve(V, dA.astype(V.dtype) @ V[:, j])[j]
-    return jnp.real(w[j]), jnp.real(dlam)
+    return jnp.real(w[j]), jnp.real(eigenvalue_slope(V, dA, j))
 
 
 def _solve(model, rotor, speed, basis, q0, n_iter):

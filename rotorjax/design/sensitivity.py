@@ -27,7 +27,7 @@ import jax.numpy as jnp
 from .._config import require_x64
 from .._results import RESULTS, ResultError, message
 from ..analysis.linear.state_space import linear_model, state_matrix
-from ..linalg import eig
+from ..linalg import eig, eigenvalue_slope
 
 __all__ = ["critical_speed", "threshold_speed", "eigenvalues_at", "track_critical_speed", "root_result", "ROOT_TOL"]
 
@@ -97,7 +97,7 @@ def _newton(rotor, s0, lam0, basis, a, b, k):
         w, V = jnp.linalg.eig(A)
         j = _pick(w, lam)
         lam_new = w[j]
-        dlam = jnp.linalg.solve(V, dA.astype(V.dtype) @ V[:, j])[j]
+        dlam = eigenvalue_slope(V, dA, j)
         g = a * jnp.real(lam_new) + b * jnp.imag(lam_new) - k * s
         dg = a * jnp.real(dlam) + b * jnp.imag(dlam) - k
         # guarded step: a zero or non-finite slope (or a non-finite residual) keeps the iterate instead

@@ -13,6 +13,7 @@ import jax.numpy as jnp
 
 from ..._config import fast_compile_jit
 from ..._pytree import StaticArray
+from ...linalg import eigenvalue_slope
 from ._eigen import RESIDUAL_TOL, full_model, refine_pairs
 from ._modes import _RIGID_TOL as RIGID_TOL, _select as select, normalise, whirl_of
 from ._tracking import fingerprint, mac, n_candidates
@@ -23,6 +24,21 @@ __all__ = ["refine", "refine_all", "refine_v", "refine_full", "refine_full_v", "
 
 
 NEWTON_ITERS = 12
+
+
+def _line(lam, dlam, s, a, b, k):
+    """``g = a Re(lambda) + b Im(lambda) - k Omega`` and its slope from ``d lambda / d Omega``."""
+    return a * jnp.real(lam) + b * jnp.imag(lam) - k * s, a * jnp.real(dlam) + b * jnp.imag(dlam) - k
+
+
+def _safeguarded_step(s, lo, hi, g_lo, g, dg):
+    """Shrink the bracket ``[lo, hi]`` by the sign of ``g`` at ``s``; Newton's step if it stays inside,
+    else bisection. Returns ``(s_new, lo, hi, g_lo)``."""
+    same = jnp.sign(g) == jnp.sign(g_lo)
+    lo2, hi2, g_lo2 = jnp.where(same, s, lo), jnp.where(same, hi, s), jnp.where(same, g, g_lo)
+    step = s - g / jnp.where(dg == 0, 1e-300, dg)
+    inside = (step > lo2) & (step < hi2)
+    return jnp.where(inside, step, 0.5 * (lo2 + hi2)), lo2, hi2, g_lo2
 
 
 def refine(lm, lo, hi, s0, g_lo, ref, a, b, k, n_cand, ix, iy):
@@ -45,26 +61,17 @@ def refine(lm, lo, hi, s0, g_lo, ref, a, b, k, n_cand, ix, iy):
         q = normalise(q if lm.T is None else lm.T.astype(q.dtype) @ q)
         j = jnp.argmax(mac(ref[:, None], q)[0])
         col = idx[j]
-        dlam = jnp.linalg.solve(V, dA.astype(V.dtype) @ V[:, col])[col]
+        dlam = eigenvalue_slope(V, dA, col)
         rigid = jnp.abs(w[col]) < RIGID_TOL * jnp.sqrt(jnp.max(jnp.abs(A)))
         return w[col], dlam, q[:, j], rigid
 
     def body(_, c):
-        s, lo, hi, g_lo, ref, _, _, _, _ = c
+        s, lo, hi, g_lo, _, _, _, ref = c
         lam, dlam, shape, rigid = pick(s, ref)
-        g = a * jnp.real(lam) + b * jnp.imag(lam) - k * s
-        dg = a * jnp.real(dlam) + b * jnp.imag(dlam) - k
-        same = jnp.sign(g) == jnp.sign(g_lo)
-        lo2 = jnp.where(same, s, lo)
-        hi2 = jnp.where(same, hi, s)
-        g_lo2 = jnp.where(same, g, g_lo)
-        step = s - g / jnp.where(dg == 0, 1e-300, dg)
-        inside = (step > lo2) & (step < hi2)
-        s_new = jnp.where(inside, step, 0.5 * (lo2 + hi2))
-        return s_new, lo2, hi2, g_lo2, shape, s, lam, rigid, shape
+        # the shape at s is also the reference of the next step's MAC
+        return (*_safeguarded_step(s, lo, hi, g_lo, *_line(lam, dlam, s, a, b, k)), s, lam, rigid, shape)
 
-    z = jnp.zeros((), complex)
-    init = (s0, lo, hi, g_lo, ref, s0, z, jnp.zeros((), bool), ref)
+    init = (s0, lo, hi, g_lo, s0, jnp.zeros((), complex), jnp.zeros((), bool), ref)
     *_, s, lam, rigid, shape = jax.lax.fori_loop(0, NEWTON_ITERS, body, init)
     whirl, _ = whirl_of(shape[:, None], jnp.asarray(ix), jnp.asarray(iy))
     return s, lam, rigid, whirl[0]
@@ -98,13 +105,7 @@ def refine_full(fm, lo, hi, s0, g_lo, lam0, x0, a, b, k, ix, iy):
     def body(_, c):
         s, lo, hi, g_lo, lam, x = c
         lam, x, _, dlam = pair(s, lam, x)
-        g = a * jnp.real(lam) + b * jnp.imag(lam) - k * s
-        dg = a * jnp.real(dlam) + b * jnp.imag(dlam) - k
-        same = jnp.sign(g) == jnp.sign(g_lo)
-        lo2, hi2, g_lo2 = jnp.where(same, s, lo), jnp.where(same, hi, s), jnp.where(same, g, g_lo)
-        step = s - g / jnp.where(dg == 0, 1e-300, dg)
-        inside = (step > lo2) & (step < hi2)
-        return jnp.where(inside, step, 0.5 * (lo2 + hi2)), lo2, hi2, g_lo2, lam, x
+        return (*_safeguarded_step(s, lo, hi, g_lo, *_line(lam, dlam, s, a, b, k)), lam, x)
 
     x0 = x0.astype(complex)
     s, _, _, _, lam, x = jax.lax.fori_loop(0, NEWTON_ITERS, body, (s0, lo, hi, g_lo, lam0.astype(complex), x0))
