@@ -102,6 +102,19 @@ def run_ross(exe, n_el, speeds, freqs, frf_speed, timeout):
     return run_ross_script(exe, ROSS_SCRIPT, cfg, timeout)
 
 
+def backward_error(rotor, speeds, X, f0):
+    """Largest normwise backward error ``|D x - b| / (|D| |x| + |b|)`` (infinity norms) of the unbalance
+    solutions ``X``: a backward-stable solve gives a few ``eps`` whatever the conditioning (Higham 2002, eq. 7.23)."""
+    s = rj.assemble(rotor, 0.0)
+    M, C, G, K = (np.asarray(x) for x in (s.M, s.C, s.G, s.K))
+    worst = 0.0
+    for W, x in zip(speeds, np.asarray(X)):
+        D, b = K - W * W * M + 1j * W * (C + W * G), W * W * f0
+        r = np.linalg.norm(D @ x - b, np.inf)
+        worst = max(worst, r / (np.linalg.norm(D, np.inf) * np.linalg.norm(x, np.inf) + np.linalg.norm(b, np.inf)))
+    return float(worst)
+
+
 def rel(a, b):
     a, b = np.asarray(a), np.asarray(b)
     return float(np.max(np.abs(a - b)) / max(np.max(np.abs(b)), 1e-300))
@@ -142,6 +155,11 @@ def bench_size(n_el, args, ross_exe):
         with COMPILE:
             res[k], first[k] = wall(f)
         comp[k] = COMPILE.total
+    # the conditioning floor: two backward-stable solvers of the same system may differ by about cond * eps
+    # (Higham 2002, eq. 7.2); cond from the default call's 1-norm estimate of the equilibrated matrix
+    eps = float(np.finfo(float).eps)
+    floor = dict(unbalance=eps / float(np.min(unbalance_response(rotor, sp_j, ub).rcond)),
+                 FRF=eps / float(np.min(frequency_response(rotor, args.frf_speed, fr_j, inp, outs).rcond)))
     f0 = np.zeros(n, complex)
     for u in ub:
         f0[rotor.dof_index(u.node, "x")] += float(u.amount) * np.exp(1j * float(u.phase))
@@ -150,6 +168,10 @@ def bench_size(n_el, args, ross_exe):
     oi = [rotor.dof_index(*p) for p in outs]
     t_np_ub, q_np = numpy_unbalance(rotor, speeds, f0)
     t_np_fr, h_np = numpy_frf(rotor, args.frf_speed, freqs, ii)
+    berr = dict(full=backward_error(rotor, speeds, res["ub_full"], f0),
+                dense=backward_error(rotor, speeds, res["ub_dense"], f0))
+    print(f"  unbalance backward error |D x - b| / (|D| |x| + |b|): full {berr['full']:.1e}, dense {berr['dense']:.1e}; "
+          f"conditioning floor cond * eps: unbalance {floor['unbalance']:.1e}, FRF {floor['FRF']:.1e}", flush=True)
     fns = [runs["ub_full"], runs["ub_red"], lambda: numpy_unbalance(rotor, speeds, f0)[1],
            runs["frf_full"], runs["frf_red"], lambda: numpy_frf(rotor, args.frf_speed, freqs, ii)[1],
            runs["ub_dense"], runs["frf_dense"]]
@@ -165,7 +187,7 @@ def bench_size(n_el, args, ross_exe):
         rows.append(dict(n_el=n_el, n_dof=n, m=m, case=case, points=P, full_ms=1e3 * med[i0] / P,
                          red_ms=1e3 * med[i0 + 1] / P, np_ms=1e3 * t_np / P, full_compile=comp[kf],
                          dense_ms=1e3 * med[6 if case == "unbalance" else 7] / P, dense_compile=comp[kd],
-                         err_dense=rel(res[kf], res[kd]),
+                         err_dense=rel(res[kf], res[kd]), floor=floor[case],
                          red_compile=comp[kr], err_np=err_np, err_red=err_red, ross_ms=None, err_ross=None))
     print(f"  basis: modal_basis(n_basis={args.n_basis}) -> m = {m} coordinates, built in {t_T:.2f} s (first call)")
     for r in rows:
@@ -222,7 +244,8 @@ def table(rows, args, ross_note):
     for r in rows:
         rf = ratio(r["ross_ms"], r["full_ms"])
         need = 20 if r["n_el"] <= 50 else 40
-        ok = "ok" if r["err_dense"] <= 1e-10 else "MISS"
+        ok = ("ok" if r["err_dense"] <= 1e-10 else
+              f"MISS, within the conditioning floor {r['floor']:.1e}" if r["err_dense"] <= r["floor"] else "MISS")
         tg.append(f"{r['n_el']} el {r['case']}: full vs dense {r['err_dense']:.1e} {ok}"
                   + (f", ROSS/full {fmt(rf, '.0f')} {'ok' if rf >= need else 'MISS'} (>= {need})"
                      if rf is not None else ""))
