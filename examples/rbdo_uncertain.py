@@ -8,9 +8,10 @@ samples held fixed (common random numbers); SLSQP (scipy) minimises the shaft ma
 
     OPENBLAS_NUM_THREADS=1 python examples/rbdo_uncertain.py [--n 256]
 
-Status: the small version of this problem is tests/test_uq_design.py (passes, ~3 min on a loaded machine);
-this script itself was not run to completion before the deadline (a 64-sample run on the loaded 2-core
-machine did not finish within 10 minutes, mostly compiling and evaluating the gradient program).
+Measured (loaded 2-core machine, fresh cache): 256 samples, 28 SLSQP iterations to diameters 32.3 / 46.3 mm,
+shaft mass 23.00 -> 16.35 kg with the smoothed probability at its bound 0.01; 265 s wall, 114 s CPU. The
+logistic smoothing is conservative in the tail: the plain indicator is 0 on the design samples and on 1,024
+fresh ones. The small version of this problem is tests/test_uq_design.py.
 """
 import argparse
 import os
@@ -46,7 +47,7 @@ def main(n=256):
     dists = {"k": uq.LogNormal(jnp.ones(2), 0.2), "m": uq.Normal(jnp.ones(2), 0.03)}
     samples = uq.sample(dists, n, jax.random.key(0), "lhs")
     d0 = jnp.array([0.05, 0.05])
-    p0 = uq.failure_probability(margin, d0, samples, 0.02)
+    p0 = jax.jit(lambda d: uq.failure_probability(margin, d, samples, 0.02))(d0)
     r = uq.rbdo(mass, margin, d0, samples, p_max=0.01, width=0.02, bounds=[(0.02, 0.08)] * 2)
     print(f"running speed {speed:.1f} rad/s; {n} samples (LHS)")
     print(f"initial: diameters {np.asarray(d0) * 1e3} mm, shaft mass {float(mass(d0)):.2f} kg, "

@@ -10,6 +10,11 @@ refuses with a clear error instead of computing in float32.
 Compilation cache: importing :mod:`rotorjax` also turns on JAX's persistent
 compilation cache (:func:`enable_compilation_cache`), so that compiled XLA
 programs (most of the time of a first call) are reused by the next process.
+
+XLA:CPU intra-op pool: importing :mod:`rotorjax` also makes JAX create its CPU
+backend with a one-thread intra-op pool (:func:`avoid_lapack_pool_deadlock`):
+jaxlib 0.10's batched LAPACK kernels wait on that pool for their own chunks and
+deadlock once every pool thread waits (two at once on a 2-core machine).
 """
 from __future__ import annotations
 
@@ -19,7 +24,7 @@ import jax
 from jax.core import Tracer  # type: ignore[attr-defined]
 
 __all__ = ["require_x64", "enable_compilation_cache", "cache_dir", "CPU_COMPILE_OPTIONS", "fast_compile_jit",
-           "use_fast_cpu_compile"]
+           "use_fast_cpu_compile", "avoid_lapack_pool_deadlock"]
 
 jax.config.update("jax_enable_x64", True)
 
@@ -133,3 +138,71 @@ def use_fast_cpu_compile():
     if "xla_cpu_use_fusion_emitters" not in flags:
         os.environ["XLA_FLAGS"] = (flags + " " + _FLAG).strip()
     return True
+
+
+# ------------------------------------------------------------------------------ XLA:CPU intra-op thread pool
+def _host_devices_requested():
+    """CPU devices asked for through ``jax_num_cpu_devices`` or ``--xla_force_host_platform_device_count``."""
+    n = jax.config.jax_num_cpu_devices  # type: ignore[attr-defined]
+    if n is not None and n > 0:
+        return int(n)
+    for tok in os.environ.get("XLA_FLAGS", "").split():
+        if tok.startswith("--xla_force_host_platform_device_count="):
+            try:
+                return int(tok.split("=", 1)[1])
+            except ValueError:
+                return 1
+    return 1
+
+
+def _one_thread_pool(factory):
+    """``factory`` run with the process pinned to one CPU, so that XLA sizes its intra-op pool to one thread
+    (the pool is sized from the affinity mask when the client starts); the mask is restored at once."""
+    def make(*args, **kwargs):
+        full = os.sched_getaffinity(0)
+        if len(full) <= 1 or _host_devices_requested() > 1 or "ROTORJAX_XLA_POOL" in os.environ:
+            return factory(*args, **kwargs)
+        os.sched_setaffinity(0, {min(full)})
+        try:
+            return factory(*args, **kwargs)
+        finally:
+            os.sched_setaffinity(0, full)
+    make.__wrapped__ = factory  # type: ignore[attr-defined]
+    return make
+
+
+def _jaxlib_version():
+    import jaxlib
+    return tuple(int(p) for p in jaxlib.__version__.split(".")[:3] if p.isdigit())
+
+
+def avoid_lapack_pool_deadlock():
+    """Have JAX start its CPU backend with a one-thread intra-op pool (called when rotorjax is imported).
+
+    jaxlib 0.10's LAPACK kernels (``getrf``, ``trsm``, ``geev``, ``potrf``, ...) split a batch into chunks on
+    XLA:CPU's intra-op pool and block the calling pool thread until the chunks are done. When every pool
+    thread is such a caller (two independent batched solves at once on a 2-core machine, e.g. the value and
+    the gradient branch of a ``vmap``-ped program), no thread is left to run the chunks and the process
+    waits forever at a few per cent CPU. Measured here: a ``jit(value_and_grad)`` of two vmapped
+    ``jnp.linalg.solve`` hung in 300 calls on 2 CPUs (killed after 120 s) and ran in 4.2 s with a one-thread
+    pool; the RBDO example hung for 15 min. A one-thread pool runs each kernel inline, which jaxlib 0.11.2
+    does on every pool (its open-source build compiles the fan-out out).
+
+    Only the pool's size changes: the process keeps all its CPUs (OpenBLAS, numpy, other processes). Left
+    alone: jaxlib 0.11.2 or later; a backend already started; several host devices requested (their
+    collectives need pool threads); a one-CPU process; no ``os.sched_setaffinity`` (not Linux); and
+    ``$ROTORJAX_XLA_POOL`` set (any value: keep XLA's default pool). Returns True when the wrapped factory
+    is installed.
+    """
+    if not hasattr(os, "sched_setaffinity") or _jaxlib_version() >= (0, 11, 2):
+        return False
+    from jax._src import xla_bridge
+    import dataclasses
+    reg = xla_bridge._backend_factories.get("cpu")
+    if reg is None or xla_bridge._backends or hasattr(reg.factory, "__wrapped__"):
+        return False
+    xla_bridge._backend_factories["cpu"] = dataclasses.replace(reg, factory=_one_thread_pool(reg.factory))
+    return True
+
+
+avoid_lapack_pool_deadlock()

@@ -50,3 +50,41 @@ def test_a_folder_the_user_chose_is_kept(no_cache_dir, monkeypatch, tmp_path):
     jax.config.update("jax_compilation_cache_dir", None)
     assert _config.enable_compilation_cache() == str(tmp_path / "other")
     assert jax.config.jax_persistent_cache_min_compile_time_secs == 3.0      # not JAX's default: the user's
+
+
+_POOL_SCRIPT = """
+import os, sys
+import rotorjax
+import jax, jax.numpy as jnp
+cpus = len(os.sched_getaffinity(0))
+def f(A, b):
+    x = jax.vmap(jnp.linalg.solve)(A, b)
+    y = jax.vmap(jnp.linalg.solve)(A + jnp.eye(A.shape[-1]), b)
+    return jnp.sum(x ** 2) + jnp.sum(jnp.sin(y))
+g = jax.jit(jax.value_and_grad(f))
+A = jax.random.normal(jax.random.key(0), (256, 20, 20)) + 5 * jnp.eye(20)
+b = jnp.ones((256, 20))
+for i in range(int(sys.argv[1])):
+    g(A * (1 + 1e-3 * i), b)[0].block_until_ready()
+print("POOL_OK", cpus, len(os.sched_getaffinity(0)))
+"""
+
+
+@pytest.mark.skipif(not hasattr(__import__("os"), "sched_setaffinity") or _config._jaxlib_version() >= (0, 11, 2),
+                    reason="the one-thread pool is only installed for jaxlib < 0.11.2 on Linux")
+def test_batched_lapack_in_a_gradient_program_does_not_deadlock():
+    """Two vmapped solves in one value_and_grad program, 200 calls: on 2 CPUs with XLA's default pool this hangs
+    (jaxlib 0.10's LAPACK kernels wait on the pool for their own chunks); with the one-thread pool that
+    ``import rotorjax`` installs it finishes in seconds, and the process keeps all its CPUs."""
+    import os
+    import subprocess
+    import sys
+    env = {k: v for k, v in os.environ.items() if k != "ROTORJAX_XLA_POOL"}
+    env["XLA_FLAGS"] = " ".join(t for t in env.get("XLA_FLAGS", "").split()
+                                if not t.startswith("--xla_force_host_platform_device_count"))
+    out = subprocess.run([sys.executable, "-c", _POOL_SCRIPT, "200"], capture_output=True, text=True, timeout=300,
+                         env=env)
+    assert out.returncode == 0, out.stderr[-2000:]
+    before, after = out.stdout.split("POOL_OK")[1].split()
+    assert before == after == str(len(os.sched_getaffinity(0)))
+    assert _config.avoid_lapack_pool_deadlock() is False          # installed once, backend running: no-op

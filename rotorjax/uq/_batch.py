@@ -78,7 +78,8 @@ def evaluate(fn, joint, xi, batch_size=64, has_result=False, devices="auto", pad
     # the sample axis over a 1-D mesh of the devices (NamedSharding): each device runs the one-device
     # program on its contiguous share, dispatched asynchronously so the devices work at once, and the
     # shares are assembled into arrays sharded like the input.  (One SPMD program, jit of shard_map,
-    # deadlocked on forced host devices in jax 0.10.2 on a loaded 2-core machine; the per-device
+    # deadlocked on forced host devices in jax 0.10.2 on a loaded 2-core machine, most likely jaxlib 0.10's
+    # LAPACK kernels waiting on the shared intra-op pool, see rotorjax._config; the per-device
     # dispatch did not.)
     from jax.sharding import Mesh, NamedSharding, PartitionSpec as P
     mesh = Mesh(np.asarray(devs), ("samples",))

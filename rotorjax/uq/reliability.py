@@ -7,7 +7,11 @@ by a logistic smoothing ``sigma(-g / h)`` of width ``h`` (e.g. Wang, Wang & Zhan
 sigmoid form of Taflanidis & Beck 2008), which tends to the indicator as ``h -> 0``.
 
 :func:`rbdo` minimises a cost subject to ``P(g < 0) <= p_max`` with these exact gradients and scipy's
-SLSQP (Kraft 1988; scipy is an optional dependency: ``pip install rotorjax[uq]``).
+SLSQP (Kraft 1988; scipy is an optional dependency: ``pip install rotorjax[uq]``). The constraint is
+imposed on ``log P`` (:func:`log_failure_probability`): far inside the safe region the smoothed ``P`` is
+about ``exp(-g/h)`` and its slope vanishes in double precision, where ``log P ~ -g/h`` keeps a slope of
+order ``1/h``. On ``P`` itself SLSQP stalled at the first step of the example of
+``examples/rbdo_uncertain.py`` (P = 0 to 4 digits at the start, "positive directional derivative").
 """
 from __future__ import annotations
 
@@ -17,7 +21,8 @@ import jax.numpy as jnp
 
 from .._pytree import pytree_dataclass
 
-__all__ = ["smooth_indicator", "expectation", "failure_probability", "RBDOResult", "rbdo"]
+__all__ = ["smooth_indicator", "expectation", "failure_probability", "log_failure_probability", "RBDOResult",
+           "rbdo"]
 
 
 def smooth_indicator(g, width):
@@ -25,9 +30,12 @@ def smooth_indicator(g, width):
     return jax.nn.sigmoid(-jnp.asarray(g) / width)
 
 
+def _n_samples(samples):
+    return jax.tree_util.tree_leaves(samples)[0].shape[0]
+
+
 def _map(f, samples, batch_size):
-    n = jax.tree_util.tree_leaves(samples)[0].shape[0]
-    return jax.lax.map(f, samples, batch_size=min(batch_size, n))
+    return jax.lax.map(f, samples, batch_size=min(batch_size, _n_samples(samples)))
 
 
 def expectation(fn, design, samples, batch_size=64):
@@ -41,6 +49,16 @@ def expectation(fn, design, samples, batch_size=64):
 def failure_probability(limit_state, design, samples, width, batch_size=64):
     """Smoothed ``P(limit_state(design, params) < 0)`` over fixed ``samples`` (differentiable in ``design``)."""
     return expectation(lambda d, p: smooth_indicator(limit_state(d, p), width), design, samples, batch_size)
+
+
+def log_failure_probability(limit_state, design, samples, width, batch_size=64):
+    """``log`` of :func:`failure_probability`, without underflow: ``logsumexp_i log sigma(-g_i / width) - log n``.
+
+    Differentiable in ``design``, with a slope of order ``1 / width`` even where every sample is far from
+    failure (there the plain probability and its gradient round to zero).
+    """
+    ls = _map(lambda p: jax.nn.log_sigmoid(-limit_state(design, p) / width), samples, batch_size)
+    return jax.scipy.special.logsumexp(ls) - jnp.log(ls.shape[0])
 
 
 @pytree_dataclass(static=("success", "message", "iterations"))
@@ -84,17 +102,23 @@ def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_s
     except ImportError:       # pragma: no cover
         raise ImportError("rbdo needs scipy (pip install rotorjax[uq])") from None
     d0 = np.asarray(design0, dtype=float)
+    if not 0.0 < p_max < 1.0:
+        raise ValueError(f"rbdo: p_max must lie in (0, 1), got {p_max!r}")
     c_vg = jax.jit(jax.value_and_grad(lambda d: cost(d)))
-    p_of = lambda d: failure_probability(limit_state, d, samples, width, batch_size)   # noqa: E731
-    p_vg = jax.jit(jax.value_and_grad(p_of))
-    # the constraint scaled by p_max so that SLSQP sees numbers of order one
-    cons = dict(type="ineq", fun=lambda d: float(1 - p_vg(jnp.asarray(d))[0] / p_max),
-                jac=lambda d: -np.asarray(p_vg(jnp.asarray(d))[1]) / p_max)
+    logp_vg = jax.jit(jax.value_and_grad(lambda d: log_failure_probability(limit_state, d, samples, width,
+                                                                           batch_size)))
+    # log P <= log p_max, in units of log p_max (numbers of order one for SLSQP)
+    lp_max = float(np.log(p_max))
+    cons = dict(type="ineq", fun=lambda d: float(logp_vg(jnp.asarray(d))[0] - lp_max) / lp_max,
+                jac=lambda d: np.asarray(logp_vg(jnp.asarray(d))[1]) / lp_max)
     c0 = abs(float(c_vg(jnp.asarray(d0))[0])) or 1.0
     r = minimize(lambda d: float(c_vg(jnp.asarray(d))[0]) / c0, d0,
                  jac=lambda d: np.asarray(c_vg(jnp.asarray(d))[1]) / c0, method="SLSQP",
                  constraints=[cons], bounds=bounds, options=dict(maxiter=maxiter, ftol=1e-9))
     d = jnp.asarray(r.x)
-    g = _map(lambda p: limit_state(d, p), samples, batch_size)
-    return RBDOResult(design=d, cost=c_vg(d)[0], probability=p_of(d), probability_indicator=jnp.mean(g < 0),
+    # smoothed and plain probabilities at the optimum in one program (one pass over the samples)
+    final = jax.jit(lambda d: jax.lax.map(lambda p: (lambda g: (smooth_indicator(g, width), g < 0))(limit_state(d, p)),
+                                          samples, batch_size=min(batch_size, _n_samples(samples))))
+    sm, ind = final(d)
+    return RBDOResult(design=d, cost=c_vg(d)[0], probability=jnp.mean(sm), probability_indicator=jnp.mean(ind),
                       success=bool(r.success), message=str(r.message), iterations=int(r.nit))

@@ -199,7 +199,8 @@ def sweep(parts, bearings, speeds, freqs, B, batch):
     """All points in one traced computation (vmap, or lax.map in batches).
 
     The grid is padded with copies of its last point to a whole number of batches
-    (``lax.map``'s separate remainder pass hung in some of our runs with jax 0.10 on CPU), and the batches
+    (one program shape; ``lax.map``'s separate remainder pass hung in some of our runs with jax 0.10 on CPU, most
+    likely the LAPACK pool deadlock that :func:`rotorjax._config.avoid_lapack_pool_deadlock` removes), and the batches
     are mapped explicitly (``lax.map(batch_size=...)`` fails on empty outputs, e.g. a rotor without bearings).
     """
     f = lambda a: _point(parts, bearings, a[0], a[1], B)

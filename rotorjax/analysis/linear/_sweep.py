@@ -46,12 +46,20 @@ campbell_jit = fast_compile_jit(_campbell_arrays, static_argnums=(2, 3, 4, 5))
 DENSE_MAX = 64          # models with at most this many DOFs keep the dense eig (measured, benchmarks/campbell.py)
 
 
+_RETRY_TOL = 1e-13       # backward error above this after the first Newton step: one more step (quadratic)
 _START_TOL = 1e-2        # a refined eigenvalue farther than this (relative) from its Ritz start jumped modes
 
 
 def n_ritz(n, n_modes):
-    """Undamped modes in the Ritz basis of the default path: twice the tracking candidates (at most n - 8)."""
-    return int(max(1, min(n - 8, 2 * n_candidates(n, n_modes))))
+    """Undamped modes in the Ritz basis of the default path: the tracking candidates and a third more (at
+    least 6 more, at most n - 8).
+
+    Measured on the 50- and 100-element benchmark rotors (12 modes, 18 candidates): 24 modes start the
+    tracked pairs within 1e-5 (relative), one Newton step then leaves a backward error below 1e-13; the
+    eigendecomposition of the projected state matrix costs 0.95 ms per speed against 2.5 ms with 36.
+    """
+    nc = n_candidates(n, n_modes)
+    return int(max(1, min(n - 8, nc + max(6, nc // 3))))
 
 
 def ritz_basis(rotor, n_modes):
@@ -68,11 +76,12 @@ def ritz_basis(rotor, n_modes):
     return _basis_stage2(rotor, sp, Phi, S, g, U, keep[::-1] + (P.shape[0] - keep.shape[0]))
 
 
-def _refined_impl(rotor, speeds, lam0, x0, ix, iy):
-    """Refine tracked Ritz pairs ``(n_speeds, k)``, ``(n_speeds, n, k)`` on the full model; quantities."""
+def _refined_impl(rotor, speeds, lam0, x0, ix, iy, steps):
+    """Refine tracked Ritz pairs ``(n_speeds, k)``, ``(n_speeds, n, k)`` on the full model by ``steps``
+    Newton steps; quantities."""
     ix, iy = np.asarray(ix), np.asarray(iy)
     fm = _eigen.full_model(rotor)
-    lam, x, res = jax.vmap(lambda s, l, v: _eigen.refine_pairs(fm, s, l, v))(speeds, lam0, x0)
+    lam, x, res = jax.vmap(lambda s, l, v: _eigen.refine_pairs(fm, s, l, v, steps))(speeds, lam0, x0)
     q = jax.vmap(normalise)(x)
     whirl, ratio = jax.vmap(lambda v: whirl_of(v, jnp.asarray(ix), jnp.asarray(iy)))(q)
     # rigid-body modes: |lambda| below the tolerance of modal_core, relative to sqrt(max |M^-1 K|) ~ w_max
@@ -87,7 +96,7 @@ def _refined_impl(rotor, speeds, lam0, x0, ix, iy):
                 modes=q, residual=res)
 
 
-refined_jit = fast_compile_jit(_refined_impl, static_argnums=(4, 5))
+refined_jit = fast_compile_jit(_refined_impl, static_argnums=(4, 5, 6))
 
 
 def _dense_start_impl(lm, speeds, n_cand, ix, iy):
@@ -98,25 +107,50 @@ def _dense_start_impl(lm, speeds, n_cand, ix, iy):
 _dense_start_jit = fast_compile_jit(_dense_start_impl, static_argnums=(2, 3, 4))
 
 
-def _fallback(rotor, speeds, out, x0, ix, iy):
-    """Dense eig at the speeds with a pair above tolerance, matched to the Ritz shapes by MAC, refined again."""
+def _bad_speeds(out, tol=None, finite=False):
+    """Indices of the speeds with a pair above ``tol`` (default :data:`_eigen.RESIDUAL_TOL`; ``finite``: only
+    those whose pairs all stayed near their starts), and the same padded to a multiple of 8 (few shapes)."""
     res = np.asarray(out["residual"])
-    bad = np.nonzero(~(res <= _eigen.RESIDUAL_TOL).all(axis=1))[0]
+    bad = ~(res <= (_eigen.RESIDUAL_TOL if tol is None else tol)).all(axis=1)
+    if finite:
+        bad &= np.isfinite(res).all(axis=1)
+    bad = np.nonzero(bad)[0]
+    return bad, np.concatenate([bad, np.repeat(bad[-1:], -bad.size % 8)])
+
+
+def _merge(out, new, bad):
+    """``out`` with the rows ``bad`` replaced by the leading rows of ``new``."""
+    out = {key: np.array(v) for key, v in out.items()}
+    for key in new:
+        out[key][bad] = np.asarray(new[key])[:bad.size]
+    return {key: jnp.asarray(v) for key, v in out.items()}
+
+
+def _retry(rotor, speeds, out, ix, iy):
+    """One more Newton step, from the refined pairs, where a pair's backward error is above
+    :data:`_RETRY_TOL` (a pair that jumped to another mode is left to the dense fallback: refining it
+    further would confirm the wrong mode). The step runs on the whole grid, so it reuses the sweep's
+    compiled program instead of compiling one for the few speeds it keeps."""
+    bad, _ = _bad_speeds(out, _RETRY_TOL, finite=True)
     if bad.size == 0:
         return out
-    k = res.shape[1]
-    pad = np.concatenate([bad, np.repeat(bad[-1:], -bad.size % 8)])
+    new = refined_jit(rotor, speeds, out["eigenvalues"], out["modes"], ix, iy, 1)
+    return _merge(out, {key: np.asarray(v)[bad] for key, v in new.items()}, bad)
+
+
+def _fallback(rotor, speeds, out, x0, ix, iy):
+    """Dense eig at the speeds with a pair above tolerance, matched to the Ritz shapes by MAC, refined again."""
+    bad, pad = _bad_speeds(out)
+    if bad.size == 0:
+        return out
+    k = out["residual"].shape[1]
     n_cand = n_candidates(rotor.n_dof, k)
     lam_d, x_d = _dense_start_jit(linear_model(rotor), speeds[pad], n_cand, ix, iy)
     S = np.asarray(jax.vmap(mac)(jnp.asarray(x0)[pad], x_d))                        # (nb, k, n_cand)
     pick = np.asarray(jax.vmap(lambda Si: greedy_assign(Si, k))(jnp.asarray(S)))[:, :k]
     lam_s = np.take_along_axis(np.asarray(lam_d), pick, axis=1)
     x_s = np.take_along_axis(np.asarray(x_d), pick[:, None, :], axis=2)
-    new = refined_jit(rotor, speeds[pad], jnp.asarray(lam_s), jnp.asarray(x_s), ix, iy)
-    out = {key: np.array(v) for key, v in out.items()}
-    for key in new:
-        out[key][bad] = np.asarray(new[key])[:bad.size]
-    return {key: jnp.asarray(v) for key, v in out.items()}
+    return _merge(out, refined_jit(rotor, speeds[pad], jnp.asarray(lam_s), jnp.asarray(x_s), ix, iy, 1), bad)
 
 
 def campbell_refined(rotor, speeds, n_modes, ix, iy, batch):
@@ -124,9 +158,13 @@ def campbell_refined(rotor, speeds, n_modes, ix, iy, batch):
     Newton refinement of the tracked pairs on the full banded model, dense fallback where needed."""
     T = ritz_basis(rotor, n_modes)
     start = campbell_jit(linear_model(rotor, T), speeds, n_modes, ix, iy, batch)
-    out = refined_jit(rotor, speeds, start["eigenvalues"], start["modes"], ix, iy)
     traced = any(isinstance(x, jax.core.Tracer) for x in jax.tree_util.tree_leaves((rotor, speeds)))
+    # one Newton step from the Ritz start reaches round-off on the benchmark rotors (quadratic convergence
+    # from 1e-5); a concrete sweep checks every pair and retries where it did not, a traced one (no
+    # retry possible) takes two steps
+    out = refined_jit(rotor, speeds, start["eigenvalues"], start["modes"], ix, iy, 2 if traced else 1)
     if not traced:
+        out = _retry(rotor, speeds, out, ix, iy)
         out = _fallback(rotor, speeds, out, start["modes"], ix, iy)
     out["speeds"] = speeds
     out["mac_min"] = start["mac_min"]
