@@ -9,9 +9,14 @@ from .speed import ConstantSpeed, LinearRamp, SpeedFunction, as_profile, coast_d
 from .basis import transient_basis
 from .rk4 import RK4_LIMIT, highest_frequency
 from .transient import STATUS, TransientResult, transient
+# configuration of a transient: integrators, excitation, initial state, stored output
+from .solvers import RK4, Newmark
+from .forcing import BaseTerms, Forcing
+from .state import InitialState, SaveAt
 
 __all__ = ["check_elements", "element_forces", "gravity_load", "gravity_vector", "load_vector", "port_matrix",
            "Equilibrium", "bearing_tables", "static_equilibrium",
            "linearize_element", "linearized_bearings", "linearized_rotor", "with_bearings",
            "ConstantSpeed", "LinearRamp", "SpeedFunction", "as_profile", "coast_down", "run_up",
-           "transient_basis", "RK4_LIMIT", "highest_frequency", "STATUS", "TransientResult", "transient"]
+           "transient_basis", "RK4_LIMIT", "highest_frequency", "STATUS", "TransientResult", "transient",
+           "RK4", "Newmark", "BaseTerms", "Forcing", "InitialState", "SaveAt"]

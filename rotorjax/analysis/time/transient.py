@@ -57,10 +57,15 @@ from .equilibrium import static_equilibrium
 from .ports import (check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector, length_scale,
                     load_vector, port_matrix)
 from ..linear.unbalance import Unbalance, unbalance_load      # the forced-response module's unbalance (point or distributed)
+from .forcing import BaseTerms, Forcing
+from .solvers import RK4, Newmark
+from .state import InitialState, SaveAt
+from ._legacy import from_keywords
 from ...progress import as_progress
 
 __all__ = ["transient", "TransientResult", "transient_basis", "highest_frequency", "STATUS", "ConstantSpeed",
-           "LinearRamp", "SpeedFunction", "Unbalance", "run_up", "coast_down", "as_profile"]
+           "LinearRamp", "SpeedFunction", "Unbalance", "run_up", "coast_down", "as_profile", "Forcing", "BaseTerms",
+           "Newmark", "RK4", "SaveAt", "InitialState"]
 # ``Unbalance`` is :class:`rotorjax.analysis.linear.unbalance.Unbalance`, re-exported here
 
 STATUS = {0: "ok", 1: "diverged", 2: "clearance_exceeded"}
@@ -75,7 +80,7 @@ class TransientResult(HasResult):
     ----------
     t : (n_out,) times [s]
     q : (n_out, n_probe) displacements at the probes (all free DOFs when no probes were given)
-    v : (n_out, n_probe) velocities, or None (``store_velocity=False``)
+    v : (n_out, n_probe) velocities, or None (``SaveAt(velocity=False)``)
     forces : (n_out, n_elements, 2) force of each element on its node [N]
     displacements : (n_out, n_elements, 2) element (relative) displacements [m]
     speed, angle : (n_out,) reference speed [rad/s] and rotation angle [rad]
@@ -145,9 +150,9 @@ class TransientResult(HasResult):
         return self.q[:, self.column(node, dof)]
 
     def velocity(self, node, dof):
-        """(n_out,) velocity history of ``(node, dof)`` (needs ``store_velocity=True``)."""
+        """(n_out,) velocity history of ``(node, dof)`` (needs ``SaveAt(velocity=True)``)."""
         if self.v is None:
-            raise ValueError("TransientResult.velocity: run transient(..., store_velocity=True)")
+            raise ValueError("TransientResult.velocity: run transient(..., saveat=SaveAt(velocity=True))")
         return self.v[:, self.column(node, dof)]
 
     def orbit(self, node):
@@ -414,10 +419,8 @@ def output_grid(t, dt, substeps):
     return float(ta[0]), float(sp), int(ta.size), k
 
 
-def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, loads=None, force=None,
-              method="newmark", beta=0.25, gamma=0.5, dt=None, substeps=None, q0=None, v0=None, angle0=0.0,
-              basis=None, probes=None, store_velocity=False, checkpoint=True, newton_tol=1e-10, newton_maxiter=30,
-              max_displacement=None, check_dt=True, base=None, progress=None, throw=False):
+def transient(rotor, t, *, speed=0.0, elements=(), forcing=None, solver=None, saveat=None, initial=None,
+              basis=None, max_displacement=None, check_dt=True, progress=None, throw=False, **deprecated):
     """Transient response of a rotor with nonlinear force elements (module docstring).
 
     Parameters
@@ -426,51 +429,35 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
         Linear model (shaft, disks, linear bearings, supports).
     t : (n_out,) array
         Equally spaced output times [s] (may be traced, e.g. under ``vmap``;
-        then give ``substeps``). The state at ``t[0]`` is the initial state.
+        then give the solver's ``substeps``). The state at ``t[0]`` is the initial state.
     speed : float, callable or profile
         Reference speed [rad/s]: a number, ``f(t)``, :func:`run_up`, :func:`coast_down`, ...
     elements : sequence of force elements (:mod:`rotorjax.forces`)
-    unbalance : sequence of :class:`rotorjax.Unbalance` (point or distributed) or ``(node, me, phase)`` tuples
-    gravity : float or (2,), optional
-        ``g`` [m/s^2] along -y, or ``(gx, gy)``.
-    loads : list of (node, dof, value) or (n_dof,) array, optional
-        Constant loads [N, N m].
-    force : callable ``force(t) -> (n_dof,)``, optional
-        External force on the free DOFs (JAX-traceable; a new function object recompiles).
-    method : {'newmark', 'rk4'}
-    beta, gamma : float
-        Newmark parameters (average acceleration 1/4, 1/2 by default; ``beta > 0``, ``gamma >= 1/2``).
-    dt : float, optional
-        Largest integration step [s]; the step is the output spacing divided by
-        ``k = ceil(spacing / dt)``. Default: one step per output (or ``substeps``).
-    substeps : int, optional
-        Integration steps per output interval (instead of ``dt``).
-    q0, v0 : (n_dof,) arrays or 'equilibrium', optional
-        Initial displacement / velocity on the free DOFs (zero by default);
-        ``q0='equilibrium'`` starts from :func:`rotorjax.static_equilibrium`.
-    angle0 : float
-        Rotation angle at ``t[0]`` [rad].
+    forcing : :class:`Forcing`, optional
+        Unbalance, gravity, constant loads, a user force ``f(t)`` and moving-base terms (default: none).
+    solver : :class:`Newmark` or :class:`RK4`, optional
+        Integrator with its options and step (``dt`` or ``substeps``); default ``Newmark()``, average
+        acceleration, one step per output.
+    saveat : :class:`SaveAt`, optional
+        Stored DOFs (``probes``), velocities, reverse-mode checkpointing (default: every free DOF,
+        displacements only, checkpointed).
+    initial : :class:`InitialState`, optional
+        Initial displacement, velocity and shaft angle (default: rest at angle 0);
+        ``InitialState(q='equilibrium')`` starts from :func:`rotorjax.static_equilibrium`.
     basis : (n_dof, m) array, optional
         Reduction basis ``q = T z`` (e.g. :func:`transient_basis`).
-    probes : sequence of (node, dof), optional
-        DOFs to store (default: all free DOFs).
-    store_velocity : bool
-    checkpoint : bool
-        ``jax.checkpoint`` the outer scan body (bounded memory in reverse mode).
-    newton_tol, newton_maxiter :
-        Newmark's Newton iterations: stop when the update is below
-        ``newton_tol * (clearance + |d|)``.
     max_displacement : float, optional
         Element displacement [m] above which the run counts as diverged.
     check_dt : bool
         Refuse explicit steps beyond the stability limit (below).
-    base : (C_B, K_B0, K_B1) or (C_B, K_B0, K_B1, Cs, Ks, coef), optional
-        Added damping and stiffness ``K_B0 + W K_B1`` on the free DOFs (moving base; build it with
-        :func:`rotorjax.analysis.base.base_motion.base_transient`), plus optional time-varying terms
-        ``sum_i c_i(t) Cs[i]`` and ``sum_j k_j(t) Ks[j]`` with ``coef(t) -> (c, k)`` (a static callable; the
-        Newmark operator is then refactored every step). Not seen by ``q0='equilibrium'`` or the dt check.
     progress : None, True, 'text', 'tqdm' or a :mod:`rotorjax.progress` meter
         Report progress over the stored outputs (default None: silent, nothing traced).
+    throw : bool
+        Raise :class:`rotorjax.ResultError` on failure (outside jit).
+    **deprecated
+        The keywords of the previous release (``unbalance, gravity, loads, force, base, method, beta, gamma,
+        dt, substeps, newton_tol, newton_maxiter, probes, store_velocity, checkpoint, q0, v0, angle0``),
+        accepted with a DeprecationWarning and turned into the objects above (README changelog).
 
     Returns
     -------
@@ -479,9 +466,8 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
     Raises
     ------
     ValueError
-        Non-increasing or unequally spaced ``t``; unknown method; invalid
-        Newmark parameters; elements on fixed or missing DOFs; and, for
-        ``method='rk4'``, ``dt * w_max > 2.8`` with ``w_max`` the highest
+        Non-increasing or unequally spaced ``t``; invalid configuration objects; elements on fixed or missing
+        DOFs; and, for :class:`RK4`, ``dt * w_max > 2.8`` with ``w_max`` the highest
         undamped natural frequency of the (reduced) model with the elements
         linearised at the initial state (:func:`highest_frequency`); for
         Newmark with ``2 beta < gamma`` (conditionally stable),
@@ -492,11 +478,17 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
         ``status``/``result`` set (a status was always returned, so the default keeps it).
     """
     require_x64()
-    if method not in ("newmark", "rk4"):
-        raise ValueError(f"transient.method: use 'newmark' or 'rk4', got {method!r}")
-    t0, sp, n_out, k = output_grid(t, dt, substeps)
+    forcing, solver, saveat, initial = from_keywords("transient", deprecated, forcing, solver, saveat, initial)
+    for name, obj, cls in (("forcing", forcing, Forcing), ("solver", solver, (Newmark, RK4)),
+                           ("saveat", saveat, SaveAt), ("initial", initial, InitialState)):
+        if not isinstance(obj, cls):
+            want = " or ".join(c.__name__ for c in (cls if isinstance(cls, tuple) else (cls,)))
+            raise ValueError(f"transient.{name}: expected a {want}, got {type(obj).__name__}")
+    method = solver.method
+    t0, sp, n_out, k = output_grid(t, solver.dt, solver.substeps)
     elements = check_elements(rotor, elements)
-    unbalance = tuple(u if isinstance(u, Unbalance) else Unbalance(*u) for u in unbalance)
+    forcing = forcing.resolve(rotor)
+    unbalance, gravity, loads = forcing.unbalance, forcing.gravity, forcing.loads
     for i, u in enumerate(unbalance):
         if u.node is not None:
             rotor.dof_index(u.node, "x")
@@ -509,22 +501,18 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
             raise ValueError(f"transient.speed: must be non-negative (as in modal), got {speed!r}")
     if not _tracing(gravity, loads):
         finite("transient.gravity", gravity_vector(gravity))
-        finite("transient.loads", load_vector(rotor, loads))
+        finite("transient.loads", loads)
     prof = as_profile(speed)
-    if not _tracing(beta, gamma):
-        if not float(beta) > 0:
-            raise ValueError(f"transient.beta: must be positive (this Newmark form divides by beta), got {beta!r}")
-        if float(gamma) < 0.5:
-            raise ValueError(f"transient.gamma: must be >= 0.5 (smaller values are unstable), got {gamma!r}")
+    beta, gamma, newton_tol, max_iter = ((solver.beta, solver.gamma, solver.newton_tol, solver.max_iter)
+                                         if method == "newmark" else (0.25, 0.5, 1e-10, 30))
+    probes = saveat.probes
     if probes is None:
         probe_idx, labels = None, _dof_labels(rotor)
     else:
-        probes = tuple((int(n), str(d)) for n, d in probes)
         probe_idx = tuple(rotor.dof_index(n, d) for n, d in probes)
         labels = probes
-    if isinstance(q0, str):
-        if q0 != "equilibrium":
-            raise ValueError(f"transient.q0: an array or 'equilibrium', got {q0!r}")
+    q0, v0 = initial.q, initial.v
+    if initial.equilibrium:
         q0 = static_equilibrium(rotor, elements, prof.speed(t0), gravity, loads, t0).q
     q0 = jnp.zeros(rotor.n_dof) if q0 is None else jnp.asarray(q0, float)
     v0 = jnp.zeros(rotor.n_dof) if v0 is None else jnp.asarray(v0, float)
@@ -534,15 +522,14 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
         finite(f"transient.{nm}", x)
     h = sp / k
     inaccurate = False
-    explicit = method == "rk4" or (not _tracing(beta, gamma) and 2 * float(beta) < float(gamma))
-    if check_dt and explicit and not _tracing(rotor, elements, basis, q0, h, prof.speed(t0)):
+    if check_dt and solver.explicit and not _tracing(rotor, elements, basis, q0, h, prof.speed(t0)):
         wmax = highest_frequency(rotor, elements, float(prof.speed(t0)), basis, q0, t0)
         limit = RK4_LIMIT if method == "rk4" else 1.0 / np.sqrt(0.5 * float(gamma) - float(beta))
         if h * wmax > limit:
             raise ValueError(
                 f"transient.dt: dt = {h:.4g} s exceeds the {method} stability limit dt * w_max <= {limit:.3g} "
                 f"(highest natural frequency w_max = {wmax:.5g} rad/s, so dt <= {limit / wmax:.4g} s); use a "
-                "smaller dt, method='newmark' (average acceleration is unconditionally stable) or a reduced basis")
+                "smaller dt, Newmark() (average acceleration is unconditionally stable) or a reduced basis")
         if method == "rk4":       # the damped spectrum too (film damping): see rotorjax.analysis.time.rk4
             lam = linearised_eigenvalues(rotor, elements, float(prof.speed(t0)), basis, q0, v0, t0)
             doubt, worst, dt_ok = rk4_step_in_doubt(lam, h)
@@ -551,28 +538,29 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
                 warnings.warn(f"transient: RK4 step dt = {h:.4g} s is outside the stability region of the "
                               f"linearised mode lambda = {worst:.4g} 1/s (damping of the nonlinear elements "
                               f"included); the result may be inaccurate (result code inaccurate_step); use "
-                              f"dt <= {dt_ok:.4g} s or method='newmark'", ResultWarning, stacklevel=2)
+                              f"dt <= {dt_ok:.4g} s or Newmark()", ResultWarning, stacklevel=2)
     U = port_matrix(rotor, elements)
     gvec = gravity_vector(gravity)
     md = jnp.inf if max_displacement is None else jnp.asarray(max_displacement, float)
     # numbers as float64 arrays: a Python float put in by ``replace`` (weakly typed) would otherwise change the
     # compiled program's signature and recompile it
     bound = jax.tree_util.tree_map(_strong, tuple(e.bind(rotor) for e in elements))
-    base_coef = None
-    if base is not None and len(base) > 3:
-        base, base_coef = tuple(base[:5]), base[5]
-    pl = _plant_jit(rotor, unbalance, gvec, load_vector(rotor, loads), basis, StaticArray(U), base)
+    bt, base, base_coef = forcing.base, None, None
+    if bt is not None:
+        base = (bt.C, bt.K0, bt.K1) if not bt.varying else (bt.C, bt.K0, bt.K1, bt.Cs, bt.Ks)
+        base_coef = bt.coef
+    pl = _plant_jit(rotor, unbalance, gvec, loads, basis, StaticArray(U), base)
     meter = as_progress(progress)
     # traced (inside the caller's vmap or jit, e.g. a bifurcation sweep): the caller holds the bar, which the
     # callbacks of the compiled run advance; a bar opened here would close at trace time
     inner = _tracing((rotor, sp, q0, t0))
     bar = meter.start(n_out - 1, "transient") if not inner else as_progress(None).start(0)
-    obs, fin = _impl_jit(pl, rotor.bearings, bound, prof, unbalance, basis, q0, v0, jnp.asarray(angle0, float),
-                         jnp.asarray(t0, float), jnp.asarray(sp, float),
+    obs, fin = _impl_jit(pl, rotor.bearings, bound, prof, unbalance, basis, q0, v0,
+                         jnp.asarray(initial.angle, float), jnp.asarray(t0, float), jnp.asarray(sp, float),
                          jnp.asarray(beta, float), jnp.asarray(gamma, float), jnp.asarray(newton_tol, float), md,
                          method=method, k=int(k), n_out=int(n_out), probe_idx=probe_idx,
-                         store_velocity=bool(store_velocity), checkpoint=bool(checkpoint),
-                         newton_maxiter=int(newton_maxiter), force_fn=force, base_coef=base_coef,
+                         store_velocity=saveat.velocity, checkpoint=saveat.checkpoint,
+                         newton_maxiter=int(max_iter), force_fn=forcing.total_force(), base_coef=base_coef,
                          progress=meter if meter.enabled else None)
     if meter.enabled and not _tracing(fin):
         jax.block_until_ready(fin)
