@@ -31,7 +31,7 @@ from ._config import use_fast_cpu_compile
 from ._whirl import WHIRL_NAMES
 from . import analysis      # analyses are looked up on the package at call time (tests stub them there)
 from .analysis.time.speed import run_up
-from .analysis.time.transient import transient
+from .analysis.time.transient import Forcing, Newmark, SaveAt, transient
 from .io import is_ross_file, load_model, load_ross
 from .reduction import modal_basis
 from .units import from_rads, to_rads
@@ -332,8 +332,9 @@ def _cmd_transient(args):
         unb = standard_unbalances(rotor, w_max)
     t = np.linspace(0.0, float(args.duration), int(args.outputs))
     node = args.node if args.node is not None else (unb[0].node if unb else rotor.n_nodes // 2)
-    res = transient(rotor, t, speed=speed, unbalance=unb, substeps=args.substeps,
-                    probes=[(node, "x"), (node, "y")], gravity=args.gravity, progress=not args.quiet)
+    res = transient(rotor, t, speed=speed, forcing=Forcing(unbalance=unb, gravity=args.gravity),
+                    solver=Newmark(substeps=args.substeps), saveat=SaveAt(probes=[(node, "x"), (node, "y")]),
+                    progress=not args.quiet)
     if not res.ok:
         print(f"run stopped: {res.status_name} at t = {float(res.fail_time):.6g} s")
     x, y = (np.asarray(v) for v in res.orbit(node))

@@ -21,6 +21,9 @@ import jax.numpy as jnp
 
 from ._validate import grid
 from .progress import as_progress
+from ._deprecate import moved
+from .analysis.time._legacy import from_keywords
+from .analysis.time.state import SaveAt
 from .analysis.time.transient import transient
 
 __all__ = ["orbit", "window", "spectrum", "full_spectrum", "waterfall", "waterfall_grid", "poincare",
@@ -259,9 +262,9 @@ def poincare(result, probes=None, phase=0.0, start=None):
     return tk, qk, vk
 
 
-def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64, elements=(), unbalance=(),
-                gravity=None, loads=None, basis=None, method="newmark", q0=None, store_velocity=False, progress=None,
-                **kw):
+def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64, elements=(), forcing=None,
+                solver=None, initial=None, velocity=False, basis=None, max_displacement=None, progress=None,
+                **deprecated):
     """Bifurcation diagram: once-per-revolution samples at every speed of a grid, one ``vmap``.
 
     Each speed ``W`` runs ``n_rev`` revolutions on the time grid
@@ -275,11 +278,20 @@ def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64
     speeds : (n_s,) array [rad/s], positive
     probes : sequence of (node, dof)
     n_rev, n_keep, steps_per_rev : int
-    elements, unbalance, gravity, loads, basis, method, q0, store_velocity, **kw
-        Passed to :func:`rotorjax.transient` (``q0='equilibrium'`` is not
-        available here: give an array).
+    elements, forcing, basis, max_displacement :
+        As for :func:`rotorjax.transient`.
+    solver : :class:`rotorjax.Newmark` or :class:`rotorjax.RK4`, optional
+        Integrator and its options (default ``Newmark()``), without ``dt``/``substeps``: the step is one
+        ``steps_per_rev``-th of a revolution.
+    initial : :class:`rotorjax.InitialState`, optional
+        Initial state of every speed (``'equilibrium'`` is not available here: give ``q``).
+    velocity : bool
+        Also return the velocities at the samples.
     progress : None, True, 'text', 'tqdm' or a :mod:`rotorjax.progress` meter
         One bar over the revolutions of the sweep (all speeds run in lockstep in one ``vmap``); default silent.
+    **deprecated
+        The transient keywords of the previous release (``unbalance``, ``gravity``, ``loads``, ``method``,
+        ``q0``, ``store_velocity``, ...), accepted with a DeprecationWarning.
 
     Returns
     -------
@@ -287,19 +299,29 @@ def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64
         ``speeds`` (n_s,), ``samples`` (n_s, n_keep, n_probe), ``velocities``
         (or None), ``status`` (n_s,) and ``fail_time`` (n_s,).
     """
+    if "store_velocity" in deprecated:
+        moved("bifurcation", ["store_velocity"], "velocity=", stacklevel=3)
+        velocity = bool(deprecated.pop("store_velocity"))
+    forcing, solver, saved, initial = from_keywords("bifurcation", deprecated, forcing, solver, None, initial,
+                                                    skip=("dt", "substeps", "probes"))
+    if solver.dt is not None or solver.substeps is not None:
+        raise ValueError("bifurcation.solver: the step is set by steps_per_rev; give a solver without dt/substeps")
+    if initial.equilibrium:
+        raise ValueError("bifurcation.initial: 'equilibrium' is not available here; give the displacement q")
     sp = jnp.asarray(speeds, dtype=float)
     grid("bifurcation.speeds", speeds, strictly_positive=True)   # positive: one revolution sets the time grid
     if not 1 <= int(n_keep) <= int(n_rev):
         raise ValueError(f"bifurcation.n_keep: between 1 and n_rev = {n_rev}, got {n_keep}")
     k = jnp.arange(int(n_rev) + 1, dtype=float)
     meter = as_progress(progress)
+    solver = solver.replace(substeps=int(steps_per_rev))
+    saveat = SaveAt(probes=probes, velocity=velocity, checkpoint=saved.checkpoint)
 
     def one(w):
-        res = transient(rotor, 2 * jnp.pi * k / w, speed=w, elements=elements, unbalance=unbalance, gravity=gravity,
-                        loads=loads, basis=basis, method=method, q0=q0, substeps=int(steps_per_rev), probes=probes,
-                        store_velocity=store_velocity, check_dt=False, progress=meter if meter.enabled else None,
-                        **kw)
-        return res.q[-int(n_keep):], (res.v[-int(n_keep):] if store_velocity else None), res.status, res.fail_time
+        res = transient(rotor, 2 * jnp.pi * k / w, speed=w, elements=elements, forcing=forcing, solver=solver,
+                        saveat=saveat, initial=initial, basis=basis, max_displacement=max_displacement,
+                        check_dt=False, progress=meter if meter.enabled else None)
+        return res.q[-int(n_keep):], (res.v[-int(n_keep):] if velocity else None), res.status, res.fail_time
 
     with meter.start(int(n_rev), "bifurcation"):
         q, v, st, ft = jax.vmap(one)(sp)       # the engine's jit is reused (cached per configuration)

@@ -60,7 +60,8 @@ geometric stiffness (needs the thrust-bearing position), the tilt of gravity wit
 and torsional DOFs. Nodal point masses must be ``diag(m, m, Id, Id)``.
 
 Transient (:func:`base_transient`): ``f_B(t)`` (histories interpolated linearly, current ``w(t), wd(t)``
-and speed) goes through ``transient(force=)``, the added matrices through its ``base=`` argument. For a
+and speed) and the added matrices go to :func:`rotorjax.transient` as the :class:`rotorjax.BaseTerms` of its
+``Forcing``. For a
 constant motion or a purely translational record they are constant (the Newmark operator is factorised
 once). For a sampled base *rotation* they follow ``w(t), wd(t)``: ``C_B, K_B`` are written as fixed terms
 (``wz Cs``, ``wz^2, wy^2, wx^2, wx wy, wdz, Omega wz`` times ``Ks``; :func:`_terms`) whose coefficients the
@@ -78,7 +79,7 @@ import jax.numpy as jnp
 
 from ..._config import require_x64
 from ..._pytree import StaticArray, pytree_dataclass
-from ..._results import RESULTS, ResultError, message
+from ..._results import RESULTS, ResultError, check_result, message
 from ..._validate import check_array, finite, grid, positive, show
 from ...model.assembly import _index_maps, assemble, assemble_parts
 from ...model.rotor import Rotor
@@ -90,7 +91,8 @@ from ..linear._modes import modal_core, modal_quantities
 from ..time.ports import gravity_load, load_vector
 from ..time.rk4 import RK4_LIMIT, highest_frequency
 from ..time.transient import output_grid, as_profile, transient
-from ..linear.unbalance import Unbalance
+from ..time.forcing import BaseTerms, Forcing
+from ..time._legacy import from_keywords
 
 __all__ = ["BaseMotion", "base_motion_matrices", "base_motion_load", "base_motion_force", "base_transient",
            "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "TABLE3", "G0"]
@@ -324,7 +326,7 @@ def base_motion_load(rotor, accel, omega=_Z3, omega_dot=_Z3, speed=0.0, origin=0
 
 # ------------------------------------------------------------------------------------------------ transient
 def base_motion_force(rotor, motion, speed=0.0, origin=0.0):
-    """``force(t) -> f_B(t)`` on the free DOFs for ``rotorjax.transient(force=)``: the interpolated
+    """``force(t) -> f_B(t)`` on the free DOFs for ``rotorjax.Forcing(force=)``: the interpolated
     ``a(t), w(t), wd(t)`` of ``motion`` and the speed of the profile ``speed`` (number, callable or profile).
     The added matrices are not included (:func:`base_transient` adds them)."""
     _check(rotor, motion, "base_motion_force")
@@ -337,16 +339,17 @@ def base_motion_force(rotor, motion, speed=0.0, origin=0.0):
     return force
 
 
-# transient() options that set the program's structure (static arguments of the compiled base transient);
-# every other option (numbers, arrays, elements, unbalances) is traced, so new values reuse the program.
-_STATIC_OPTS = ("method", "probes", "store_velocity", "checkpoint", "newton_maxiter", "check_dt", "force")
-
-
-def _base_transient_impl(rotor, t, motion, prof, origin, omega_ref, opts, *, k, equilibrium, static, varying):
-    """Traced body of :func:`base_transient`: the base-motion data are arguments, so one compiled program
-    serves every call of the same structure (the force closure below is rebuilt only when this traces)."""
-    static = dict(static)
+def _base_transient_impl(rotor, t, motion, prof, origin, omega_ref, elements, forcing, solver, saveat, initial,
+                         basis, max_disp, *, equilibrium, varying):
+    """Traced body of :func:`base_transient`: the base-motion data and the configuration objects are arguments,
+    so one compiled program serves every call of the same structure (the base load closure is rebuilt only
+    when this traces)."""
     P, fr = _parts(rotor, origin), _index_maps(rotor.topology)["free"]
+
+    def load(tt):
+        a, wt, wdt = motion.at(tt)
+        return _load(P, a, wt, wdt, prof.speed(tt))[fr]
+
     if varying:               # matrices follow w(t), wd(t): every term with its coefficient at each step
         Cs, Ks = (X[:, fr][:, :, fr] for X in _terms(P))
         n = fr.size
@@ -356,103 +359,96 @@ def _base_transient_impl(rotor, t, motion, prof, origin, omega_ref, opts, *, k, 
             _, wt, wdt = motion.at(tt)
             return _coefficients(wt, wdt, prof.speed(tt))
 
-        base = (zero, zero, zero, Cs, Ks, coef)
+        terms = BaseTerms(zero, zero, zero, Cs=Cs, Ks=Ks, coef=coef, force=load)
         C, K0, K1 = _mats_impl(rotor, *motion.at(t[0])[1:], origin, P)     # for the initial equilibrium
     else:
         w, wd = motion.mean()[1:] if omega_ref is None else (omega_ref[0], omega_ref[1])
         C, K0, K1 = _mats_impl(rotor, w, wd, origin, P)
-        base = (C, K0, K1)
-    user = static.pop("force", None)
-
-    def force(tt):
-        a, wt, wdt = motion.at(tt)
-        f = _load(P, a, wt, wdt, prof.speed(tt))[fr]
-        return f if user is None else f + jnp.asarray(user(tt), float)
-
+        terms = BaseTerms(C, K0, K1, force=load)
+    forcing = forcing.replace(base=terms)
     if equilibrium:
         t0 = t[0]
         W0 = prof.speed(t0)
         s = assemble(rotor, W0)
-        f = force(t0) + gravity_load(rotor, s.M, opts.get("gravity")) + load_vector(rotor, opts.get("loads"))
-        opts = dict(opts, q0=jnp.linalg.solve(s.K + K0 + W0 * K1, f))
-    return transient(rotor, t, speed=prof, force=force, base=base, substeps=k, **opts, **static)
+        f = forcing.total_force()(t0) + gravity_load(rotor, s.M, forcing.gravity) + forcing.loads
+        initial = initial.replace(q=jnp.linalg.solve(s.K + K0 + W0 * K1, f), equilibrium=False)
+    return transient(rotor, t, speed=prof, elements=elements, forcing=forcing, solver=solver, saveat=saveat,
+                     initial=initial, basis=basis, max_displacement=max_disp, check_dt=False)
 
 
-def _check_dt(rotor, t, k, prof, method, static, opts):
+def _check_dt(rotor, t, k, prof, solver, elements, basis, q0):
     """The explicit-step stability check of :func:`rotorjax.transient` (skipped there under tracing): ``h w_max``
     against ``RK4_LIMIT`` or ``1 / sqrt(gamma / 2 - beta)``, ``w_max`` by :func:`highest_frequency`."""
     ta = np.asarray(t, float)
     h = (ta[-1] - ta[0]) / (ta.size - 1) / k
-    wmax = highest_frequency(rotor, opts.get("elements", ()), float(prof.speed(ta[0])), opts.get("basis"),
-                             opts.get("q0"), float(ta[0]))
-    limit = RK4_LIMIT if method == "rk4" else 1.0 / np.sqrt(0.5 * static.get("gamma", 0.5) - static.get("beta", 0.25))
+    wmax = highest_frequency(rotor, elements, float(prof.speed(ta[0])), basis, q0, float(ta[0]))
+    method = solver.method
+    limit = RK4_LIMIT if method == "rk4" else 1.0 / np.sqrt(0.5 * float(solver.gamma) - float(solver.beta))
     if h * wmax > limit:
         raise ValueError(f"base_transient.dt: dt = {h:.4g} s exceeds the {method} stability limit dt * w_max <= "
                          f"{limit:.3g} (w_max = {wmax:.5g} rad/s, so dt <= {limit / wmax:.4g} s); use a smaller dt "
-                         "or method='newmark'")
+                         "or Newmark()")
 
 
-_base_transient_jit = jax.jit(_base_transient_impl, static_argnames=("k", "equilibrium", "static", "varying"))
+_base_transient_jit = jax.jit(_base_transient_impl, static_argnames=("equilibrium", "varying"))
 
 
-def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, dt=None, substeps=None, **kwargs):
-    """Transient response on a moving base: :func:`rotorjax.transient` with ``force = f_B (+ force)`` and
-    ``base = (C_B, K_B0, K_B1)``.
+def base_transient(rotor, t, motion, *, speed=0.0, origin=0.0, omega_ref=None, elements=(), forcing=None,
+                   solver=None, saveat=None, initial=None, basis=None, max_displacement=None, check_dt=True,
+                   throw=False, **deprecated):
+    """Transient response on a moving base: :func:`rotorjax.transient` with the added matrices and load of the
+    base motion as :class:`rotorjax.BaseTerms` in its :class:`rotorjax.Forcing`.
 
-    ``rotor, t, speed, dt, substeps`` and ``**kwargs`` as for :func:`rotorjax.transient` (``q0='equilibrium'``:
-    the linear solve ``(K + K_B) q0 = f_B(t0) + f_g + f_c``, linear rotors only); ``motion`` a
+    ``rotor, t, speed, elements, forcing, solver, saveat, initial, basis, max_displacement, check_dt, throw`` as
+    for :func:`rotorjax.transient` (``forcing.base`` is set here; ``InitialState(q='equilibrium')``: the linear
+    solve ``(K + K_B) q0 = f_B(t0) + f_ext(t0) + f_g + f_c``, linear rotors only); ``motion`` a
     :class:`BaseMotion`; ``origin`` the axial coordinate [m] of the base reference point. The added
     matrices follow a sampled base rotation in time (module docstring); ``omega_ref = (omega, omega_dot)``,
-    shape (2, 3), freezes them at those rates instead (cheaper: one factorisation).
+    shape (2, 3), freezes them at those rates instead (cheaper: one factorisation). The keywords of the
+    previous release (``unbalance=``, ``dt=``, ``q0=``, ...) are accepted with a DeprecationWarning.
 
-    Compilation: rotor, times, motion, speed profile, origin, ``omega_ref`` and the numerical options are
-    traced arguments of one jitted program, so a second call that changes only numbers (another manoeuvre,
-    overload, speed, mass, ...) reuses it; new shapes, another number of steps per output, another
-    ``method``/``probes``/``force`` function, or a motion with/without history compile anew. ``beta, gamma``
-    given as Python numbers are static (validated by :func:`rotorjax.transient`); the explicit-step ``check_dt``
-    is made here, outside the trace.
+    Compilation: rotor, times, motion, speed profile, origin, ``omega_ref`` and the traced leaves of the
+    configuration objects (unbalance, gravity, loads, ``beta``, ``gamma``, tolerances, initial state) are
+    arguments of one jitted program, so a second call that changes only numbers (another manoeuvre,
+    overload, speed, mass, ...) reuses it; new shapes, another number of steps per output, another solver
+    type, ``max_iter``, ``SaveAt`` or ``force`` function, or a motion with/without history compile anew. The
+    explicit-step ``check_dt`` is made here, outside the trace.
     """
     require_x64()
     _check(rotor, motion, "base_transient")
+    forcing, solver, saveat, initial = from_keywords("base_transient", deprecated, forcing, solver, saveat,
+                                                     initial, skip=("base",))
+    if not isinstance(forcing, Forcing):
+        raise ValueError(f"base_transient.forcing: expected a Forcing, got {type(forcing).__name__}")
+    if forcing.base is not None:
+        raise ValueError("base_transient.forcing: base= is built here from the motion; give a Forcing without it")
     if omega_ref is not None:
         if not _tracing(omega_ref) and np.shape(omega_ref) != (2, 3):
             raise ValueError(f"base_transient.omega_ref: expected (omega, omega_dot), shape (2, 3), got "
                              f"{np.shape(omega_ref)}")
         omega_ref = jnp.asarray(check_array("base_transient.omega_ref", omega_ref), float)
-    _, _, _, k = output_grid(t, dt, substeps)
-    q0 = kwargs.get("q0")
-    equilibrium = isinstance(q0, str)
-    if equilibrium:
-        if q0 != "equilibrium":
-            raise ValueError(f"base_transient.q0: an array or 'equilibrium', got {q0!r}")
-        if kwargs.get("elements"):
-            raise ValueError("base_transient.q0: 'equilibrium' is for linear rotors; with force elements pass q0")
-        kwargs.pop("q0")
+    _, _, _, k = output_grid(t, solver.dt, solver.substeps)
+    equilibrium = initial.equilibrium
+    elements = tuple(elements)
+    if equilibrium and elements:
+        raise ValueError("base_transient.initial: 'equilibrium' is for linear rotors; with force elements pass q")
     prof = as_profile(speed)
-    static = {n: kwargs.pop(n) for n in _STATIC_OPTS if n in kwargs}
-    if "probes" in static and static["probes"] is not None:
-        static["probes"] = tuple((int(n), str(d)) for n, d in static["probes"])
-    for n in ("beta", "gamma"):        # Python numbers stay static so that transient() validates them
-        if isinstance(kwargs.get(n), (int, float)):
-            static[n] = float(kwargs.pop(n))
-    if "unbalance" in kwargs:          # (node, me, phase) tuples -> Unbalance (static node index)
-        kwargs["unbalance"] = tuple(u if isinstance(u, Unbalance) else Unbalance(*u) for u in kwargs["unbalance"])
-    if "elements" in kwargs:
-        kwargs["elements"] = tuple(kwargs["elements"])
-    if kwargs.get("loads") is not None:
-        kwargs["loads"] = load_vector(rotor, kwargs["loads"])
-    method = static.get("method", "newmark")
-    explicit = method == "rk4" or 2 * static.get("beta", 0.25) < static.get("gamma", 0.5)
-    if static.pop("check_dt", True) and explicit and not _tracing(rotor, t, speed, kwargs):
-        _check_dt(rotor, t, k, prof, method, static, kwargs)
+    forcing = forcing.resolve(rotor)          # loads as a vector (a traced argument of the compiled program)
+    if check_dt and solver.explicit and not _tracing(rotor, t, speed, elements, basis, initial):
+        _check_dt(rotor, t, k, prof, solver, elements, basis, initial.q)
     # a sampled base rotation gets time-varying added matrices (unless omega_ref freezes them); a constant or
     # purely translational motion keeps them constant (the Newmark operator is then factorised once)
     varying = (omega_ref is None and not motion.constant
                and (_tracing(motion.omega, motion.omega_dot)
                     or bool(np.any(np.asarray(motion.omega) != 0) or np.any(np.asarray(motion.omega_dot) != 0))))
-    return _base_transient_jit(rotor, jnp.asarray(t, float), motion, prof, jnp.asarray(origin, float), omega_ref,
-                               kwargs, k=int(k), equilibrium=equilibrium, static=tuple(sorted(static.items())),
-                               varying=varying)
+    res = _base_transient_jit(rotor, jnp.asarray(t, float), motion, prof, jnp.asarray(origin, float), omega_ref,
+                              elements, forcing, solver.replace(dt=None, substeps=int(k)), saveat, initial, basis,
+                              None if max_displacement is None else jnp.asarray(max_displacement, float),
+                              equilibrium=equilibrium, varying=varying)
+    if throw and not _tracing(res.status) and int(res.status) != 0:
+        check_result(res.result, "base_transient", when=f"t = {float(res.fail_time):.6g} s, element "
+                     f"{int(res.fail_element)}")
+    return res
 
 
 # ------------------------------------------------------------------------------------------------ manoeuvres

@@ -43,6 +43,7 @@ from ...model.disk import Disk
 from ...model.material import Material
 from ...model.rotor import Rotor
 from ...model.shaft import ShaftElement
+from ..time.state import SaveAt
 from .base_motion import BaseMotion, base_transient, G0
 from .ground_motion import kanai_tajimi
 
@@ -225,8 +226,9 @@ def bearing_response(rotor, result, bearings=None, clearance=None, offset=None):
     rotor : Rotor
         The model the transient ran on (linear bearings to ground or through supports).
     result : TransientResult
-        From :func:`rotorjax.transient` / :func:`base_transient` with ``store_velocity=True`` and the bearings'
-        x, y DOFs stored (``probes=None`` or probes including them; with a reduction basis ``q`` is physical).
+        From :func:`rotorjax.transient` / :func:`base_transient` with ``saveat=SaveAt(velocity=True)`` and the
+        bearings' x, y DOFs stored (``probes=None`` or probes including them; with a reduction basis ``q`` is
+        physical).
     bearings : sequence of int, optional
         Bearing indices (default all).
     clearance : float or (n_b,), optional
@@ -244,7 +246,7 @@ def bearing_response(rotor, result, bearings=None, clearance=None, offset=None):
     idx = _bearing_indices(rotor, bearings)
     clearance = _clearance("bearing_response.clearance", clearance, len(idx))
     if result.v is None:
-        raise ValueError("bearing_response.result: no velocities stored; run the transient with store_velocity=True")
+        raise ValueError("bearing_response.result: no velocities stored; run the transient with saveat=SaveAt(velocity=True)")
     q, v = np.asarray(result.q), np.asarray(result.v)
     U, V, F = [], [], []
     for i in idx:
@@ -364,7 +366,9 @@ def seismic_response(model, t, motion, speed=0.0, origin=0.0, bearings=None, cle
     require_x64()
     rotor, T, z0 = _model(model)
     _clearance("seismic_response.clearance", clearance, len(_bearing_indices(rotor, bearings)))
-    res = base_transient(rotor, t, motion, speed=speed, origin=origin - z0, basis=T, store_velocity=True, **kwargs)
+    saveat = kwargs.pop("saveat", None) or SaveAt()
+    res = base_transient(rotor, t, motion, speed=speed, origin=origin - z0, basis=T,
+                         saveat=saveat.replace(velocity=True), **kwargs)
     return bearing_response(rotor, res, bearings, clearance, offset)
 
 

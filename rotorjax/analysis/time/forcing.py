@@ -14,7 +14,7 @@ moving base, the added damping and stiffness of :mod:`rotorjax.analysis.base.bas
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -59,8 +59,8 @@ class BaseTerms(PyTree):
     K1: Leaf
     Cs: Leaf = None
     Ks: Leaf = None
-    coef: Callable[[Any], Any] | None = static_field(None)
-    force: Callable[[Any], Any] | None = static_field(None)
+    coef: Callable[[Any], Any] | None = static_field(default=None)
+    force: Callable[[Any], Any] | None = static_field(default=None)
 
     def __post_init__(self):
         if (self.coef is None) != (self.Cs is None and self.Ks is None):
@@ -103,10 +103,10 @@ class Forcing(PyTree):
         Added matrices and load of a moving base (:func:`rotorjax.base_transient` builds them).
     """
 
-    unbalance: tuple = ()
+    unbalance: Sequence[Any] = ()
     gravity: Leaf = None
     loads: Leaf = None
-    force: Callable[[Any], Any] | None = static_field(None)
+    force: Callable[[Any], Any] | None = static_field(default=None)
     base: BaseTerms | None = None
 
     def __post_init__(self):

@@ -59,21 +59,22 @@ class Newmark(PyTree):
     beta: Leaf = 0.25
     gamma: Leaf = 0.5
     newton_tol: Leaf = 1e-10
-    max_iter: int = static_field(30)
-    dt: float | None = static_field(None)
-    substeps: int | None = static_field(None)
+    max_iter: int = static_field(default=30)
+    dt: float | None = static_field(default=None)
+    substeps: int | None = static_field(default=None)
 
     #: name of the scheme in :attr:`rotorjax.TransientResult.method`
     method = "newmark"
 
     def __post_init__(self):
+        # numbers or stacks of numbers (a batch of solvers for vmap): every entry is checked
         if _concrete((self.beta, self.gamma)):
-            if not float(self.beta) > 0:
+            if not np.all(np.asarray(self.beta, dtype=float) > 0):
                 raise ValueError(f"Newmark.beta: must be positive (this Newmark form divides by beta), got "
                                  f"{self.beta!r}")
-            if float(self.gamma) < 0.5:
+            if not np.all(np.asarray(self.gamma, dtype=float) >= 0.5):
                 raise ValueError(f"Newmark.gamma: must be >= 0.5 (smaller values are unstable), got {self.gamma!r}")
-        if _concrete(self.newton_tol) and not float(self.newton_tol) > 0:
+        if _concrete(self.newton_tol) and not np.all(np.asarray(self.newton_tol, dtype=float) > 0):
             raise ValueError(f"Newmark.newton_tol: must be positive, got {self.newton_tol!r}")
         if isinstance(self.max_iter, bool) or int(self.max_iter) != self.max_iter or int(self.max_iter) < 1:
             raise ValueError(f"Newmark.max_iter: must be a positive integer, got {self.max_iter!r}")
@@ -87,7 +88,8 @@ class Newmark(PyTree):
     @property
     def explicit(self):
         """True when the rule is only conditionally stable (``2 beta < gamma``; False when traced)."""
-        return _concrete((self.beta, self.gamma)) and 2 * float(self.beta) < float(self.gamma)
+        return _concrete((self.beta, self.gamma)) and bool(np.any(2 * np.asarray(self.beta, dtype=float)
+                                                                  < np.asarray(self.gamma, dtype=float)))
 
 
 @pytree_dataclass
@@ -103,8 +105,8 @@ class RK4(PyTree):
         Integration steps per output interval (instead of ``dt``).
     """
 
-    dt: float | None = static_field(None)
-    substeps: int | None = static_field(None)
+    dt: float | None = static_field(default=None)
+    substeps: int | None = static_field(default=None)
 
     method = "rk4"
     explicit = True

@@ -6,6 +6,9 @@ the reverse-mode checkpointing are static (they set the shape of the outputs and
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any
+
 import jax
 
 from ..._pytree import Leaf, PyTree, pytree_dataclass, static_field
@@ -33,7 +36,7 @@ class InitialState(PyTree):
     q: Leaf = None
     v: Leaf = None
     angle: Leaf = 0.0
-    equilibrium: bool = static_field(False)
+    equilibrium: bool = static_field(default=False)
 
     def __post_init__(self):
         if isinstance(self.q, str):
@@ -66,9 +69,9 @@ class SaveAt(PyTree):
         interval of recomputed steps.
     """
 
-    probes: tuple | None = static_field(None)
-    velocity: bool = static_field(False)
-    checkpoint: bool = static_field(True)
+    probes: Sequence[Any] | None = static_field(default=None)
+    velocity: bool = static_field(default=False)
+    checkpoint: bool = static_field(default=True)
 
     def __post_init__(self):
         if self.probes is not None:

@@ -503,8 +503,9 @@ def transient(rotor, t, *, speed=0.0, elements=(), forcing=None, solver=None, sa
         finite("transient.gravity", gravity_vector(gravity))
         finite("transient.loads", loads)
     prof = as_profile(speed)
-    beta, gamma, newton_tol, max_iter = ((solver.beta, solver.gamma, solver.newton_tol, solver.max_iter)
-                                         if method == "newmark" else (0.25, 0.5, 1e-10, 30))
+    # RK4 ignores the Newmark numbers (fixed placeholders keep one program signature)
+    nm = solver if isinstance(solver, Newmark) else Newmark()
+    beta, gamma, newton_tol, max_iter = nm.beta, nm.gamma, nm.newton_tol, nm.max_iter
     probes = saveat.probes
     if probes is None:
         probe_idx, labels = None, _dof_labels(rotor)
