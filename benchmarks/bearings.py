@@ -38,6 +38,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 jax.config.update("jax_enable_x64", True)
 
 import rotorjax as rj  # noqa: E402
+from rotorjax import Forcing, InitialState, SaveAt
 from rotorjax.analysis.time import static_equilibrium  # noqa: E402
 from rotorjax.analysis.time.transient import transient  # noqa: E402
 from rotorjax.forces import FiniteJournalBearing, axial_groove_pads, bearing_coefficients, film_surrogate  # noqa: E402
@@ -153,8 +154,8 @@ def transient_rate(n_steps, surrogate=False, reduced=False):
     basis = rj.transient_basis(rotor, 12, brg, speed=w) if reduced else None
 
     def run(n):
-        r = transient(rotor, np.arange(n + 1) * dt, speed=w, elements=brg, gravity=9.81, q0=q0, probes=[(20, "x")],
-                      basis=basis)
+        r = transient(rotor, np.arange(n + 1) * dt, speed=w, elements=brg, basis=basis, forcing=Forcing(gravity=9.81),
+                      saveat=SaveAt(probes=[(20, "x")]), initial=InitialState(q=q0))
         jax.block_until_ready(r.q)
         return r
     with COMPILE as ct:

@@ -86,7 +86,9 @@ def _worker(n_el, n_speeds, remesh):
         camp, rows["campbell"] = timed(lambda: rj.campbell(rotor, speeds, n_modes=min(12, rotor.n_dof)))
         _, rows["critical_speeds"] = timed(lambda: rj.critical_speeds(rotor, camp))
         _, rows["unbalance_response"] = timed(lambda: rj.unbalance_response(rotor, speeds, unb).response)
-        _, rows["transient"] = timed(lambda: rj.transient(rotor, t_out, speed=400.0, unbalance=unb, substeps=10).q)
+        _, rows["transient"] = timed(lambda: rj.transient(rotor, t_out, speed=400.0,
+                                                          forcing=rj.Forcing(unbalance=unb),
+                                                          solver=rj.Newmark(substeps=10)).q)
         return rotor, rows
 
     rotor, rows = one_size(n_el)

@@ -57,6 +57,7 @@ import jax.monitoring  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
 
 import rotorjax as rj  # noqa: E402
+from rotorjax import RK4, Forcing, Newmark, SaveAt  # noqa: E402
 from rotorjax.analysis.time import port_matrix  # noqa: E402
 from rotorjax.analysis.time.transient import Unbalance, transient, transient_basis  # noqa: E402
 from rotorjax.forces import SqueezeFilmDamper  # noqa: E402
@@ -191,11 +192,11 @@ def main(argv=None):
     print(f"rotor: {rotor.n_dof} DOFs; reduced: {T.shape[1]} coordinates; {steps} steps of {dt:g} s; "
           f"{n_out} stored outputs", flush=True)
     rows, res = [], {}
-    for name, kw in (("rotorjax full, Newmark", dict(method="newmark")),
-                     ("rotorjax reduced, Newmark", dict(method="newmark", basis=T)),
-                     ("rotorjax reduced, RK4", dict(method="rk4", basis=T))):
-        run = lambda: transient(rotor, t_out, speed=W, elements=sfds, unbalance=unb, substeps=args.every,  # noqa
-                                probes=probes, **kw)
+    for name, kw in (("rotorjax full, Newmark", dict(solver=Newmark(substeps=args.every))),
+                     ("rotorjax reduced, Newmark", dict(solver=Newmark(substeps=args.every), basis=T)),
+                     ("rotorjax reduced, RK4", dict(solver=RK4(substeps=args.every), basis=T))):
+        run = lambda: transient(rotor, t_out, speed=W, elements=sfds, # noqa
+                                **kw, forcing=Forcing(unbalance=unb), saveat=SaveAt(probes=probes))
         with COMPILE:
             r, first = wall(run)
         comp = COMPILE.total
@@ -207,7 +208,8 @@ def main(argv=None):
               flush=True)
     q_full = np.asarray(res["rotorjax full, Newmark"].q)
     # accuracy reference: the full model at a quarter of the step (Newmark is 2nd order: error / 16)
-    fine = transient(rotor, t_out, speed=W, elements=sfds, unbalance=unb, substeps=4 * args.every, probes=probes)
+    fine = transient(rotor, t_out, speed=W, elements=sfds, forcing=Forcing(unbalance=unb),
+                     solver=Newmark(substeps=4 * args.every), saveat=SaveAt(probes=probes))
     ref = np.asarray(fine.q)
     scr = run_scipy(rotor, sfds, unb, W, t_out, "DOP853", basis=T, rtol=1e-10, atol=1e-14)
     qsr = scr["q"][:, [rotor.dof_index(n, d) for n, d in probes]]
@@ -247,7 +249,7 @@ def main(argv=None):
                   flush=True)
     # bifurcation sweep: vmap vs sequential
     speeds = np.linspace(200.0, 800.0, args.sweep)
-    kw = dict(n_rev=60, n_keep=20, steps_per_rev=64, elements=sfds, unbalance=unb, basis=T)
+    kw = dict(n_rev=60, n_keep=20, steps_per_rev=64, elements=sfds, forcing=Forcing(unbalance=unb), basis=T)
     pr = [(dn[1], "x"), (dn[1], "y")]
     with COMPILE:
         _, first = wall(lambda: bifurcation(rotor, speeds, pr, **kw)["samples"])
@@ -258,8 +260,9 @@ def main(argv=None):
         out = []
         for w in speeds:
             k = np.arange(61, dtype=float)
-            r = transient(rotor, 2 * np.pi * k / w, speed=float(w), elements=sfds, unbalance=unb, basis=T,
-                          substeps=64, probes=pr, check_dt=False)
+            r = transient(rotor, 2 * np.pi * k / w, speed=float(w), elements=sfds, basis=T,
+                          check_dt=False, forcing=Forcing(unbalance=unb), solver=Newmark(substeps=64),
+                          saveat=SaveAt(probes=pr))
             out.append(r.q[-20:])
         return jnp.stack(out)
     with COMPILE:
@@ -281,8 +284,9 @@ def main(argv=None):
         tlv = min(wall(fl)[1] for _ in range(args.repeats))
 
         def seq_lin():
-            return jnp.stack([transient(lin, 2 * np.pi * np.arange(61.0) / w, speed=float(w), unbalance=unb, basis=Tl,
-                                        substeps=64, probes=pr, check_dt=False).q[-20:] for w in speeds])
+            return jnp.stack([transient(lin, 2 * np.pi * np.arange(61.0) / w, speed=float(w), basis=Tl,
+                                        check_dt=False, forcing=Forcing(unbalance=unb), solver=Newmark(substeps=64),
+                                        saveat=SaveAt(probes=pr)).q[-20:] for w in speeds])
         wall(seq_lin)
         tls = min(wall(seq_lin)[1] for _ in range(max(1, args.repeats - 1)))
         sw["linear"] = (tlv, tls)

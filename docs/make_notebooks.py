@@ -135,6 +135,7 @@ import rotorjax as rj
 from rotorjax.io import load_model
 from rotorjax.units import to_rads
 from rotorjax.analysis.time.transient import transient, run_up
+from rotorjax import Forcing, InitialState, Newmark, SaveAt
 from rotorjax.analysis.time import linearized_rotor, static_equilibrium
 from rotorjax.forces import ShortJournalBearing
 from rotorjax.plot import plot_time, plot_waterfall, plot_transient_orbit, plot_spectrum, plot_bifurcation
@@ -153,8 +154,8 @@ ringing at its natural frequency (about 13 Hz) long after, the horizontal band o
 from rotorjax.design.api684 import standard_unbalances
 unb = standard_unbalances(rotor, float(to_rads(4000.0, "rpm")))
 t = np.linspace(0.0, 2.0, 4001)
-ru = transient(rotor, t, speed=run_up(0.0, float(to_rads(4000.0, "rpm")), 2.0), unbalance=unb, substeps=4,
-               probes=[(3, "x"), (3, "y")], progress=True)
+ru = transient(rotor, t, speed=run_up(0.0, float(to_rads(4000.0, "rpm")), 2.0), forcing=Forcing(unbalance=unb),
+               solver=Newmark(substeps=4), saveat=SaveAt(probes=[(3, "x"), (3, "y")]), progress=True)
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4))
 plot_time(ru, ax=a1)
 sp, w, amp = waterfall(t, np.asarray(ru.displacement(3, "x")), np.asarray(ru.speed), 400, hop=100)
@@ -182,8 +183,10 @@ for fac in (0.8, 1.3):
     eq = static_equilibrium(stiff, journals, speed=w, gravity=9.81)
     q0 = np.asarray(eq.q).copy()
     q0[stiff.dof_index(2, "x")] += 1e-5
-    runs[fac] = transient(stiff, np.linspace(0.0, 0.6, 4001), speed=w, elements=journals, gravity=9.81, q0=q0,
-                          substeps=6, probes=[(0, "x"), (0, "y"), (2, "x"), (2, "y")])
+    runs[fac] = transient(stiff, np.linspace(0.0, 0.6, 4001), speed=w, elements=journals,
+                          forcing=Forcing(gravity=9.81), solver=Newmark(substeps=6),
+                          saveat=SaveAt(probes=[(0, "x"), (0, "y"), (2, "x"), (2, "y")]),
+                          initial=InitialState(q=q0))
 fig, axs = plt.subplots(1, 3, figsize=(15, 4.5))
 for a, fac in zip(axs[:2], (0.8, 1.3)):
     plot_transient_orbit(runs[fac], 0, ax=a, clearance=C)
@@ -205,7 +208,7 @@ eq = static_equilibrium(stiff, journals, speed=float(ws[0]), gravity=9.81)
 q0 = np.asarray(eq.q).copy()
 q0[stiff.dof_index(2, "x")] += 1e-5
 bif = bifurcation(stiff, ws, [(2, "x")], n_rev=150, n_keep=40, steps_per_rev=48, elements=journals,
-                  gravity=9.81, q0=q0)
+                  forcing=Forcing(gravity=9.81), initial=InitialState(q=q0))
 ax = plot_bifurcation(bif["speeds"], bif["samples"], unit="rad/s", status=bif["status"])
 ax.axvline(th.speed, color="0.5", ls=":")
 plt.show()

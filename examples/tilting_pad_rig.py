@@ -60,8 +60,9 @@ def run(pad=PAD, duration=0.5, per_rev=48, substeps=2):
     n_out = int(round(duration * SPEED / (2 * np.pi) * per_rev)) + 1
     t = np.linspace(0.0, (n_out - 1) * 2 * np.pi / SPEED / per_rev, n_out)
     probes = [(n, d) for n in (*BEARING_NODES, DISK_NODE) for d in ("x", "y")]
-    return rj.transient(rotor(), t, speed=SPEED, elements=bearings(pad), substeps=substeps, probes=probes,
-                        unbalance=[rj.Unbalance(node=DISK_NODE, amount=UNBALANCE)])
+    return rj.transient(rotor(), t, speed=SPEED, elements=bearings(pad),
+                        forcing=rj.Forcing(unbalance=[rj.Unbalance(node=DISK_NODE, amount=UNBALANCE)]),
+                        solver=rj.Newmark(substeps=substeps), saveat=rj.SaveAt(probes=probes))
 
 
 def main(argv=()):

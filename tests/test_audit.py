@@ -5,6 +5,7 @@ import jax
 import jax.numpy as jnp
 
 import rotorjax as rj
+from rotorjax import RK4, Forcing, InitialState, Newmark
 from rotorjax._results import RESULTS, ResultWarning
 from helpers import compressor
 
@@ -116,8 +117,9 @@ def test_rk4_flags_step_outside_damped_stability_region():
     assert not rk4_step_in_doubt(lam, 0.9 * dt_ok)[0]
     t = np.linspace(0.0, 2 * np.pi / W, 5)
     with pytest.warns(ResultWarning, match="inaccurate_step"):
-        res = rj.transient(r, t, speed=W, elements=jb, unbalance=[rj.Unbalance(3, 1e-3)], gravity=9.81,
-                           q0=q0, method="rk4", dt=dt)
+        res = rj.transient(r, t, speed=W, elements=jb,
+                           forcing=Forcing(unbalance=[rj.Unbalance(3, 1e-3)], gravity=9.81), solver=RK4(dt=dt),
+                           initial=InitialState(q=q0))
     assert res.ok and not res.successful and res.status_name == "inaccurate_step"
     assert int(res.result) == RESULTS.inaccurate_step
 
@@ -126,15 +128,16 @@ def test_rk4_flags_step_outside_damped_stability_region():
 def test_transient_inputs_checked_and_no_nan_after_clearance_at_start():
     r, jb = _journal_case()
     t = np.linspace(0.0, 1e-3, 3)
-    for kw, name in ((dict(speed=-10.0), "transient.speed"), (dict(gravity=np.nan), "transient.gravity"),
-                     (dict(q0=np.full(r.n_dof, np.nan)), "transient.q0"),
-                     (dict(loads=[(3, "x", np.inf)]), "transient.loads")):
+    for kw, name in ((dict(speed=-10.0), "transient.speed"),
+                     (dict(forcing=Forcing(gravity=np.nan)), "transient.gravity"),
+                     (dict(initial=InitialState(q=np.full(r.n_dof, np.nan))), "transient.q0"),
+                     (dict(forcing=Forcing(loads=[(3, "x", np.inf)])), "transient.loads")):
         with pytest.raises(ValueError, match=name.replace(".", r"\.")):
             rj.transient(r, t, elements=jb, **{"speed": 100.0, **kw})
     q0 = np.zeros(r.n_dof)
     q0[r.dof_index(0, "x")] = 2e-4                     # journal outside its 1e-4 m clearance at t = 0
-    for method in ("newmark", "rk4"):
-        res = rj.transient(r, t, speed=100.0, elements=jb, q0=q0, method=method, check_dt=False)
+    for solver in (Newmark(), RK4()):
+        res = rj.transient(r, t, speed=100.0, elements=jb, initial=InitialState(q=q0), solver=solver, check_dt=False)
         assert res.status_name == "clearance_exceeded" and float(res.fail_time) == 0.0
         assert np.all(np.isfinite(np.asarray(res.forces))) and np.all(np.isfinite(np.asarray(res.q)))
 

@@ -10,6 +10,7 @@ import jax.numpy as jnp
 import pytest
 
 import rotorjax as rj
+from rotorjax import Forcing, InitialState, Newmark
 from rotorjax.analysis.base import base_motion as bm
 from rotorjax.analysis.time import gravity_load, static_equilibrium
 from rotorjax.analysis.time.transient import transient
@@ -155,7 +156,7 @@ def test_translating_base_equals_equivalent_inertial_load_transient():
         a = jnp.stack([jnp.interp(tt, ts, acc[:, 0]), jnp.interp(tt, ts, acc[:, 1])])
         return gravity_load(R6, M, -a)
 
-    ref = transient(R6, t, speed=0.0, force=ref_force)
+    ref = transient(R6, t, speed=0.0, forcing=Forcing(force=ref_force))
     q, qr = np.asarray(res.q), np.asarray(ref.q)
     assert res.ok and np.max(np.abs(qr)) > 1e-7
     assert np.max(np.abs(q - qr)) < 1e-10 * np.max(np.abs(qr))
@@ -281,7 +282,8 @@ def test_base_transient_follows_a_time_varying_base_rotation():
     u, ut = spin_up_reference(t, m, Id, Ip, k, kr, Om, w0, e)
 
     def error(dt, **kw):
-        q = np.asarray(bm.base_transient(rotor, t, motion, speed=Om, dt=dt, q0=SPIN_Q0, v0=SPIN_V0, **kw).q)
+        q = np.asarray(bm.base_transient(rotor, t, motion, speed=Om, **kw, solver=Newmark(dt=dt),
+                                         initial=InitialState(q=SPIN_Q0, v=SPIN_V0)).q)
         return max(np.max(np.abs(q[:, 0] + 1j * q[:, 1] - u)) / np.max(np.abs(u)),
                    np.max(np.abs(q[:, 2] + 1j * q[:, 3] - ut)) / np.max(np.abs(ut)))
 
@@ -334,7 +336,7 @@ def test_seismic_base_rotation_transient_against_scipy():
     ts = np.linspace(0.0, 0.05, 2001)
     motion = bm.BaseMotion(t=ts, accel=np.zeros((ts.size, 3)),
                            omega=np.stack([eps * np.sin(nu * ts), 0 * ts, 0 * ts], axis=1))
-    res = bm.base_transient(rotor, t, motion, speed=Om, dt=1e-5)
+    res = bm.base_transient(rotor, t, motion, speed=Om, solver=Newmark(dt=1e-5))
 
     def rhs(tt, u):
         q, v = u[:4], u[4:]
@@ -428,9 +430,11 @@ def test_constant_manoeuvre_transient_stays_at_static_offset():
     motion = bm.manoeuvre("Synthetic", 10.0)
     q_s = np.asarray(bm.manoeuvre_static(R6, motion, speed=300.0))
     t = np.linspace(0.0, 0.05, 51)
-    res = bm.base_transient(R6, t, motion, speed=300.0, q0="equilibrium", substeps=4)
+    res = bm.base_transient(R6, t, motion, speed=300.0, solver=Newmark(substeps=4),
+                            initial=InitialState(q="equilibrium"))
     assert np.max(np.abs(np.asarray(res.q) - q_s[None])) < 1e-9 * np.max(np.abs(q_s))
-    bare = transient(R6, t, speed=300.0, force=bm.base_motion_force(R6, motion, 300.0), q0=q_s, substeps=4)
+    bare = transient(R6, t, speed=300.0, forcing=Forcing(force=bm.base_motion_force(R6, motion, 300.0)),
+                     solver=Newmark(substeps=4), initial=InitialState(q=q_s))
     assert np.max(np.abs(np.asarray(bare.q) - q_s[None])) > 1e-3 * np.max(np.abs(q_s))
 
 

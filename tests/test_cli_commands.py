@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from rotorjax.cli import main
+from rotorjax import Forcing, Newmark, SaveAt
 from rotorjax.io import load_model
 from rotorjax.units import to_rads
 
@@ -76,8 +77,9 @@ def test_transient_constant_speed_orbit_waterfall_and_progress(capsys, tmp_path)
     from rotorjax.analysis.time.transient import transient
     rotor = load_model(COMPRESSOR)
     t = np.linspace(0, 0.4, 401)
-    res = transient(rotor, t, speed=float(to_rads(3000.0, "rpm")), unbalance=[rj.Unbalance(node=3, amount=1e-4)],
-                    substeps=2, probes=[(3, "x"), (3, "y")])
+    res = transient(rotor, t, speed=float(to_rads(3000.0, "rpm")),
+                    forcing=Forcing(unbalance=[rj.Unbalance(node=3, amount=1e-4)]), solver=Newmark(substeps=2),
+                    saveat=SaveAt(probes=[(3, "x"), (3, "y")]))
     x = np.asarray(res.displacement(3, "x"))
     assert float(m.group(1)) == pytest.approx(1e6 * np.ptp(x[t >= 0.2]), rel=1e-3)
     assert main(argv[:-4] + ["--quiet"]) == 0

@@ -16,6 +16,7 @@ import pathlib
 import numpy as np
 
 from rotorjax.analysis.time.transient import Unbalance, transient
+from rotorjax import Forcing, InitialState, Newmark, SaveAt
 from rotorjax.forces import intershaft_ball_bearing
 from rotorjax.io import model_from_dict
 from rotorjax.signal import spectrum
@@ -46,8 +47,9 @@ def test_nonlinear_intershaft_bearing_produces_combination_tones():
     late = t >= 8 * period
     spectra = {}
     for name, r, el in (("linear", linear, ()), ("ball", rotor, (ball,))):
-        res = transient(r, t, speed=W1, elements=el, unbalance=UNB, gravity=9.81, q0="equilibrium", substeps=8,
-                        probes=[(14, "x")])
+        res = transient(r, t, speed=W1, elements=el, forcing=Forcing(unbalance=UNB, gravity=9.81),
+                        solver=Newmark(substeps=8), saveat=SaveAt(probes=[(14, "x")]),
+                        initial=InitialState(q="equilibrium"))
         assert res.status_name == "ok"
         spectra[name] = spectrum(np.asarray(res.q)[late][:-1, 0], t=t[late][:-1])
     (w, a_lin), (_, a_nl) = spectra["linear"], spectra["ball"]
@@ -86,8 +88,9 @@ def test_dual_rotor_on_squeeze_film_dampers_speed_sweep_by_vmap():
 
     def run(w):
         t = 2 * jnp.pi / w * jnp.arange(n_rev * per_rev + 1) / per_rev
-        r = transient(rotor, t, speed=w, elements=el, unbalance=UNB, gravity=9.81, q0=q0, substeps=4,
-                      probes=[(14, "x")], basis=T, check_dt=False)
+        r = transient(rotor, t, speed=w, elements=el, basis=T, check_dt=False,
+                      forcing=Forcing(unbalance=UNB, gravity=9.81), solver=Newmark(substeps=4),
+                      saveat=SaveAt(probes=[(14, "x")]), initial=InitialState(q=q0))
         return r.q[:, 0], r.status, jnp.max(jnp.hypot(r.displacements[..., 0], r.displacements[..., 1]), axis=0)
 
     speeds = jnp.array([300.0, 375.0, 450.0, 550.0])

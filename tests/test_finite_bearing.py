@@ -13,6 +13,7 @@ import jax.numpy as jnp
 import pytest
 
 import rotorjax as rj
+from rotorjax import Forcing, InitialState, Newmark, SaveAt
 from rotorjax.analysis.time import static_equilibrium
 from rotorjax.analysis.time.transient import transient
 from rotorjax.forces import FiniteJournalBearing, axial_groove_pads, bearing_coefficients
@@ -118,7 +119,8 @@ def test_rotor_on_two_finite_bearings_equilibrium_and_transient():
     q0 = np.asarray(eq.q).copy()
     q0[ix] += 2e-6
     t = np.linspace(0.0, 0.15, 301)
-    res = transient(rotor, t, speed=w, elements=brg, gravity=9.81, q0=q0, substeps=2, probes=[(2, "x"), (2, "y")])
+    res = transient(rotor, t, speed=w, elements=brg, forcing=Forcing(gravity=9.81), solver=Newmark(substeps=2),
+                    saveat=SaveAt(probes=[(2, "x"), (2, "y")]), initial=InitialState(q=q0))
     assert res.ok
     x = np.asarray(res.q[:, 0]) - float(eq.q[ix])
     assert np.abs(x[-20:]).max() < 0.15 * 2e-6
@@ -180,8 +182,8 @@ def _unbalance_orbit_error(rotor, brg, w, me):
     unb = [rj.Unbalance(2, me)]
     Q = np.asarray(rj.unbalance_response(lin, [w], unb).response)[0]
     t = np.linspace(0.0, 3 * 2 * np.pi / w, 3 * 64 + 1)
-    res = transient(rotor, t, speed=w, elements=brg, gravity=9.81, unbalance=unb, q0=np.asarray(eq.q) + Q.real,
-                    v0=np.real(1j * w * Q))
+    res = transient(rotor, t, speed=w, elements=brg, forcing=Forcing(unbalance=unb, gravity=9.81),
+                    initial=InitialState(q=np.asarray(eq.q) + Q.real, v=np.real(1j * w * Q)))
     assert res.ok
     ql = np.asarray(eq.q)[None] + np.real(Q[None] * np.exp(1j * w * np.asarray(res.t)[:, None]))
     qn = np.asarray(res.q)
@@ -267,8 +269,9 @@ def test_oil_whirl_onset_follows_linearised_threshold():
         eq = static_equilibrium(rotor, sb, speed=w, gravity=9.81)
         q0 = np.asarray(eq.q).copy()
         q0[ix] += 1e-6
-        res = transient(rotor, np.linspace(0.0, 0.2, 801), speed=w, elements=sb, gravity=9.81, q0=q0, substeps=2,
-                        probes=[(2, "x"), (2, "y")])
+        res = transient(rotor, np.linspace(0.0, 0.2, 801), speed=w, elements=sb, forcing=Forcing(gravity=9.81),
+                        solver=Newmark(substeps=2), saveat=SaveAt(probes=[(2, "x"), (2, "y")]),
+                        initial=InitialState(q=q0))
         assert res.ok
         x = np.asarray(res.q[:, 0]) - float(eq.q[ix])
         r = np.hypot(x, np.asarray(res.q[:, 1]) - float(eq.q[iy]))

@@ -12,6 +12,7 @@ import jax.numpy as jnp
 import pytest
 
 import rotorjax as rj
+from rotorjax import Forcing, InitialState, Newmark, SaveAt
 from rotorjax.analysis.time import (bearing_tables, linearized_rotor, static_equilibrium, with_bearings)
 from rotorjax.analysis.time.transient import transient
 from rotorjax.forces import (BallBearing, LinearBearingForce, ShortJournalBearing, SqueezeFilmDamper,
@@ -141,8 +142,9 @@ def test_journal_rotor_whirls_at_half_speed_above_threshold_and_decays_below():
         eq = static_equilibrium(ROTOR, JOURNALS, speed=w, gravity=9.81)
         q0 = np.asarray(eq.q).copy()
         q0[ROTOR.dof_index(2, "x")] += 1e-5
-        res = transient(ROTOR, np.linspace(0.0, 0.6, 4001), speed=w, elements=JOURNALS, gravity=9.81, q0=q0,
-                        substeps=6, probes=[(2, "x"), (2, "y")])
+        res = transient(ROTOR, np.linspace(0.0, 0.6, 4001), speed=w, elements=JOURNALS, forcing=Forcing(gravity=9.81),
+                        solver=Newmark(substeps=6), saveat=SaveAt(probes=[(2, "x"), (2, "y")]),
+                        initial=InitialState(q=q0))
         assert res.ok
         x = np.asarray(res.q[:, 0]) - float(eq.q[ROTOR.dof_index(2, "x")])
         out[fac] = (x, w, float(res.t[1] - res.t[0]), np.asarray(res.displacements))
@@ -222,8 +224,9 @@ def test_ball_bearing_varying_compliance_line():
     w = 150.0
     eq = static_equilibrium(ROTOR, bb, speed=w, gravity=9.81)
     np.testing.assert_allclose(np.asarray(eq.forces)[:, 1], float(ROTOR.mass) * 9.81 / 2, rtol=1e-9)
-    res = transient(ROTOR, np.linspace(0.0, 0.6, 6001), speed=w, elements=bb, gravity=9.81, q0=eq.q, substeps=5,
-                    probes=[(2, "x"), (2, "y")])
+    res = transient(ROTOR, np.linspace(0.0, 0.6, 6001), speed=w, elements=bb, forcing=Forcing(gravity=9.81),
+                    solver=Newmark(substeps=5), saveat=SaveAt(probes=[(2, "x"), (2, "y")]),
+                    initial=InitialState(q=eq.q))
     assert res.ok
     t, y = np.asarray(res.t), np.asarray(res.q[:, 1])
     seg = y[t > 0.3] - y[t > 0.3].mean()

@@ -9,6 +9,7 @@ import jax
 import pytest
 
 import rotorjax as rj
+from rotorjax import Forcing, InitialState, Newmark, SaveAt
 from rotorjax.analysis.time import linearize_element, static_equilibrium
 from rotorjax.analysis.time.transient import transient
 from rotorjax.analysis.linear.unbalance import Unbalance
@@ -51,7 +52,8 @@ def rotor():
 @pytest.fixture(scope="module")
 def clean(rotor):
     """Noise-free orbits from rest at the three speeds."""
-    return [np.asarray(transient(rotor, T, speed=w, unbalance=UNB, substeps=SUB, probes=PROBES).q) for w in SPEEDS]
+    return [np.asarray(transient(rotor, T, speed=w, forcing=Forcing(unbalance=UNB), solver=Newmark(substeps=SUB),
+                                 saveat=SaveAt(probes=PROBES)).q) for w in SPEEDS]
 
 
 def measurements(q_list, sigma=None):
@@ -127,8 +129,8 @@ def test_journal_bearing_orbits_give_its_linearised_coefficients(rotor):
     cases = ((Unbalance(2, me, 0.0), Unbalance(4, 0.0, 0.0)), (Unbalance(2, 0.0, 0.0), Unbalance(4, me, 1.5)))
     meas, amp = [], 0.0
     for ub in cases:
-        res = transient(meas_rotor, T, speed=w, unbalance=ub, elements=[jb], gravity=9.81, q0=eq.q, substeps=SUB,
-                        probes=PROBES)
+        res = transient(meas_rotor, T, speed=w, elements=[jb], forcing=Forcing(unbalance=ub, gravity=9.81),
+                        solver=Newmark(substeps=SUB), saveat=SaveAt(probes=PROBES), initial=InitialState(q=eq.q))
         assert res.ok
         dd = np.asarray(res.displacements)[:, 0] - d0
         amp = max(amp, float(np.max(np.hypot(dd[:, 0], dd[:, 1]))))
@@ -201,7 +203,8 @@ def from_static_deflection(rotor):
     rg = np.zeros(rotor.n_dof)
     rg[[rotor.dof_index(n, "y") for n in range(rotor.n_nodes)]] = -9.81
     qs = np.linalg.solve(np.asarray(s.K), np.asarray(s.M) @ rg)
-    q = transient(rotor, T, speed=250.0, unbalance=UNB, gravity=9.81, q0=qs, substeps=SUB, probes=PROBES).q
+    q = transient(rotor, T, speed=250.0, forcing=Forcing(unbalance=UNB, gravity=9.81), solver=Newmark(substeps=SUB),
+                  saveat=SaveAt(probes=PROBES), initial=InitialState(q=qs)).q
     m = OrbitMeasurement(t=T, speed=250.0, unbalances=UNB, probes=PROBES, values=np.asarray(q), sigma=1e-6,
                          gravity=9.81, t_skip=SKIP)
     return m, jax.jit(jax.value_and_grad(lambda k, model: loss_kxy(k, model, [m])))

@@ -19,6 +19,7 @@ import jax.numpy as jnp
 import pytest
 
 from rotorjax.analysis.base import base_motion as bm
+from rotorjax import BaseTerms, Forcing, InitialState, Newmark, SaveAt
 from rotorjax.analysis.time import static_equilibrium
 from rotorjax.analysis.time.transient import Unbalance, transient
 from rotorjax.forces import intershaft_ball_bearing
@@ -44,9 +45,9 @@ def test_second_base_transient_call_reuses_the_compiled_program():
     """Two base_transient calls on the rig that differ only in numbers (hovering 10 g at 300 rad/s, then
     rolling 20 g at 400 rad/s, start at rest) leave the compiled-program cache of base_transient at the same
     size, and the second result equals rotorjax.transient with the constant manoeuvre load as loads= and the
-    added matrices as base= (constant motion and speed: f_B is constant), to 1e-10 relative."""
+    added matrices as BaseTerms (constant motion and speed: f_B is constant), to 1e-10 relative."""
     t = np.linspace(0.0, 0.01, 41)
-    kw = dict(substeps=2, probes=[(DISK3, "x"), (DISK3, "y")])
+    kw = dict(solver=Newmark(substeps=2), saveat=SaveAt(probes=[(DISK3, "x"), (DISK3, "y")]))
     bm.base_transient(RIG, t, bm.manoeuvre("Hovering", 10.0), speed=300.0, **kw)
     n_cache = bm._base_transient_jit._cache_size()
     motion = bm.manoeuvre("Rolling", 20.0)
@@ -55,7 +56,7 @@ def test_second_base_transient_call_reuses_the_compiled_program():
     C, K = bm.base_motion_matrices(RIG, motion.omega, speed=0.0)
     K1 = (bm.base_motion_matrices(RIG, motion.omega, speed=1.0)[1] - K)
     f = bm.base_motion_load(RIG, motion.accel, motion.omega, speed=400.0)
-    ref = transient(RIG, t, speed=400.0, loads=f, base=(C, K, K1), **kw)
+    ref = transient(RIG, t, speed=400.0, **kw, forcing=Forcing(loads=f, base=BaseTerms(C, K, K1)))
     q, qr = np.asarray(res.q), np.asarray(ref.q)
     assert np.max(np.abs(q - qr)) < 1e-10 * np.max(np.abs(qr))
     assert np.max(np.abs(qr)) > 1e-5                 # a real response (about 0.2 mm), not zeros
@@ -110,8 +111,9 @@ def rig_waterfall(motion, speeds, n_rev=24, per_rev=16, substeps=4):
 
     def one(w):
         t = 2 * jnp.pi * k / (w * per_rev)
-        res = bm.base_transient(RIG, t, motion, speed=w, unbalance=RIG_UNB, q0="equilibrium", substeps=substeps,
-                                probes=[(DISK3, "x")])
+        res = bm.base_transient(RIG, t, motion, speed=w, forcing=Forcing(unbalance=RIG_UNB),
+                                solver=Newmark(substeps=substeps), saveat=SaveAt(probes=[(DISK3, "x")]),
+                                initial=InitialState(q="equilibrium"))
         return t, res.q[:, 0]
 
     t, x = jax.vmap(one)(jnp.asarray(speeds, float))
@@ -177,8 +179,10 @@ def dual_run(ratio, motion, ball=True, n_periods=8):
     t = np.arange(n_periods * 256 + 1) * PERIOD / 256
     late = t >= 0.5 * n_periods * PERIOD
     q0 = static_equilibrium(rotor, el, W1, 9.81, bm.base_motion_load(rotor, motion.accel, motion.omega, speed=W1)).q
-    res = bm.base_transient(rotor, t, motion, speed=W1, elements=el, unbalance=DUAL_UNB, gravity=9.81, q0=q0,
-                            substeps=8, probes=[(14, "x"), (6, "x"), (6, "y"), (15, "x"), (15, "y")])
+    res = bm.base_transient(rotor, t, motion, speed=W1, elements=el, forcing=Forcing(unbalance=DUAL_UNB, gravity=9.81),
+                            solver=Newmark(substeps=8),
+                            saveat=SaveAt(probes=[(14, "x"), (6, "x"), (6, "y"), (15, "x"), (15, "y")]),
+                            initial=InitialState(q=q0))
     q = np.asarray(res.q)[late][:-1]
     w, a = spectrum(q[:, 0], t=t[late][:-1])
     return w, a, (q[:, 1:3] - q[:, 3:5]).mean(axis=0), res.status_name

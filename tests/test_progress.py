@@ -9,6 +9,7 @@ import jax.numpy as jnp
 import pytest
 
 from rotorjax.analysis.time.transient import transient
+from rotorjax import Forcing, InitialState
 from rotorjax.progress import NoProgress, TextProgress, TqdmProgress, as_progress
 
 from helpers import compressor
@@ -20,7 +21,8 @@ T = np.linspace(0.0, 0.05, 41)
 def _jaxpr_text(progress):
     # concrete inputs: a traced q0 would add the run-time input check of traced values
     # (rotorjax._validate.error_if, one debug callback outside the scan), which is not the meter's
-    f = lambda: transient(R, T, speed=300.0, q0=jnp.zeros(R.n_dof), progress=progress).q      # noqa: E731
+    f = lambda: transient(R, T, speed=300.0, progress=progress,
+                          initial=InitialState(q=jnp.zeros(R.n_dof))).q      # noqa: E731
     return str(jax.make_jaxpr(f)())
 
 
@@ -34,10 +36,11 @@ def test_no_progress_traces_no_callback_and_text_progress_does():
 
 
 def test_text_progress_reports_from_inside_the_scan_and_results_are_unchanged():
-    ref = transient(R, T, speed=300.0, unbalance=[(2, 1e-4, 0.0)])
+    ref = transient(R, T, speed=300.0, forcing=Forcing(unbalance=[(2, 1e-4, 0.0)]))
     err = io.StringIO()
     with contextlib.redirect_stderr(err):
-        res = transient(R, T, speed=300.0, unbalance=[(2, 1e-4, 0.0)], progress=TextProgress(updates=4))
+        res = transient(R, T, speed=300.0, progress=TextProgress(updates=4),
+                        forcing=Forcing(unbalance=[(2, 1e-4, 0.0)]))
     text = err.getvalue()
     # 40 output intervals, stride 10: reports at 10, 20, 30, 40 (order of debug callbacks is not guaranteed)
     reported = sorted(int(s.split()[0].split("/")[0]) for s in text.split("%")[1:])
@@ -93,7 +96,8 @@ def test_least_squares_reports_loss_and_gradient_norm_per_iteration():
 
 def test_bifurcation_sweep_reports_one_bar_over_its_revolutions():
     from rotorjax.signal import bifurcation
-    kw = dict(n_rev=4, n_keep=2, steps_per_rev=8, unbalance=[(2, 1e-4, 0.0)], q0=np.zeros(R.n_dof))
+    kw = dict(n_rev=4, n_keep=2, steps_per_rev=8, forcing=Forcing(unbalance=[(2, 1e-4, 0.0)]),
+              initial=InitialState(q=np.zeros(R.n_dof)))
     ref = bifurcation(R, [250.0, 300.0], [(2, "x")], **kw)
     err = io.StringIO()
     with contextlib.redirect_stderr(err):

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 import rotorjax as rj
+from rotorjax import Forcing, Newmark, SaveAt
 from rotorjax.io import load_model
 from rotorjax.model import add_bearings
 
@@ -258,8 +259,9 @@ def test_case5_transient_settles_to_harmonic_response(case5):
     h = rj.harmonic_response(nocross, CASE5_SPEED, 100.0, CASE5_FORCE)
     i = nocross.dof_index(4, "x")
     t = np.linspace(0.0, 0.4, 801)
-    tr = rj.transient(nocross, t, speed=CASE5_SPEED, substeps=4, probes=[(0, "x"), (4, "x")],
-                      force=lambda s: jnp.zeros(nocross.n_dof).at[i].set(1e4 * jnp.sin(100.0 * s)))
+    tr = rj.transient(nocross, t, speed=CASE5_SPEED,
+                      forcing=Forcing(force=lambda s: jnp.zeros(nocross.n_dof).at[i].set(1e4 * jnp.sin(100.0 * s))),
+                      solver=Newmark(substeps=4), saveat=SaveAt(probes=[(0, "x"), (4, "x")]))
     assert tr.ok
     q = np.asarray(tr.q)
     for j, node in enumerate((0, 4)):

@@ -6,6 +6,7 @@ import jax.numpy as jnp
 import pytest
 
 import rotorjax as rj
+from rotorjax import Newmark
 from rotorjax.analysis.base import seismic as S
 from rotorjax.analysis.base.base_motion import BaseMotion
 
@@ -50,7 +51,7 @@ def test_reactions_balance_slow_base_acceleration(which):
     A = np.array([3.0, -1.5, 0.0])
     acc = np.outer(0.5 * (1.0 - np.cos(2.0 * t)), A)
     r = S.seismic_response(RIGID if which == "rigid" else BEAM, t, BaseMotion(t=t, accel=acc), speed=W,
-                           origin=ORIGIN, substeps=2)
+                           origin=ORIGIN, solver=Newmark(substeps=2))
     total = r.reaction.sum(axis=1)
     m = 24000.0 + 5000.0
     err = np.max(np.abs(total - m * acc[:, :2])) / (m * np.max(np.abs(A)))
@@ -134,7 +135,7 @@ def test_bad_input():
     with pytest.raises(ValueError, match="expected one clearance per bearing"):
         S.seismic_response(BEAM, t, mo, clearance=[1e-4, 1e-4, 1e-4])
     res = rj.transient(BEAM, t)
-    with pytest.raises(ValueError, match="store_velocity=True"):
+    with pytest.raises(ValueError, match=r"saveat=SaveAt\(velocity=True\)"):
         S.bearing_response(BEAM, res)
     with pytest.raises(ValueError, match="needs the bearing clearances"):
         S.SeismicResult(t=t, displacement=np.zeros((11, 1, 2)), velocity=None, reaction=None).min_film

@@ -13,6 +13,7 @@ import scipy.integrate
 import scipy.linalg
 
 import rotorjax as rj
+from rotorjax import Forcing, InitialState, Newmark, RK4, SaveAt
 from rotorjax.analysis.time.transient import Unbalance, run_up, transient, transient_basis
 from rotorjax.forces import SqueezeFilmDamper
 
@@ -46,8 +47,8 @@ def test_steady_state_equals_harmonic_unbalance_response():
     Fe = np.zeros(n, complex)
     Fe[R6.dof_index(4, "x")] = 50.0
     Qu, Qe = harmonic(R6, W, Fu, W), harmonic(R6, W, Fe, 150.0)
-    res = transient(R6, np.linspace(0.0, 6.0, 2001), speed=W, unbalance=[Unbalance(UNB_NODE, me)], force=ext_force,
-                    substeps=60)
+    res = transient(R6, np.linspace(0.0, 6.0, 2001), speed=W,
+                    forcing=Forcing(unbalance=[Unbalance(UNB_NODE, me)], force=ext_force), solver=Newmark(substeps=60))
     assert res.ok and float(res.dt) == pytest.approx(5e-5)
     t = np.asarray(res.t)
     qh = np.real(Qu[None] * np.exp(1j * W * t[:, None]) + Qe[None] * np.exp(1j * 150.0 * t[:, None]))
@@ -63,8 +64,9 @@ def test_energy_conserved_and_static_load_with_average_acceleration():
     und = R6.with_bearing(0, cxx=0.0, cyy=0.0).with_bearing(1, cxx=0.0, cyy=0.0)
     T = np.asarray(rj.modal_basis(und, 6))
     q0 = 1e-4 * (T[:, 0] + T[:, 3])
-    kw = dict(speed=W, unbalance=[Unbalance(UNB_NODE, 0.0)], substeps=60, store_velocity=True)
-    res = transient(und, np.linspace(0.0, 0.6, 2001), q0=q0, **kw)
+    kw = dict(speed=W, saveat=SaveAt(velocity=True))
+    res = transient(und, np.linspace(0.0, 0.6, 2001), forcing=Forcing(unbalance=[Unbalance(UNB_NODE, 0.0)]),
+                    solver=Newmark(substeps=60), initial=InitialState(q=q0), **kw)
     s = rj.assemble(und, W)
     M, K = np.asarray(s.M), np.asarray(s.K)
     q, v = np.asarray(res.q), np.asarray(res.v)
@@ -73,8 +75,9 @@ def test_energy_conserved_and_static_load_with_average_acceleration():
     # gravity (y down) and 200 N along x at node 3
     # gamma = 0.6, beta = (gamma + 1/2)^2 / 4: unconditionally stable with numerical damping of the lightly
     # damped high modes, which would otherwise still ring at 6 s
-    res = transient(R6, np.linspace(0.0, 6.0, 2001), gravity=9.81, loads=[(3, "x", 200.0)], beta=0.3025, gamma=0.6,
-                    **kw)
+    res = transient(R6, np.linspace(0.0, 6.0, 2001), **kw,
+                    forcing=Forcing(unbalance=[Unbalance(UNB_NODE, 0.0)], gravity=9.81, loads=[(3, "x", 200.0)]),
+                    solver=Newmark(beta=0.3025, gamma=0.6, substeps=60))
     s = rj.assemble(R6, W)
     rg = np.zeros(R6.n_dof)
     rg[[R6.dof_index(k, "y") for k in range(R6.n_nodes)]] = -9.81
@@ -109,7 +112,8 @@ def test_convergence_order(reduced, method, slope):
     r, T, q0, ref = reduced
     hs, errs = [], []
     for k in (20, 40, 80):
-        res = transient(r, np.linspace(0.0, 0.02, 11), speed=200.0, q0=q0, basis=T, substeps=k, method=method)
+        solver = RK4(substeps=k) if method == "rk4" else Newmark(substeps=k)
+        res = transient(r, np.linspace(0.0, 0.02, 11), speed=200.0, basis=T, solver=solver, initial=InitialState(q=q0))
         hs.append(float(res.dt))
         errs.append(np.max(np.abs(np.asarray(res.q_final) - ref)) / np.max(np.abs(ref)))
     fit = np.polyfit(np.log(hs), np.log(errs), 1)[0]
@@ -126,7 +130,8 @@ def test_run_up_matches_scipy_with_angular_acceleration():
     me, ph, a = 1e-4, 0.3, 800.0
     probes = [(UNB_NODE, "x"), (UNB_NODE, "y")]
     res = transient(r, np.linspace(0.0, 0.5, 501), speed=run_up(0.0, 400.0, 0.5),
-                    unbalance=[Unbalance(UNB_NODE, me, ph)], method="rk4", substeps=20, probes=probes, basis=T)
+                    basis=T, forcing=Forcing(unbalance=[Unbalance(UNB_NODE, me, ph)]), solver=RK4(substeps=20),
+                    saveat=SaveAt(probes=probes))
     assert res.ok
     s = rj.assemble(r, 0.0)
     M, C, G, K = (T.T @ np.asarray(x) @ T for x in (s.M, s.C, s.G, s.K))
@@ -167,7 +172,8 @@ def sfd_rotor():
 
 SFD_ROTOR, SFDS = sfd_rotor()
 SFD_T = np.linspace(0.0, 0.5, 501)
-SFD_KW = dict(speed=W, substeps=20, probes=[(UNB_NODE, "x"), (UNB_NODE, "y")])
+SFD_SAVE = SaveAt(probes=[(UNB_NODE, "x"), (UNB_NODE, "y")])
+SFD_KW = dict(speed=W, solver=Newmark(substeps=20), saveat=SFD_SAVE)
 SFD_BASIS = transient_basis(SFD_ROTOR, 12, elements=SFDS)
 
 
@@ -176,11 +182,11 @@ def test_modal_reduction_accuracy_with_nonlinear_sfds():
     full 28-DOF model, nonlinear SFD forces kept physical: orbits agree to 1e-3 of the orbit size (8e-5 seen;
     with 8 modes, 12 coordinates, the difference is 4e-3)."""
     unb = [Unbalance(UNB_NODE, 2e-3)]
-    full = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=unb, **SFD_KW)
+    full = transient(SFD_ROTOR, SFD_T, elements=SFDS, **SFD_KW, forcing=Forcing(unbalance=unb))
     T = SFD_BASIS
     assert T.shape == (SFD_ROTOR.n_dof, 16)
     np.testing.assert_allclose(T.T @ np.asarray(rj.assemble(SFD_ROTOR).M) @ T, np.eye(16), atol=1e-10)
-    red = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=unb, basis=T, **SFD_KW)
+    red = transient(SFD_ROTOR, SFD_T, elements=SFDS, basis=T, **SFD_KW, forcing=Forcing(unbalance=unb))
     assert full.ok and red.ok
     qf, qr = np.asarray(full.q), np.asarray(red.q)
     assert 0.05 < np.max(np.asarray(full.displacements[:, 0]) / 2e-4) < 0.9          # nonlinear range of the film
@@ -196,13 +202,14 @@ def test_new_numbers_reuse_the_compiled_run():
     """Only numbers change (speed, unbalance amount and phase, SFD viscosity, start angle): the reduced SFD run
     of the test above is reused, nothing is compiled again, and the response does change."""
     tr = importlib.import_module("rotorjax.analysis.time.transient")   # the module (the package attribute is the function)
-    first = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=[Unbalance(UNB_NODE, 2e-3)], basis=SFD_BASIS,
-                      **SFD_KW)
+    first = transient(SFD_ROTOR, SFD_T, elements=SFDS, basis=SFD_BASIS,
+                      **SFD_KW, forcing=Forcing(unbalance=[Unbalance(UNB_NODE, 2e-3)]))
     n_plant, n_run = tr._plant_jit._cache_size(), tr._impl_jit._cache_size()
     el = [e.replace(viscosity=0.02) for e in SFDS]
     kw = dict(SFD_KW, speed=350.0)
-    again = transient(SFD_ROTOR, SFD_T, elements=el, unbalance=[Unbalance(UNB_NODE, 3e-3, 0.5)], basis=SFD_BASIS,
-                      angle0=0.1, **kw)
+    again = transient(SFD_ROTOR, SFD_T, elements=el, basis=SFD_BASIS,
+                      **kw, forcing=Forcing(unbalance=[Unbalance(UNB_NODE, 3e-3, 0.5)]),
+                      initial=InitialState(angle=0.1))
     assert (tr._plant_jit._cache_size(), tr._impl_jit._cache_size()) == (n_plant, n_run)
     assert first.ok and again.ok
     assert np.max(np.abs(np.asarray(again.q) - np.asarray(first.q))) > 0.1 * np.max(np.abs(np.asarray(first.q)))
@@ -217,7 +224,7 @@ def test_gradient_through_transient_matches_central_differences():
 
     def loss(mu):
         el = [e.replace(viscosity=mu) for e in SFDS]
-        q = transient(SFD_ROTOR, SFD_T, elements=el, unbalance=unb, basis=SFD_BASIS, **SFD_KW).q[250:]
+        q = transient(SFD_ROTOR, SFD_T, elements=el, basis=SFD_BASIS, **SFD_KW, forcing=Forcing(unbalance=unb)).q[250:]
         return jnp.mean(jnp.sum(q**2, axis=1))
 
     mu = 0.01
@@ -235,7 +242,7 @@ def test_vmap_over_speeds_equals_sequential_runs():
     """A speed sweep as one vmap (bifurcation-diagram style) equals the runs one after another (1e-12)."""
     T = SFD_BASIS
     unb = [Unbalance(UNB_NODE, 2e-3)]
-    kw = dict(SFD_KW, elements=SFDS, unbalance=unb, basis=T)
+    kw = dict(SFD_KW, elements=SFDS, forcing=Forcing(unbalance=unb), basis=T)
     kw.pop("speed")
     speeds = jnp.array([200.0, 300.0, 450.0])
     batched = jax.vmap(lambda w: transient(SFD_ROTOR, SFD_T, speed=w, **kw).q)(speeds)
@@ -250,10 +257,11 @@ def test_failure_is_recorded_and_the_state_frozen():
     steps the journal to its clearance: status 'clearance_exceeded' with time and element, no NaN, outputs frozen
     after the failure. An RK4 step 20x beyond the limit (check disabled) gives 'diverged' with finite outputs."""
     unb = [Unbalance(UNB_NODE, 0.2)]
-    ok = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=unb, **SFD_KW)
+    ok = transient(SFD_ROTOR, SFD_T, elements=SFDS, **SFD_KW, forcing=Forcing(unbalance=unb))
     ecc = np.max(np.hypot(*np.moveaxis(np.asarray(ok.displacements), -1, 0)), axis=0) / SFDS[0].clearance
     assert ok.status_name == "ok" and 0.95 < np.max(ecc) < 1.0
-    res = transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=unb, method="rk4", **SFD_KW)
+    res = transient(SFD_ROTOR, SFD_T, speed=W, elements=SFDS, forcing=Forcing(unbalance=unb), solver=RK4(substeps=20),
+                    saveat=SFD_SAVE)
     assert res.status_name == "clearance_exceeded"
     assert int(res.fail_element) in (0, 1) and 0.0 < float(res.fail_time) < 0.5
     q = np.asarray(res.q)
@@ -265,8 +273,8 @@ def test_failure_is_recorded_and_the_state_frozen():
     assert res.valid.sum() == (~after).sum()
     r = compressor(6, cxx=50.0)
     T = np.asarray(rj.modal_basis(r, 6))
-    bad = transient(r, np.linspace(0.0, 4.0, 11), speed=200.0, q0=1e-3 * T[:, 0], basis=T, substeps=10,
-                    method="rk4", check_dt=False)
+    bad = transient(r, np.linspace(0.0, 4.0, 11), speed=200.0, basis=T, check_dt=False, solver=RK4(substeps=10),
+                    initial=InitialState(q=1e-3 * T[:, 0]))
     assert bad.status_name == "diverged" and np.all(np.isfinite(np.asarray(bad.q)))
     # the shared result codes (rotorjax._results) and throw=True
     from rotorjax._results import RESULTS, ResultError
@@ -274,7 +282,8 @@ def test_failure_is_recorded_and_the_state_frozen():
     assert int(res.result) == RESULTS.clearance_exceeded and int(bad.result) == RESULTS.diverged
     with pytest.raises(ResultError, match=r"transient: a nonlinear element reached its clearance .*clearance_exceeded"
                                           r".*; t = .* s, element [01]"):
-        transient(SFD_ROTOR, SFD_T, elements=SFDS, unbalance=unb, method="rk4", throw=True, **SFD_KW)
+        transient(SFD_ROTOR, SFD_T, speed=W, elements=SFDS, throw=True, forcing=Forcing(unbalance=unb),
+                  solver=RK4(substeps=20), saveat=SFD_SAVE)
 
 
 # ------------------------------------------------------------------------------------------ bad input
@@ -282,23 +291,23 @@ def test_bad_input_is_refused_with_clear_errors():
     t = np.linspace(0.0, 0.01, 11)
     with pytest.raises(ValueError, match=r"transient\.dt: dt = 0\.0001 s exceeds the rk4 stability limit "
                                          r"dt \* w_max <= 2\.8 \(highest natural frequency w_max = 51948 rad/s"):
-        transient(R6, t, speed=W, dt=1e-4, method="rk4")
-    transient(R6, t, speed=W, dt=5e-5, method="rk4")          # 5e-5 * 51948 = 2.6 < 2.8: accepted
+        transient(R6, t, speed=W, solver=RK4(dt=1e-4))
+    transient(R6, t, speed=W, solver=RK4(dt=5e-5))          # 5e-5 * 51948 = 2.6 < 2.8: accepted
     with pytest.raises(ValueError, match=r"transient\.t: times must be strictly increasing; t\[3\]"):
         transient(R6, np.array([0.0, 1e-3, 2e-3, 2e-3]), speed=W)
     with pytest.raises(ValueError, match=r"transient\.t: times must be equally spaced"):
         transient(R6, np.array([0.0, 1e-3, 3e-3]), speed=W)
-    with pytest.raises(ValueError, match=r"transient\.gamma"):
-        transient(R6, t, speed=W, gamma=0.4)
-    with pytest.raises(ValueError, match=r"transient\.method"):
-        transient(R6, t, speed=W, method="euler")
+    with pytest.raises(ValueError, match=r"Newmark\.gamma"):
+        transient(R6, t, speed=W, solver=Newmark(gamma=0.4))
+    with pytest.raises(ValueError, match=r"transient\.solver: expected a Newmark or RK4, got str"):
+        transient(R6, t, speed=W, solver="euler")
     with pytest.raises(ValueError, match=r"elements\[0\] \(SqueezeFilmDamper\)\.node: dof_index: node 9"):
         transient(R6, t, elements=[SqueezeFilmDamper(9, radius=0.04, length=0.02, clearance=2e-4, viscosity=0.01)])
     with pytest.raises(ValueError, match=r"transient\.q0: expected shape \(28,\)"):
-        transient(R6, t, q0=np.zeros(3))
+        transient(R6, t, initial=InitialState(q=np.zeros(3)))
     with pytest.raises(ValueError, match=r"dof_index: DOF 'x' of node 0 is fixed"):
         fixed = rj.Rotor([rj.ShaftElement(L=0.25, outer_diameter=0.05, material=STEEL)] * 2, fixed=[(0, "x")])
-        transient(fixed, t, probes=[(0, "x")])
+        transient(fixed, t, saveat=SaveAt(probes=[(0, "x")]))
 
 
 # ------------------------------------------------------------------------------------------ signal, plots
@@ -389,8 +398,9 @@ def test_reverse_mode_memory_is_bounded_by_checkpointing():
 
         def loss(mu):
             el = [e.replace(viscosity=mu) for e in SFDS]
-            r = transient(SFD_ROTOR, t, elements=el, unbalance=[Unbalance(UNB_NODE, 2e-3)], basis=SFD_BASIS,
-                          speed=W, substeps=k, probes=[(UNB_NODE, "x")], checkpoint=checkpoint)
+            r = transient(SFD_ROTOR, t, elements=el, basis=SFD_BASIS,
+                          speed=W, forcing=Forcing(unbalance=[Unbalance(UNB_NODE, 2e-3)]), solver=Newmark(substeps=k),
+                          saveat=SaveAt(probes=[(UNB_NODE, "x")], checkpoint=checkpoint))
             return jnp.sum(r.q**2)
         return jax.jit(jax.grad(loss)).lower(0.01).compile().memory_analysis().temp_size_in_bytes
 

@@ -55,7 +55,7 @@ from .speed import ConstantSpeed, LinearRamp, SpeedFunction, angle_increment, as
 from .basis import transient_basis
 from .equilibrium import static_equilibrium
 from .ports import (check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector, length_scale,
-                    load_vector, port_matrix)
+                    port_matrix)
 from ..linear.unbalance import Unbalance, unbalance_load      # the forced-response module's unbalance (point or distributed)
 from .forcing import BaseTerms, Forcing
 from .solvers import RK4, Newmark
