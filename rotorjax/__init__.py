@@ -26,7 +26,7 @@ from .analysis.time import (Equilibrium, TransientResult, bearing_tables, coast_
                             linearize_element, linearized_bearings, linearized_rotor, run_up, static_equilibrium,
                             transient, transient_basis)
 # transient configuration: integrators, excitation, initial state, stored output
-from .analysis.time import RK4, BaseTerms, Forcing, InitialState, Newmark, SaveAt
+from .analysis.time import RK4, BaseTerms, Forcing, InitialState, Newmark, SaveAt, transient_stepper
 # moving base: ground motion, manoeuvres, seismic outputs (recorded ground motion: rotorjax.io)
 from .analysis.base import (BaseMotion, RigidRotor, SeismicResult, base_motion_force, base_motion_load,
                             base_motion_matrices, base_transient, bearing_response, kanai_tajimi, manoeuvre,
@@ -53,7 +53,7 @@ __all__ = [
     "Equilibrium", "TransientResult", "bearing_tables", "coast_down", "highest_frequency", "linearize_element",
     "linearized_bearings", "linearized_rotor", "run_up", "static_equilibrium", "transient", "transient_basis",
     # transient configuration
-    "RK4", "BaseTerms", "Forcing", "InitialState", "Newmark", "SaveAt",
+    "RK4", "BaseTerms", "Forcing", "InitialState", "Newmark", "SaveAt", "transient_stepper",
     # moving base
     "BaseMotion", "RigidRotor", "SeismicResult", "base_motion_force", "base_motion_load", "base_motion_matrices",
     "base_transient", "bearing_response", "kanai_tajimi", "manoeuvre", "manoeuvre_campbell", "manoeuvre_static",

@@ -150,3 +150,23 @@ def test_base_transient_composes_the_config_objects():
     terms = BaseTerms(np.zeros((28, 28)), np.zeros((28, 28)), np.zeros((28, 28)))
     with pytest.raises(ValueError, match=r"base_transient\.forcing: base= is built here"):
         rj.base_transient(R6, T, motion, forcing=Forcing(base=terms))
+
+
+def test_user_scan_of_the_stepper_reproduces_transient():
+    """transient_stepper's init/step pair in a user's jitted lax.scan (k steps per output, observe at each)
+    gives transient's stored outputs and final state (the linear rotor of _tip: its compiled run is reused)."""
+    kw = dict(speed=W, forcing=Forcing(unbalance=[Unbalance(2, 2e-4)], gravity=9.81), solver=Newmark(substeps=4),
+              saveat=SaveAt(probes=PROBES))
+    ref = transient(R6, T, **kw)
+    st = rj.transient_stepper(R6, T, **kw)
+    assert st.substeps == 4 and st.dt == pytest.approx(float(ref.dt))
+
+    def body(c, _):
+        c = jax.lax.fori_loop(0, st.substeps, lambda i, c: st.step(c), c)
+        return c, st.observe(c)["q"]
+
+    end, q = jax.jit(lambda c: jax.lax.scan(body, c, None, length=T.size - 1))(st.init)
+    scale = np.max(np.abs(np.asarray(ref.q)))
+    assert scale > 1e-7 and ref.ok and int(end["status"]) == 0
+    assert np.max(np.abs(np.asarray(q) - np.asarray(ref.q)[1:])) < 1e-10 * scale
+    assert np.max(np.abs(np.asarray(st.finish(end)["q"]) - np.asarray(ref.q_final))) < 1e-10 * scale

@@ -13,10 +13,12 @@ from .transient import STATUS, TransientResult, transient
 from .solvers import RK4, Newmark
 from .forcing import BaseTerms, Forcing
 from .state import InitialState, SaveAt
+# the engine as a pure init/step pair for a user's own lax.scan
+from .stepper import Stepper, transient_stepper
 
 __all__ = ["check_elements", "element_forces", "gravity_load", "gravity_vector", "load_vector", "port_matrix",
            "Equilibrium", "bearing_tables", "static_equilibrium",
            "linearize_element", "linearized_bearings", "linearized_rotor", "with_bearings",
            "ConstantSpeed", "LinearRamp", "SpeedFunction", "as_profile", "coast_down", "run_up",
            "transient_basis", "RK4_LIMIT", "highest_frequency", "STATUS", "TransientResult", "transient",
-           "RK4", "Newmark", "BaseTerms", "Forcing", "InitialState", "SaveAt"]
+           "RK4", "Newmark", "BaseTerms", "Forcing", "InitialState", "SaveAt", "Stepper", "transient_stepper"]

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 import jax
+from jax.core import Tracer  # type: ignore[attr-defined]
 import jax.numpy as jnp
 
 from ..._pytree import Leaf, PyTree, pytree_dataclass, static_field
@@ -29,7 +30,7 @@ __all__ = ["Forcing", "BaseTerms", "sum_forces"]
 
 
 def _concrete(x):
-    return not any(isinstance(v, jax.core.Tracer) for v in jax.tree_util.tree_leaves(x))
+    return not any(isinstance(v, Tracer) for v in jax.tree_util.tree_leaves(x))
 
 
 @pytree_dataclass

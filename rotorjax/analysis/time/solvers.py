@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 import jax
+from jax.core import Tracer  # type: ignore[attr-defined]
 
 from ..._pytree import Leaf, PyTree, pytree_dataclass, static_field
 
@@ -19,7 +20,7 @@ __all__ = ["Newmark", "RK4", "Solver"]
 
 
 def _concrete(x):
-    return not any(isinstance(v, jax.core.Tracer) for v in jax.tree_util.tree_leaves(x))
+    return not any(isinstance(v, Tracer) for v in jax.tree_util.tree_leaves(x))
 
 
 def _check_step(where, dt, substeps):

@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import jax
+from jax.core import Tracer  # type: ignore[attr-defined]
 
 from ..._pytree import Leaf, PyTree, pytree_dataclass, static_field
 
@@ -75,7 +76,7 @@ class SaveAt(PyTree):
 
     def __post_init__(self):
         if self.probes is not None:
-            if any(isinstance(p, jax.core.Tracer) for p in jax.tree_util.tree_leaves(self.probes)):
+            if any(isinstance(p, Tracer) for p in jax.tree_util.tree_leaves(self.probes)):
                 raise ValueError("SaveAt.probes: (node, dof) pairs are static; give Python numbers and names")
             try:
                 probes = tuple((int(n), str(d)) for n, d in self.probes)

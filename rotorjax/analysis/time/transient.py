@@ -37,6 +37,7 @@ are recorded.
 from __future__ import annotations
 
 import warnings
+from typing import Any
 
 import numpy as np
 import jax
@@ -44,8 +45,9 @@ import jax.numpy as jnp
 
 from ..._config import fast_compile_jit, require_x64
 from ..._limits import check_memory
-from ..._pytree import StaticArray, pytree_dataclass
-from ..._results import RESULTS, HasResult, ResultWarning, check_result
+from ..._pytree import StaticArray
+from ..._results import RESULTS, ResultWarning, check_result
+from .result import STATUS, TransientResult
 from ..._validate import finite, positive, time_grid
 from ...model.assembly import _bearing_blocks
 from ..linear.state_space import reduced_parts
@@ -67,98 +69,6 @@ __all__ = ["transient", "TransientResult", "transient_basis", "highest_frequency
            "LinearRamp", "SpeedFunction", "Unbalance", "run_up", "coast_down", "as_profile", "Forcing", "BaseTerms",
            "Newmark", "RK4", "SaveAt", "InitialState"]
 # ``Unbalance`` is :class:`rotorjax.analysis.linear.unbalance.Unbalance`, re-exported here
-
-STATUS = {0: "ok", 1: "diverged", 2: "clearance_exceeded"}
-
-
-# ------------------------------------------------------------------------------------------------ result
-@pytree_dataclass(static=("probes", "method", "dof_labels"))
-class TransientResult(HasResult):
-    """Result of :func:`transient` (arrays at the stored times).
-
-    Attributes
-    ----------
-    t : (n_out,) times [s]
-    q : (n_out, n_probe) displacements at the probes (all free DOFs when no probes were given)
-    v : (n_out, n_probe) velocities, or None (``SaveAt(velocity=False)``)
-    forces : (n_out, n_elements, 2) force of each element on its node [N]
-    displacements : (n_out, n_elements, 2) element (relative) displacements [m]
-    speed, angle : (n_out,) reference speed [rad/s] and rotation angle [rad]
-    status : int, 0 ok, 1 diverged, 2 clearance_exceeded (:attr:`status_name`); :attr:`result` is the
-        same outcome as a shared result code (``RESULTS.successful``, ``diverged``, ``clearance_exceeded``)
-    fail_time : float, time of the first failed step (nan when ok)
-    fail_element : int, element index for ``clearance_exceeded`` (-1 otherwise)
-    q_final, v_final : (n_dof,) physical state at the end (continue a run from it)
-    dt : float, integration step [s]
-    probes : tuple of (node, dof) or None (static)
-    result : int, :data:`rotorjax.RESULTS` code: ``successful``, ``diverged``, ``clearance_exceeded``, or
-        ``inaccurate_step`` (finished, but the RK4 step is outside the stability region of a damped mode of
-        the linearised model: the numbers may be wrong; ``ok`` stays True, ``successful`` is False)
-    """
-
-    t: object
-    q: object
-    v: object
-    forces: object
-    displacements: object
-    speed: object
-    angle: object
-    status: object
-    fail_time: object
-    fail_element: object
-    q_final: object
-    v_final: object
-    dt: object
-    probes: object = None
-    method: str = "newmark"
-    dof_labels: object = None
-    result: object = None
-
-    @property
-    def status_name(self):
-        """'ok', 'diverged', 'clearance_exceeded', or 'inaccurate_step' (finished, step in doubt)."""
-        if int(self.status) == 0 and self.result is not None and int(self.result) == RESULTS.inaccurate_step:
-            return "inaccurate_step"
-        return STATUS[int(self.status)]
-
-    @property
-    def successful(self):
-        """True when the run finished without failure and without an accuracy warning (``result == 0``)."""
-        return self.ok and (self.result is None or int(self.result) == RESULTS.successful)
-
-    @property
-    def ok(self):
-        """True when the run finished without failure."""
-        return int(self.status) == 0
-
-    @property
-    def valid(self):
-        """(n_out,) bool: stored points before the first failure."""
-        t = np.asarray(self.t)
-        return np.ones(t.shape, bool) if self.ok else t < float(self.fail_time)
-
-    def column(self, node, dof):
-        """Column of ``q`` holding ``(node, dof)``."""
-        key = (int(node), str(dof))
-        if key not in self.dof_labels:
-            raise ValueError(f"TransientResult: ({node}, {dof!r}) was not stored; stored probes: "
-                             f"{list(self.dof_labels)[:8]}{' ...' if len(self.dof_labels) > 8 else ''}")
-        return self.dof_labels.index(key)
-
-    def displacement(self, node, dof):
-        """(n_out,) displacement history of ``(node, dof)``."""
-        return self.q[:, self.column(node, dof)]
-
-    def velocity(self, node, dof):
-        """(n_out,) velocity history of ``(node, dof)`` (needs ``SaveAt(velocity=True)``)."""
-        if self.v is None:
-            raise ValueError("TransientResult.velocity: run transient(..., saveat=SaveAt(velocity=True))")
-        return self.v[:, self.column(node, dof)]
-
-    def orbit(self, node):
-        """``(x, y)`` histories of ``node``."""
-        return self.displacement(node, "x"), self.displacement(node, "y")
-
 
 # ------------------------------------------------------------------------------------------------ engine
 def _dof_labels(rotor):
@@ -247,9 +157,10 @@ _plant_jit = fast_compile_jit(lambda rotor, unbalance, gvec, loads, basis, U_key
                             static_argnames=("U_key",))
 
 
-def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_out, beta, gamma, newton_tol,
-          max_disp, *, method, k, n_out, probe_idx, store_velocity, checkpoint, newton_maxiter, force_fn,
-          base_coef=None, progress=None):
+def _system(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_out, beta, gamma, newton_tol,
+            max_disp, *, method, k, probe_idx, store_velocity, newton_maxiter, force_fn, base_coef=None):
+    """``(carry, step, observe, finish)``: the initial state (a dict pytree), one integration step ``carry ->
+    carry``, the stored quantities of a state, and the final state in physical coordinates."""
     h = dt_out / k
     U, M, Tt = pl["U"], pl["M"], pl["Tt"]
     ne = len(elements)
@@ -367,6 +278,22 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
                  status=jnp.where(bad0, 2, 0).astype(jnp.int32), fail_t=jnp.where(bad0, t0, jnp.nan),
                  fail_el=jnp.where(bad0 & (ne > 0), jnp.argmax(r0), -1).astype(jnp.int64))
 
+    def finish(c):
+        qf = c["z"] if basis is None else basis @ c["z"]
+        vf = c["v"] if basis is None else basis @ c["v"]
+        return dict(status=c["status"], fail_t=c["fail_t"], fail_el=c["fail_el"], q=qf, v=vf, h=h)
+
+    return carry, step, observe, finish
+
+
+def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_out, beta, gamma, newton_tol,
+          max_disp, *, method, k, n_out, probe_idx, store_velocity, checkpoint, newton_maxiter, force_fn,
+          base_coef=None, progress=None):
+    carry, step, observe, finish = _system(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_out,
+                                           beta, gamma, newton_tol, max_disp, method=method, k=k,
+                                           probe_idx=probe_idx, store_velocity=store_velocity,
+                                           newton_maxiter=newton_maxiter, force_fn=force_fn, base_coef=base_coef)
+
     def inner(c, _):
         return step(c), None
 
@@ -381,9 +308,7 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
     obs0 = observe(carry)
     carry, obs = jax.lax.scan(outer, carry, None, length=n_out - 1)
     obs = jax.tree_util.tree_map(lambda a, b: jnp.concatenate([a[None], b], axis=0), obs0, obs)
-    qf = carry["z"] if basis is None else basis @ carry["z"]
-    vf = carry["v"] if basis is None else basis @ carry["v"]
-    return obs, dict(status=carry["status"], fail_t=carry["fail_t"], fail_el=carry["fail_el"], q=qf, v=vf, h=h)
+    return obs, finish(carry)
 
 
 _impl_jit = fast_compile_jit(_impl, static_argnames=("method", "k", "n_out", "probe_idx", "store_velocity",
@@ -479,6 +404,31 @@ def transient(rotor, t, *, speed=0.0, elements=(), forcing=None, solver=None, sa
     """
     require_x64()
     forcing, solver, saveat, initial = from_keywords("transient", deprecated, forcing, solver, saveat, initial)
+    run = _prepare(rotor, t, speed, elements, forcing, solver, saveat, initial, basis, max_displacement, check_dt)
+    meter = as_progress(progress)
+    # traced (inside the caller's vmap or jit, e.g. a bifurcation sweep): the caller holds the bar, which the
+    # callbacks of the compiled run advance; a bar opened here would close at trace time
+    n_out = run["static"]["n_out"]
+    bar = meter.start(n_out - 1, "transient") if not run["traced"] else as_progress(None).start(0)
+    obs, fin = _impl_jit(*run["args"], **run["static"], progress=meter if meter.enabled else None)
+    if meter.enabled and not _tracing(fin):
+        jax.block_until_ready(fin)
+    bar.close()
+    res = TransientResult(t=obs["t"], q=obs["q"], v=obs.get("v"), forces=obs["F"], displacements=obs["d"],
+                          speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
+                          fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
+                          probes=saveat.probes, method=solver.method, dof_labels=run["labels"],
+                          result=_result_code(fin["status"], run["inaccurate"]))
+    if throw and not isinstance(res.status, jax.core.Tracer) and int(res.status) != 0:
+        check_result(res.result, "transient", when=f"t = {float(res.fail_time):.6g} s, element "
+                     f"{int(res.fail_element)}")
+    return res
+
+
+def _prepare(rotor, t, speed, elements, forcing, solver, saveat, initial, basis, max_displacement,
+             check_dt) -> dict[str, Any]:
+    """Validate a transient's inputs and build the plant: ``dict(args, static, labels, inaccurate, traced)`` for
+    :func:`_impl` (``args`` traced, ``static`` its static arguments; ``traced``: called inside a transformation)."""
     for name, obj, cls in (("forcing", forcing, Forcing), ("solver", solver, (Newmark, RK4)),
                            ("saveat", saveat, SaveAt), ("initial", initial, InitialState)):
         if not isinstance(obj, cls):
@@ -539,7 +489,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), forcing=None, solver=None, sa
                 warnings.warn(f"transient: RK4 step dt = {h:.4g} s is outside the stability region of the "
                               f"linearised mode lambda = {worst:.4g} 1/s (damping of the nonlinear elements "
                               f"included); the result may be inaccurate (result code inaccurate_step); use "
-                              f"dt <= {dt_ok:.4g} s or Newmark()", ResultWarning, stacklevel=2)
+                              f"dt <= {dt_ok:.4g} s or Newmark()", ResultWarning, stacklevel=3)
     U = port_matrix(rotor, elements)
     gvec = gravity_vector(gravity)
     md = jnp.inf if max_displacement is None else jnp.asarray(max_displacement, float)
@@ -551,27 +501,10 @@ def transient(rotor, t, *, speed=0.0, elements=(), forcing=None, solver=None, sa
         base = (bt.C, bt.K0, bt.K1) if not bt.varying else (bt.C, bt.K0, bt.K1, bt.Cs, bt.Ks)
         base_coef = bt.coef
     pl = _plant_jit(rotor, unbalance, gvec, loads, basis, StaticArray(U), base)
-    meter = as_progress(progress)
-    # traced (inside the caller's vmap or jit, e.g. a bifurcation sweep): the caller holds the bar, which the
-    # callbacks of the compiled run advance; a bar opened here would close at trace time
-    inner = _tracing((rotor, sp, q0, t0))
-    bar = meter.start(n_out - 1, "transient") if not inner else as_progress(None).start(0)
-    obs, fin = _impl_jit(pl, rotor.bearings, bound, prof, unbalance, basis, q0, v0,
-                         jnp.asarray(initial.angle, float), jnp.asarray(t0, float), jnp.asarray(sp, float),
-                         jnp.asarray(beta, float), jnp.asarray(gamma, float), jnp.asarray(newton_tol, float), md,
-                         method=method, k=int(k), n_out=int(n_out), probe_idx=probe_idx,
-                         store_velocity=saveat.velocity, checkpoint=saveat.checkpoint,
-                         newton_maxiter=int(max_iter), force_fn=forcing.total_force(), base_coef=base_coef,
-                         progress=meter if meter.enabled else None)
-    if meter.enabled and not _tracing(fin):
-        jax.block_until_ready(fin)
-    bar.close()
-    res = TransientResult(t=obs["t"], q=obs["q"], v=obs.get("v"), forces=obs["F"], displacements=obs["d"],
-                          speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
-                          fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
-                          probes=probes, method=method, dof_labels=labels,
-                          result=_result_code(fin["status"], inaccurate))
-    if throw and not isinstance(res.status, jax.core.Tracer) and int(res.status) != 0:
-        check_result(res.result, "transient", when=f"t = {float(res.fail_time):.6g} s, element "
-                     f"{int(res.fail_element)}")
-    return res
+    args = (pl, rotor.bearings, bound, prof, unbalance, basis, q0, v0, jnp.asarray(initial.angle, float),
+            jnp.asarray(t0, float), jnp.asarray(sp, float), jnp.asarray(beta, float), jnp.asarray(gamma, float),
+            jnp.asarray(newton_tol, float), md)
+    static = dict(method=method, k=int(k), n_out=int(n_out), probe_idx=probe_idx, store_velocity=saveat.velocity,
+                  checkpoint=saveat.checkpoint, newton_maxiter=int(max_iter), force_fn=forcing.total_force(),
+                  base_coef=base_coef)
+    return dict(args=args, static=static, labels=labels, inaccurate=inaccurate, traced=_tracing((rotor, sp, q0, t0)))
