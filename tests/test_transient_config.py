@@ -170,3 +170,31 @@ def test_user_scan_of_the_stepper_reproduces_transient():
     assert scale > 1e-7 and ref.ok and int(end["status"]) == 0
     assert np.max(np.abs(np.asarray(q) - np.asarray(ref.q)[1:])) < 1e-10 * scale
     assert np.max(np.abs(np.asarray(st.finish(end)["q"]) - np.asarray(ref.q_final))) < 1e-10 * scale
+
+
+def test_deprecated_base_tuple_and_bifurcation_keywords_give_identical_numbers():
+    """The old ``base=(C, K0, K1)`` tuple equals Forcing(base=BaseTerms(...)); bifurcation's old keywords
+    (unbalance=, q0=, store_velocity=, beta=) equal forcing=/initial=/velocity=/solver=."""
+    n = R6.n_dof
+    C, K0, K1 = 5.0 * np.eye(n), 1e4 * np.eye(n), 0.1 * np.eye(n)
+    unb = Forcing(unbalance=[Unbalance(2, 2e-4)])
+    new = transient(R6, T, speed=W, forcing=unb.replace(base=BaseTerms(C, K0, K1)), solver=Newmark(substeps=4),
+                    saveat=SaveAt(probes=PROBES))
+    plain = transient(R6, T, speed=W, forcing=unb, solver=Newmark(substeps=4), saveat=SaveAt(probes=PROBES))
+    with pytest.warns(DeprecationWarning) as rec:
+        old = transient(R6, T, speed=W, unbalance=[Unbalance(2, 2e-4)], base=(C, K0, K1), substeps=4, probes=PROBES)
+    assert any("'base=', 'unbalance=' are deprecated" in str(w.message) for w in rec)
+    assert np.array_equal(np.asarray(new.q), np.asarray(old.q))
+    assert np.max(np.abs(np.asarray(new.q) - np.asarray(plain.q))) > 1e-3 * np.max(np.abs(np.asarray(plain.q)))
+    from rotorjax.signal import bifurcation
+    q0 = 1e-6 * np.ones(n)
+    kw = dict(n_rev=4, n_keep=2, steps_per_rev=8)
+    b_new = bifurcation(R6, [250.0, 300.0], [(2, "x")], forcing=unb, initial=InitialState(q=q0), velocity=True,
+                        solver=Newmark(beta=0.3), **kw)
+    with pytest.warns(DeprecationWarning):
+        b_old = bifurcation(R6, [250.0, 300.0], [(2, "x")], unbalance=[Unbalance(2, 2e-4)], q0=q0,
+                            store_velocity=True, beta=0.3, **kw)
+    for key in ("samples", "velocities", "status"):
+        assert np.array_equal(np.asarray(b_new[key]), np.asarray(b_old[key]))
+    with pytest.raises(ValueError, match=r"bifurcation\.solver: the step is set by steps_per_rev"):
+        bifurcation(R6, [250.0], [(2, "x")], solver=Newmark(substeps=4), **kw)
