@@ -159,17 +159,20 @@ def _save_plot(make_plot, path):
     :func:`_output_path`); a failed or empty write is an error, not "wrote"."""
     import matplotlib
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    out = make_plot()
+    from .plot import pyplot_free
+    with pyplot_free():                 # plain Figures: pyplot is not imported (~0.7 s)
+        out = make_plot()
     fig = _figure_of(out)
-    if fig is None:
+    if fig is None:                     # a plot function that drew on pyplot's current figure
+        import matplotlib.pyplot as plt
         fig = plt.gcf()
     try:
         fig.savefig(path, dpi=150, bbox_inches="tight")
     except OSError as e:
         raise OSError(f"-o {path}: could not write the figure ({e.strerror or e})") from None
     finally:
-        plt.close(fig)
+        if "matplotlib.pyplot" in sys.modules:
+            sys.modules["matplotlib.pyplot"].close(fig)
     if not os.path.isfile(path) or os.path.getsize(path) == 0:
         raise OSError(f"-o {path}: the figure was not written (file missing or empty)")
     print(f"wrote {path}")

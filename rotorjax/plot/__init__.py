@@ -33,9 +33,11 @@ from .api import plot_level1
 from .bearing import plot_film_pressure
 # uncertainty (rotorjax.uq): Campbell and Bode with percentile bands, histograms, Sobol' indices
 from .uq import plot_bode_bands, plot_campbell_bands, plot_histogram, plot_sobol
+# figures for files only: plain matplotlib Figures, pyplot never imported (scripts, the rotorjax command)
+from ._style import pyplot_free
 
 __all__ = ["plot_campbell", "plot_campbell_log_dec", "plot_mode_shape", "node_amplitudes", "plot_critical_speed_map",
            "plot_bode", "plot_polar", "plot_orbit", "plot_frf",
            "plot_time", "plot_transient_orbit", "plot_spectrum", "plot_waterfall", "plot_poincare", "plot_bifurcation",
-           "plot_level1", "plot_film_pressure",
+           "plot_level1", "plot_film_pressure", "pyplot_free",
            "plot_campbell_bands", "plot_bode_bands", "plot_histogram", "plot_sobol"]

@@ -8,8 +8,8 @@ import numpy as np
 
 from ..units import UNIT_NAMES, from_rads
 
-__all__ = ["WHIRL_STYLE", "UNSTABLE_COLOR", "unit_name", "new_axes", "whirl_runs", "plot_whirl_line", "whirl_handles",
-           "fmt_value", "annotate_points"]
+__all__ = ["WHIRL_STYLE", "UNSTABLE_COLOR", "unit_name", "new_figure", "new_axes", "pyplot_free", "whirl_runs",
+           "plot_whirl_line", "whirl_handles", "fmt_value", "annotate_points"]
 
 
 WHIRL_STYLE = {
@@ -30,13 +30,39 @@ def unit_name(unit):
     return UNIT_NAMES[unit.lower()]
 
 
+_PYPLOT_FREE = [False]
+
+
+class pyplot_free:
+    """Context in which :func:`new_figure` makes plain :class:`matplotlib.figure.Figure` objects instead of
+    pyplot figures: for programs that only write files (the ``rotorjax`` command), where importing pyplot
+    costs about 0.7 s of a 6 s job (measured: ``import matplotlib.pyplot`` 1.35 s against 0.61 s for
+    ``Figure`` and the Agg canvas). Figures made inside are not registered with pyplot (nothing to close)."""
+
+    def __enter__(self):
+        self._saved = _PYPLOT_FREE[0]
+        _PYPLOT_FREE[0] = True
+        return self
+
+    def __exit__(self, *exc):
+        _PYPLOT_FREE[0] = self._saved
+        return False
+
+
+def new_figure(**kwargs):
+    """A new figure (``matplotlib.pyplot.figure(**kwargs)``, or a plain ``Figure`` under :class:`pyplot_free`)."""
+    if _PYPLOT_FREE[0]:
+        from matplotlib.figure import Figure
+        return Figure(**kwargs)
+    import matplotlib.pyplot as plt
+    return plt.figure(**kwargs)
+
+
 def new_axes(ax, figsize=(8.0, 5.5), projection=None):
     """``ax`` if given, else the axes of a new figure."""
     if ax is not None:
         return ax
-    import matplotlib.pyplot as plt
-    fig = plt.figure(figsize=figsize, layout="constrained")
-    return fig.add_subplot(projection=projection)
+    return new_figure(figsize=figsize, layout="constrained").add_subplot(projection=projection)
 
 
 def whirl_runs(whirl):

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._style import new_figure
+
 __all__ = ["plot_film_pressure"]
 
 
@@ -32,7 +34,6 @@ def plot_film_pressure(theta, pressure, length, cavitated=None, unit="MPa", axes
     -------
     (Axes, Axes)
     """
-    import matplotlib.pyplot as plt
     scale = {"Pa": 1.0, "kPa": 1e-3, "MPa": 1e-6}
     if unit not in scale:
         raise ValueError(f"plot_film_pressure.unit: use one of {sorted(scale)}, got {unit!r}")
@@ -45,7 +46,7 @@ def plot_film_pressure(theta, pressure, length, cavitated=None, unit="MPa", axes
     z = np.concatenate([-zc[::-1], zc]) * 1e3
     pf = np.concatenate([p[:, ::-1], p], axis=1) * scale[unit]
     if axes is None:
-        fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw=dict(height_ratios=[2, 1]))
+        axes = new_figure(figsize=(8, 6)).subplots(2, 1, sharex=True, gridspec_kw=dict(height_ratios=[2, 1]))
     ax, ax2 = axes
     cs = ax.contourf(th, z, pf.T, levels=20, cmap="viridis")
     cs.set_gid("pressure")

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from ..units import LENGTH_NAMES, LENGTH_SCALE, from_rads
-from ._style import WHIRL_STYLE, annotate_points, fmt_value, new_axes, unit_name
+from ._style import WHIRL_STYLE, annotate_points, fmt_value, new_axes, new_figure, unit_name
 
 __all__ = ["plot_bode", "plot_polar", "plot_orbit", "plot_frf"]
 
@@ -79,13 +79,11 @@ def _amplitude_phase_axes(ax, phase, width, height):
     """``(amplitude_axes, phase_axes or None)``: new stacked axes when ``ax`` is None, else the given ones
     (one Axes, or an (amplitude, phase) pair)."""
     if ax is None:
-        import matplotlib.pyplot as plt
         if phase:
-            _, (ax_a, ax_p) = plt.subplots(2, 1, sharex=True, figsize=(width, height), layout="constrained",
-                                           gridspec_kw=dict(height_ratios=(1.6, 1.0)))
+            ax_a, ax_p = new_figure(figsize=(width, height), layout="constrained").subplots(
+                2, 1, sharex=True, gridspec_kw=dict(height_ratios=(1.6, 1.0)))
             return ax_a, ax_p
-        _, ax_a = plt.subplots(figsize=(width, 4.6), layout="constrained")
-        return ax_a, None
+        return new_figure(figsize=(width, 4.6), layout="constrained").subplots(), None
     if isinstance(ax, (tuple, list)):
         return tuple(ax)
     return ax, None

@@ -17,7 +17,7 @@ import numpy as np
 
 from .._whirl import WHIRL_NAMES
 from ..units import from_rads
-from ._style import WHIRL_STYLE, fmt_value, unit_name
+from ._style import WHIRL_STYLE, fmt_value, new_figure, unit_name
 
 __all__ = ["plot_mode_shape", "node_amplitudes"]
 
@@ -163,8 +163,7 @@ def plot_mode_shape(modal_result, mode=0, rotor=None, ax=None, n_points=73, unit
     X, Y, A, B = node_amplitudes(modal_result, mode, rotor=rotor, normalize=normalize)
     own = ax is None
     if own:
-        import matplotlib.pyplot as plt
-        fig = plt.figure(figsize=(10.0, 6.0))
+        fig = new_figure(figsize=(10.0, 6.0))
         fig.subplots_adjust(left=0.0, right=1.0, bottom=0.03, top=0.9)
         ax = fig.add_subplot(projection="3d")
     elif getattr(ax, "name", "") != "3d":

@@ -3,13 +3,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._style import new_figure
+
 __all__ = ["plot_campbell_bands", "plot_bode_bands", "plot_histogram", "plot_sobol"]
 
 
 def _ax(ax):
     if ax is None:
-        import matplotlib.pyplot as plt
-        _, ax = plt.subplots()
+        ax = new_figure().subplots()
     return ax
 
 
