@@ -28,6 +28,7 @@ from .._validate import finite, positive
 from ..model.edit import add_nodal
 from ..model.nodal import NodalElement
 from ..model.rotor import Rotor
+from ..analysis.linear.crossing import crossing_root, line, newton
 from ..analysis.linear.state_space import linear_model, state_matrix
 from ..linalg import eigenvalue_slope
 from .sensitivity import eigenvalues_at
@@ -124,69 +125,44 @@ def max_real_part(model, q, speed, basis=None, rotor=None):
     return jnp.max(jnp.real(eigenvalues_at(model.at(q, rotor), speed, basis)))
 
 
-def _least_stable(model, rotor, speed, basis, q):
-    """Largest real part of the eigenvalues at leakage ``q`` and its slope ``d Re(lambda_j) / dq``.
-
-    The slope is first-order eigenvalue perturbation, ``d lambda_j = (V^{-1} dA V)_jj`` (Lancaster 1964; the
-    rule of :func:`rotorjax.linalg.eig` for a simple eigenvalue) on the plain LAPACK decomposition: the Newton
-    loop below is the primal only (derivatives of ``q*`` come from :func:`_qstar_jvp`), so the eig derivative
-    rule stays out of its compiled program.
-    """
-    A, dA = jax.jvp(lambda qq: state_matrix(linear_model(model.at(qq, rotor), basis), speed), (q,),
-                    (jnp.ones_like(q),))
-    w, V = jnp.linalg.eig(A)
-    j = jnp.argmax(jnp.real(w))
-    return jnp.real(w[j]), jnp.real(eigenvalue_slope(V, dA, j))
+def _matrix(model, theta, q):
+    """The state matrix of ``theta = (rotor, speed, basis)`` with leakage ``q``."""
+    rotor, speed, basis = theta
+    return state_matrix(linear_model(model.at(q, rotor), basis), speed)
 
 
-def _solve(model, rotor, speed, basis, q0, n_iter):
-    g = lambda q: jnp.max(jnp.real(jnp.linalg.eigvals(state_matrix(linear_model(model.at(q, rotor), basis),
-                                                                   speed))))
+def _solve(model, n_iter, theta, q0):
+    """The primal ``q*`` and the least stable eigenvalue there: the bracket ``[0, q_hi]`` grown by doubling
+    ``q0`` until the rotor is unstable, then :func:`rotorjax.analysis.linear.crossing.newton` in it on
+    ``g(q) = max Re(lambda)``, the slope by first-order eigenvalue perturbation on the plain LAPACK
+    decomposition (derivatives of ``q*`` come from :func:`rotorjax.analysis.linear.crossing.crossing_root`),
+    so the eig derivative rule stays out of the loop's compiled program."""
+    g = lambda q: jnp.max(jnp.real(jnp.linalg.eigvals(_matrix(model, theta, q))))
     g0 = g(0.0)
 
     def grow(c):
         q, gq, k = c
         return 2.0 * q, g(2.0 * q), k + 1
 
-    q_hi, g_hi, _ = jax.lax.while_loop(lambda c: (c[1] < 0) & (c[2] < 60), grow, (q0, g(q0), 0))
+    q_hi, _, _ = jax.lax.while_loop(lambda c: (c[1] < 0) & (c[2] < 60), grow, (q0, g(q0), 0))
 
-    def body(c):
-        lo, hi, q, dq, k = c
-        gq, dg = _least_stable(model, rotor, speed, basis, q)
-        lo, hi = jnp.where(gq < 0, q, lo), jnp.where(gq < 0, hi, q)
-        step = q - gq / jnp.where(dg == 0, 1e-300, dg)
-        q_new = jnp.where((step > lo) & (step < hi), step, 0.5 * (lo + hi))
-        return lo, hi, q_new, jnp.abs(q_new - q), k + 1
+    def evaluate(q, aux):
+        A, dA = jax.jvp(lambda qq: _matrix(model, theta, qq), (q,), (jnp.ones_like(q),))
+        w, V = jnp.linalg.eig(A)
+        j = jnp.argmax(jnp.real(w))
+        g, dg = line(w[j], eigenvalue_slope(V, dA, j), q, 1.0, 0.0, 0.0)
+        return g, dg, w[j]
 
-    def more(c):
-        lo, hi, q, dq, k = c
-        return (k < n_iter) & (dq > 1e-13 * jnp.abs(q)) & (hi - lo > 1e-14 * hi)
-
-    init = (jnp.zeros_like(q_hi), q_hi, 0.5 * q_hi, jnp.inf, 0)
-    lo, hi, q, _, _ = jax.lax.while_loop(more, body, init)
-    return jnp.where(g0 >= 0, 0.0, q)
+    # g(0) < 0 <= g(q_hi): the lower end's residual only gives the sign. The eigenvalue returned is the one of
+    # the last evaluated iterate (converged: the root's to 1e-13), which picks the mode in the implicit rule.
+    q, lam = newton(evaluate, 0.5 * q_hi, jnp.zeros((), complex), n_iter,
+                    bracket=(jnp.zeros_like(q_hi), q_hi, -1.0), tol=1e-13)
+    return jnp.where(g0 >= 0, 0.0, q), lam
 
 
-@functools.partial(jax.custom_jvp, nondiff_argnums=(0, 4))
 def _qstar(model, rotor, speed, basis, n_iter, q0):
-    sg = jax.lax.stop_gradient
-    return _solve(model, sg(rotor), sg(speed), sg(basis), sg(q0), n_iter)
-
-
-@_qstar.defjvp
-def _qstar_jvp(model, n_iter, primals, tangents):
-    rotor, speed, basis, q0 = primals
-    dr, ds, db, _ = tangents
-    q = _qstar(model, rotor, speed, basis, n_iter, q0)
-    w = eigenvalues_at(model.at(q, rotor), speed, basis)
-    j = jnp.argmax(jnp.real(w))
-
-    def h(r, s, b, qq):
-        return jnp.real(eigenvalues_at(model.at(qq, r), s, b)[j])
-
-    _, dh_p = jax.jvp(lambda r, s, b: h(r, s, b, q), (rotor, speed, basis), (dr, ds, db))
-    _, dh_q = jax.jvp(lambda qq: h(rotor, speed, basis, qq), (q,), (jnp.ones_like(q),))
-    return q, -dh_p / dh_q
+    return crossing_root(functools.partial(_solve, model, n_iter), functools.partial(_matrix, model),
+                         1.0, 0.0, 0.0, (rotor, speed, basis), q0)[0]
 
 
 # one compiled program per leakage layout (the model without its rotor, hashable) and topology, reused by

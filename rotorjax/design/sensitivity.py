@@ -26,6 +26,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._results import RESULTS, ResultError, message
+from ..analysis.linear.crossing import ROOT_TOL, crossing_root, line, newton, root_result
 from ..analysis.linear.state_space import linear_model, state_matrix
 from ..linalg import eig, eigenvalue_slope
 
@@ -74,78 +75,37 @@ def _pick(w, target):
     return jnp.argmin(d)
 
 
-def _g(rotor, speed, basis, target, a, b, k):
-    w = eigenvalues_at(rotor, speed, basis)
-    j = _pick(jax.lax.stop_gradient(w), target)
-    lam = w[j]
-    return a * jnp.real(lam) + b * jnp.imag(lam) - k * speed, lam
+def _matrix(theta, speed):
+    """The state matrix of ``theta = (rotor, basis)`` at ``speed``."""
+    rotor, basis = theta
+    return state_matrix(linear_model(rotor, basis), speed)
 
 
-def _newton(rotor, s0, lam0, basis, a, b, k):
-    """Newton on ``g(Omega) = a Re(lambda) + b Im(lambda) - k Omega`` following the eigenvalue nearest the last.
-
-    The primal only: the slope is first-order eigenvalue perturbation, ``d lambda_j / d Omega =
-    (V^{-1} A'(Omega) V)_jj`` (Lancaster 1964; Wilkinson 1965, section 2.8), one LU solve per step on the plain
-    LAPACK eigendecomposition, and the linear model is formed once, outside the loop; derivatives of the
-    root come from the implicit rule of :func:`_root`.
+def _newton(a, b, k, theta, guess):
+    """The primal root: :func:`rotorjax.analysis.linear.crossing.newton` (no bracket: the seed is a root of a
+    nearby design) on ``g(Omega) = a Re(lambda) + b Im(lambda) - k Omega``, the mode followed as the eigenvalue
+    nearest the last, the slope by first-order perturbation on the plain LAPACK eigendecomposition. The
+    linear model is formed once, outside the loop; derivatives come from
+    :func:`rotorjax.analysis.linear.crossing.crossing_root`.
     """
+    rotor, basis = theta
+    s0, lam0 = guess
     lm = linear_model(rotor, basis)
 
-    def body(_, c):
-        s, lam = c
+    def evaluate(s, lam):
         A, dA = jax.jvp(lambda t: state_matrix(lm, t), (s,), (jnp.ones_like(s),))
         w, V = jnp.linalg.eig(A)
         j = _pick(w, lam)
-        lam_new = w[j]
-        dlam = eigenvalue_slope(V, dA, j)
-        g = a * jnp.real(lam_new) + b * jnp.imag(lam_new) - k * s
-        dg = a * jnp.real(dlam) + b * jnp.imag(dlam) - k
-        # guarded step: a zero or non-finite slope (or a non-finite residual) keeps the iterate instead
-        # of producing NaN; the root is then checked by _checked_root
-        ok = jnp.isfinite(g) & jnp.isfinite(dg) & (dg != 0)
-        step = jnp.where(ok, g / jnp.where(ok, dg, 1.0), 0.0)
-        return s - step, jnp.where(jnp.isfinite(lam_new), lam_new, lam)
+        g, dg = line(w[j], eigenvalue_slope(V, dA, j), s, a, b, k)
+        return g, dg, jnp.where(jnp.isfinite(w[j]), w[j], lam)
 
-    s, lam = jax.lax.fori_loop(0, _ITERS, body, (s0, lam0))
+    s, lam = newton(evaluate, s0, lam0, _ITERS)
     w = jnp.linalg.eigvals(state_matrix(lm, s))
     return s, w[_pick(w, lam)]
 
 
-@functools.partial(jax.custom_jvp, nondiff_argnums=(4, 5, 6))
 def _root(rotor, basis, s0, lam0, a, b, k):
-    s, lam = _newton(jax.lax.stop_gradient(rotor), s0, lam0, jax.lax.stop_gradient(basis), a, b, k)
-    return s, lam
-
-
-@_root.defjvp
-def _root_jvp(a, b, k, primals, tangents):
-    """Implicit derivative of the root: ``d Omega = -(dg/dp . dp) / (dg/dOmega)``.
-
-    ``d lambda_j`` comes from first-order perturbation with the biorthogonal left and right eigenvectors of
-    the converged eigenvalue, ``d lambda_j = u_j^T dA v_j`` with ``u_j^T`` row ``j`` of ``V^{-1}`` (Lancaster
-    1964; the rule of :func:`rotorjax.linalg.eig` for a simple eigenvalue), so only the state matrix is
-    differentiated, not the eigendecomposition. For a repeated eigenvalue it is the diagonal of
-    ``V^{-1} dA V`` in LAPACK's basis: exact for perturbations that keep the eigenvalue repeated (see
-    :func:`eigenvalues_at`).
-    """
-    rotor, basis, s0, lam0 = primals
-    drotor, dbasis, _, _ = tangents
-    s, lam = _root(rotor, basis, s0, lam0, a, b, k)
-    A = state_matrix(linear_model(rotor, basis), s)
-    w, V = jnp.linalg.eig(A)
-    j = _pick(w, lam)
-    v = V[:, j]
-    u = jnp.linalg.solve(V.T, jnp.zeros(w.shape, V.dtype).at[j].set(1.0))    # row j of V^{-1}
-
-    def g_of(r, bs, t):
-        # u^T A v equals lambda_j at the root (u^T v = 1) and is linear in A: its tangent is u^T dA v
-        lam_lin = u @ (state_matrix(linear_model(r, bs), t).astype(V.dtype) @ v)
-        return a * jnp.real(lam_lin) + b * jnp.imag(lam_lin) - k * t, lam_lin
-
-    (_, _), (dg_p, dlam_p) = jax.jvp(lambda r, bs: g_of(r, bs, s), (rotor, basis), (drotor, dbasis))
-    (_, _), (dg_s, dlam_s) = jax.jvp(lambda t: g_of(rotor, basis, t), (s,), (jnp.ones_like(s),))
-    ds = -dg_p / dg_s
-    return (s, lam), (ds, dlam_p + dlam_s * ds)
+    return crossing_root(functools.partial(_newton, a, b, k), _matrix, a, b, k, (rotor, basis), (s0, lam0))
 
 
 # one compiled program per topology and line (a, b, k), reused by every later call (a Python loop over designs,
@@ -190,20 +150,6 @@ def critical_speed(rotor, seed, basis=None, throw=True):
     k = float(getattr(seed, "order", seed.harmonic))
     s, lam = _root_jit(rotor, basis, s0, lam0, 0.0, 1.0, k)
     return _checked_root(s, lam, 0.0, 1.0, k, "critical_speed", throw)[0]
-
-
-#: a root counts as converged when its residual is below this fraction of the eigenvalue's size
-ROOT_TOL = 1e-8
-
-
-def root_result(s, lam, a, b, k):
-    """:data:`rotorjax.RESULTS` code of a Newton root: ``nonfinite`` or ``max_iterations_reached``
-    (residual above :data:`ROOT_TOL` relative), else ``successful`` (traceable)."""
-    g = a * jnp.real(lam) + b * jnp.imag(lam) - k * s
-    fin = jnp.isfinite(s) & jnp.isfinite(lam)
-    small = jnp.abs(g) <= ROOT_TOL * jnp.maximum(jnp.abs(lam) + jnp.abs(k * s), 1.0)
-    return jnp.where(~fin, RESULTS.nonfinite,
-                     jnp.where(small, RESULTS.successful, RESULTS.max_iterations_reached)).astype(jnp.int32)
 
 
 def _checked_root(s, lam, a, b, k, where, throw):

@@ -26,7 +26,7 @@ import jax.numpy as jnp
 from ..._config import require_x64
 from ..._excitation import excitation_label, excitations
 from ..._whirl import WHIRL_NAMES
-from ._crossing import brackets, check_same_rotor, solve_brackets
+from .crossing import brackets, check_same_rotor, solve_brackets
 from ._modes import modal_quantities
 
 __all__ = ["CriticalSpeed", "critical_speeds", "excitations", "excitation_label"]

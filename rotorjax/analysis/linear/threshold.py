@@ -9,7 +9,7 @@ import numpy as np
 from ..._config import require_x64
 from ..._results import RESULTS, HasResult, check_result
 from ..._validate import grid
-from ._crossing import check_same_rotor, solve_brackets
+from .crossing import check_same_rotor, solve_brackets
 from ._modes import STABILITY_TOL
 from .campbell import campbell
 
