@@ -31,7 +31,7 @@ def _text_figure(title, text):
     return fig
 
 
-def report_sections(rotor, speeds, unit="rpm", n_modes=8, operating=None, title="model"):
+def report_sections(rotor, speeds, unit="rpm", n_modes=12, operating=None, title="model"):
     """Compute the report's content: a list of ``(heading, text, figure or None)``.
 
     Parameters
@@ -110,7 +110,7 @@ def report_sections(rotor, speeds, unit="rpm", n_modes=8, operating=None, title=
     return out
 
 
-def write_report(rotor, path, speeds, unit="rpm", n_modes=8, operating=None, title="model"):
+def write_report(rotor, path, speeds, unit="rpm", n_modes=12, operating=None, title="model"):
     """Write the report to ``path`` (``.pdf``: multi-page PDF; ``.html``/``.htm``: one HTML page).
 
     Raises

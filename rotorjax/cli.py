@@ -422,7 +422,7 @@ def _add_report_commands(sub, common):
 
 def _modes(n, rotor):
     if n is None:
-        return min(8, rotor.n_dof)
+        return min(12, rotor.n_dof)
     return n
 
 
@@ -448,7 +448,7 @@ def build_parser():
     p.add_argument("--version", action="version", version=f"rotorjax {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
-    def common(sp, modes_help="number of modes to track (default: 8, or all DOFs if fewer)"):
+    def common(sp, modes_help="number of modes to track (default: 12, or all DOFs if fewer)"):
         sp.add_argument("model", metavar="MODEL.toml", help="model file (rotorjax TOML, or a file saved by ROSS)")
         sp.add_argument("--unit", choices=_UNITS, default="rpm", help="speed unit (default: rpm)")
         sp.add_argument("--modes", type=_positive_int, default=None, help=modes_help)
@@ -465,7 +465,7 @@ def build_parser():
 
     m = sub.add_parser("modal", help="complex modes at one speed",
                        description="Print the damped and undamped natural frequencies, damping and whirl.")
-    common(m, "number of modes to print (default: 8, or all DOFs if fewer)")
+    common(m, "number of modes to print (default: 12, or all DOFs if fewer)")
     m.add_argument("--speed", default="0", help="rotor speed in --unit (default: 0)")
     m.add_argument("--freq-unit", choices=_UNITS, default=None,
                    help="frequency unit of the table (default: the same as --unit)")
@@ -485,7 +485,7 @@ def build_parser():
     u.add_argument("--stiffness", required=True,
                    help="bearing stiffness range a:b:n in N/m, logarithmically spaced, or a comma list")
     u.add_argument("--unit", choices=_UNITS, default="rpm", help="speed unit of the output (default: rpm)")
-    u.add_argument("--modes", type=_positive_int, default=4, help="critical speeds per stiffness (default: 4)")
+    u.add_argument("--modes", type=_positive_int, default=8, help="critical speeds per stiffness (default: 8)")
     u.add_argument("--bearings", default=None, help="indices of the bearings to vary, comma separated (default: all)")
     u.add_argument("-o", "--output", metavar="FILE.png", help="write the map to this file")
     u.set_defaults(func=_cmd_ucs)
@@ -550,7 +550,7 @@ def _cmd_montecarlo(args):
     sp = a.get("speeds", "0:10000:20")
     speeds = _nonnegative_speeds(parse_range(sp if isinstance(sp, str) else ",".join(map(str, sp)),
                                              f"{args.spec} [analysis] speeds"), "speeds")
-    n_modes = int(a.get("modes", min(8, rotor.n_dof)))
+    n_modes = int(a.get("modes", min(12, rotor.n_dof)))
     basis = None
     if a.get("basis"):
         basis = modal_basis(rotor, int(a["basis"]))

@@ -25,7 +25,9 @@ import jax.numpy as jnp
 from ._config import require_x64
 from .model.assembly import assemble, bearing_port_matrix
 
-__all__ = ["guyan", "modal_basis"]
+__all__ = ["guyan", "modal_basis",
+           # the two compiled stages of modal_basis, internal (also used by the refined Campbell sweep)
+           "basis_stage1", "basis_stage2", "rayleigh_ritz"]
 
 
 def guyan(rotor, masters, speed=0.0):
@@ -95,17 +97,21 @@ def modal_basis(rotor, n_basis, speed=0.0, attachment=True, shift=None):
         raise ValueError(f"modal_basis.n_basis: must be between 1 and {n}, got {n_basis}")
     P = bearing_port_matrix(rotor)
     P = P[np.abs(P).sum(axis=1) > 0] if attachment else P[:0]
-    Phi, S, g, U, ok = _basis_stage1(rotor, jnp.asarray(speed, dtype=float), int(n_basis), jnp.asarray(P),
+    Phi, S, g, U, ok = basis_stage1(rotor, jnp.asarray(speed, dtype=float), int(n_basis), jnp.asarray(P),
                                       None if shift is None else jnp.asarray(shift, dtype=float))
     if not bool(ok):
         raise ValueError("modal_basis: the mass matrix is not positive definite (massless DOFs?); use guyan()")
     keep = np.asarray(g) > 1e-10 if P.shape[0] else np.zeros(0, bool)
     keep &= np.cumsum(keep[::-1])[::-1] <= n - int(n_basis)      # never more columns than DOFs
-    return _basis_stage2(rotor, jnp.asarray(speed, dtype=float), Phi, S, g, U, jnp.asarray(np.nonzero(keep)[0]))
+    return basis_stage2(rotor, jnp.asarray(speed, dtype=float), Phi, S, g, U, jnp.asarray(np.nonzero(keep)[0]))
 
 
 @functools.partial(jax.jit, static_argnums=2)
-def _basis_stage1(rotor, speed, n_basis, P, shift):
+def basis_stage1(rotor, speed, n_basis, P, shift):
+    """First stage of :func:`modal_basis` (internal): the ``n_basis`` lowest undamped modes ``Phi`` at
+    ``speed`` and the static shapes ``S`` of the load patterns ``P`` (rows) made M-orthogonal to them, with
+    the eigen-decomposition ``g, U`` of their M-Gram matrix (``g`` relative to the shapes' size); ``ok`` is
+    False when the mass matrix is not positive definite."""
     s = assemble(rotor, speed)
     M = jax.lax.stop_gradient(s.M)
     K = jax.lax.stop_gradient(0.5 * (s.K + s.K.T))
@@ -128,7 +134,9 @@ def _basis_stage1(rotor, speed, n_basis, P, shift):
 
 
 @jax.jit
-def _basis_stage2(rotor, speed, Phi, S, g, U, keep):
+def basis_stage2(rotor, speed, Phi, S, g, U, keep):
+    """Second stage of :func:`modal_basis` (internal): the basis ``[Phi, S U_keep]`` with the kept static
+    directions ``keep`` (indices into ``g``) scaled and mass-orthonormalised."""
     s = assemble(rotor, speed)
     M = jax.lax.stop_gradient(s.M)
     K = jax.lax.stop_gradient(0.5 * (s.K + s.K.T))
@@ -136,10 +144,16 @@ def _basis_stage2(rotor, speed, Phi, S, g, U, keep):
         Sk = S @ U[:, keep]
         Sk = Sk / jnp.sqrt(jnp.sum(Sk * (M @ Sk), axis=0))[None, :]
         Phi = jnp.concatenate([Phi, Sk], axis=1)
-    # Rayleigh-Ritz: orthonormalise in M and diagonalise K within the subspace
+    return jax.lax.stop_gradient(rayleigh_ritz(Phi, M, K))
+
+
+def rayleigh_ritz(Phi, M, K):
+    """The basis ``Phi Q`` of the same subspace, M-orthonormal (``T^T M T = I``) and diagonalising the
+    symmetric ``K`` (internal; the last step of every modal basis): the projected generalised eigenproblem
+    ``(Phi^T K Phi) Q = (Phi^T M Phi) Q Lambda`` by Cholesky reduction (Golub & Van Loan 2013, section 8.7)."""
     Mr = Phi.T @ M @ Phi
     Kr = Phi.T @ K @ Phi
     Lr = jnp.linalg.cholesky(0.5 * (Mr + Mr.T))
     Lri = jax.scipy.linalg.solve_triangular(Lr, jnp.eye(Mr.shape[0]), lower=True)
     _, Q = jnp.linalg.eigh(Lri @ Kr @ Lri.T)
-    return jax.lax.stop_gradient(Phi @ (Lri.T @ Q))
+    return Phi @ (Lri.T @ Q)

@@ -19,6 +19,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from ._deprecate import renamed
 from ._validate import grid
 from .progress import as_progress
 from .analysis.time.transient import transient
@@ -259,9 +260,9 @@ def poincare(result, probes=None, phase=0.0, start=None):
     return tk, qk, vk
 
 
-def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64, elements=(), unbalance=(),
+def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64, elements=(), unbalances=(),
                 gravity=None, loads=None, basis=None, method="newmark", q0=None, store_velocity=False, progress=None,
-                **kw):
+                unbalance=None, **kw):
     """Bifurcation diagram: once-per-revolution samples at every speed of a grid, one ``vmap``.
 
     Each speed ``W`` runs ``n_rev`` revolutions on the time grid
@@ -275,9 +276,11 @@ def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64
     speeds : (n_s,) array [rad/s], positive
     probes : sequence of (node, dof)
     n_rev, n_keep, steps_per_rev : int
-    elements, unbalance, gravity, loads, basis, method, q0, store_velocity, **kw
-        Passed to :func:`rotorjax.transient` (``q0='equilibrium'`` is not
-        available here: give an array).
+    elements, unbalances, gravity, loads, basis, method, q0, store_velocity, **kw
+        Passed to :func:`rotorjax.transient` (``unbalances`` as its sequence of unbalances;
+        ``q0='equilibrium'`` is not available here: give an array).
+    unbalance : sequence, optional
+        Deprecated name of ``unbalances``.
     progress : None, True, 'text', 'tqdm' or a :mod:`rotorjax.progress` meter
         One bar over the revolutions of the sweep (all speeds run in lockstep in one ``vmap``); default silent.
 
@@ -287,6 +290,7 @@ def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64
         ``speeds`` (n_s,), ``samples`` (n_s, n_keep, n_probe), ``velocities``
         (or None), ``status`` (n_s,) and ``fail_time`` (n_s,).
     """
+    unbalances = renamed("bifurcation", "unbalance", unbalance, "unbalances", unbalances)
     sp = jnp.asarray(speeds, dtype=float)
     grid("bifurcation.speeds", speeds, strictly_positive=True)   # positive: one revolution sets the time grid
     if not 1 <= int(n_keep) <= int(n_rev):
@@ -295,7 +299,7 @@ def bifurcation(rotor, speeds, probes, *, n_rev=200, n_keep=50, steps_per_rev=64
     meter = as_progress(progress)
 
     def one(w):
-        res = transient(rotor, 2 * jnp.pi * k / w, speed=w, elements=elements, unbalance=unbalance, gravity=gravity,
+        res = transient(rotor, 2 * jnp.pi * k / w, speed=w, elements=elements, unbalance=unbalances, gravity=gravity,
                         loads=loads, basis=basis, method=method, q0=q0, substeps=int(steps_per_rev), probes=probes,
                         store_velocity=store_velocity, check_dt=False, progress=meter if meter.enabled else None,
                         **kw)

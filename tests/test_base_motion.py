@@ -13,7 +13,7 @@ import rotorjax as rj
 from rotorjax.analysis.base import base_motion as bm
 from rotorjax.analysis.time import gravity_load, static_equilibrium
 from rotorjax.analysis.time.transient import transient
-from rotorjax.model.shaft import _SX, _SY, _shape, shear_coefficient
+from rotorjax.model.shaft import _SX, _SY, shape_functions, shear_coefficient
 
 from helpers import STEEL, compressor
 
@@ -21,6 +21,12 @@ R6 = compressor(6, cxx=2000.0)        # 28 DOFs, damped orthotropic bearings
 W = np.array([0.3, -0.7, 1.1])        # a general base rotation [rad/s], [rad/s^2], [m/s^2]
 WD = np.array([2.0, -1.5, 0.8])
 ACC = np.array([1.0, -2.0, 3.0])
+# Zheng et al. 2021 Table 3 as printed: manoeuvre, overload [g], Zd_B [m/s], w_By [rad/s], Yd_B [m/s], w_Bz [rad/s].
+TABLE3 = {1: ("Hovering", 10, 12.12, 8.08, 0.0, 0.0), 2: ("Hovering", 20, 17.15, 11.43, 0.0, 0.0),
+          3: ("Hovering", 30, 21.0, 14.0, 0.0, 0.0), 4: ("Rolling", 10, 0.0, 0.0, 12.12, 8.08),
+          5: ("Rolling", 20, 0.0, 0.0, 17.15, 11.43), 6: ("Rolling", 30, 0.0, 0.0, 21.0, 14.0),
+          7: ("Synthetic", 10, 10.5, 7.0, 6.06, 4.03), 8: ("Synthetic", 20, 14.85, 9.90, 8.57, 5.72),
+          9: ("Synthetic", 30, 18.19, 12.12, 10.5, 7.0)}
 
 
 def direct_kernel(rotor, w, wd, a, speed, origin):
@@ -54,7 +60,7 @@ def direct_kernel(rotor, w, wd, a, speed, origin):
         L, do, di, E, G, rho = (float(v[e]) for v in (s.L, s.outer_diameter, s.inner_diameter, s.E, s.G, s.rho))
         Ar, I = math.pi / 4 * (do**2 - di**2), math.pi / 64 * (do**4 - di**4)
         phi = 12 * E * I / (shear_coefficient(E / (2 * G) - 1, di / do) * G * Ar * L**2)
-        Nt, _, Nr, _ = (np.asarray(v) for v in _shape(jnp.asarray(xi), L, phi))
+        Nt, _, Nr, _ = (np.asarray(v) for v in shape_functions(jnp.asarray(xi), L, phi))
         wl = gw * L
         add(4 * n0 + np.arange(8), Nt.T @ _SX, Nt.T @ _SY, -(Nr.T @ _SY), Nr.T @ _SX, wl * rho * Ar, wl * rho * I,
             wl * 2 * rho * I, pos[n0] + xi * L)
@@ -357,7 +363,7 @@ def test_seismic_base_rotation_transient_against_scipy():
 def test_table3_presets():
     """Paper 004 Table 3 (magnitudes as printed) from the rig kinematics with R = 1.5 m: velocities and
     rates to 0.6 %; every preset has |a| = n g along x (w x v_B)."""
-    for row, (name, n, zd, wy, yd, wz) in bm.TABLE3.items():
+    for row, (name, n, zd, wy, yd, wz) in TABLE3.items():
         mo = bm.manoeuvre(name, n)
         v = np.cross(np.asarray(mo.omega), np.asarray(mo.accel)) / float(np.sum(np.asarray(mo.omega) ** 2))
         got = np.abs([-v[2], mo.omega[1], v[1], mo.omega[2]])        # v_B = a x w / |w|^2 for v_B perpendicular to w

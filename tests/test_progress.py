@@ -93,7 +93,7 @@ def test_least_squares_reports_loss_and_gradient_norm_per_iteration():
 
 def test_bifurcation_sweep_reports_one_bar_over_its_revolutions():
     from rotorjax.signal import bifurcation
-    kw = dict(n_rev=4, n_keep=2, steps_per_rev=8, unbalance=[(2, 1e-4, 0.0)], q0=np.zeros(R.n_dof))
+    kw = dict(n_rev=4, n_keep=2, steps_per_rev=8, unbalances=[(2, 1e-4, 0.0)], q0=np.zeros(R.n_dof))
     ref = bifurcation(R, [250.0, 300.0], [(2, "x")], **kw)
     err = io.StringIO()
     with contextlib.redirect_stderr(err):

@@ -85,10 +85,13 @@ def test_equilibrium_result_codes():
     assert int(eq.result) == RESULTS.successful
     j = rj.forces.ShortJournalBearing(0, radius=0.025, length=0.02, clearance=1e-4, viscosity=0.02)
     r = bare_rotor()
-    no_load = rj.static_equilibrium(r, [j, rj.forces.ShortJournalBearing(4, radius=0.025, length=0.02,
-                                                                          clearance=1e-4, viscosity=0.02)],
-                                    speed=0.0, gravity=(0.0, -9.81), maxiter=5, raise_on_failure=False)
+    els = [j, rj.forces.ShortJournalBearing(4, radius=0.025, length=0.02, clearance=1e-4, viscosity=0.02)]
+    no_load = rj.static_equilibrium(r, els, speed=0.0, gravity=(0.0, -9.81), max_iter=5, raise_on_failure=False)
     assert int(no_load.result) in (RESULTS.max_iterations_reached, RESULTS.nonfinite)
+    # the old spelling of the iteration cap still works (same compiled program), with a DeprecationWarning
+    with pytest.warns(DeprecationWarning, match="'maxiter=' is deprecated"):
+        old = rj.static_equilibrium(r, els, speed=0.0, gravity=(0.0, -9.81), maxiter=5, raise_on_failure=False)
+    assert int(old.result) == int(no_load.result) and int(old.iterations) == int(no_load.iterations)
 
 
 def test_identification_result_code_and_throw():

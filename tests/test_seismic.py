@@ -1,6 +1,9 @@
 """Seismic outputs (rotorjax.analysis.base.seismic): bearing reactions against K u + C u' from the stored states,
 reaction balance under slow base acceleration, the rigid model against closed forms and the stiff-beam
-limit, clearance / film-thickness bookkeeping on a known signal, bad input, and the paper 003 notebook."""
+limit, clearance / film-thickness bookkeeping on a known signal, bad input, and the seismic notebook."""
+import pathlib
+import sys
+
 import numpy as np
 import jax.numpy as jnp
 import pytest
@@ -11,8 +14,11 @@ from rotorjax.analysis.base.base_motion import BaseMotion
 
 from test_notebooks import run_notebook
 
-W = 3000 * np.pi / 30                      # paper 003: 3000 rpm [rad/s]
-BEAM, RIGID, ORIGIN = S.paper003_models()
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent / "examples"))
+from seismic_case import seismic_models, seismic_record  # noqa: E402  (example data, examples/)
+
+W = 3000 * np.pi / 30                      # the paper's 3000 rpm [rad/s]
+BEAM, RIGID, ORIGIN = seismic_models()
 
 
 def _eig(M, C, G, K, speed):
@@ -27,7 +33,7 @@ def test_reactions_equal_K_u_plus_C_udot():
     """Beam model with cross-coupled bearing 0, spin and rocking base: the reactions equal -(K u + C u')
     written out from the raw coefficients and the stored full states (measured rel. error ~1e-16)."""
     rotor = BEAM.with_bearing(0, kxy=jnp.asarray(2e8), kyx=jnp.asarray(-1e8), cxy=jnp.asarray(3e5))
-    _, mo = S.paper003_record(duration=1.0, dt=0.005, seed=1)
+    _, mo = seismic_record(duration=1.0, dt=0.005, seed=1)
     r = S.seismic_response(rotor, np.asarray(mo.t), mo, speed=W, origin=ORIGIN, clearance=3e-4)
     q, v = np.asarray(r.transient.q), np.asarray(r.transient.v)
     coef = [(1e9, 2e8, -1e8, 1e9, 1e6, 3e5, 0.0, 1e6), (1e9, 0, 0, 1e9, 1e6, 0, 0, 1e6)]
@@ -75,7 +81,7 @@ def test_rigid_model_is_the_stiff_beam_limit():
     its 8 lowest eigenvalues tend to those of the rigid model with the same mass properties (rigid_rotor of
     mass_properties): measured rel. error 2.1e-6 at s = 1e3, 1.3e-7 at s = 1e4 (beyond ~1e5 round-off of the
     stiff state matrix dominates)."""
-    beam, rigid, _ = S.paper003_models(k=1e7, c=0.0)
+    beam, rigid, _ = seismic_models(k=1e7, c=0.0)
     lr = _eig(*rigid.system(W), W)
     lr = lr[np.argsort(lr.imag)]
     errs = []
@@ -115,7 +121,7 @@ def test_clearance_and_film_bookkeeping_on_known_signal():
 
 def test_rocking_from_translation():
     """w = (a_y, -a_x, 0) / c (plane wave along the rotor axis)."""
-    tr, rk = S.paper003_record(duration=2.0, dt=0.01, wave_speed=400.0, seed=2)
+    tr, rk = seismic_record(duration=2.0, dt=0.01, wave_speed=400.0, seed=2)
     a = np.asarray(tr.accel)
     assert np.allclose(np.asarray(rk.omega), np.stack([a[:, 1], -a[:, 0], 0 * a[:, 0]], 1) / 400.0, rtol=1e-14)
     assert np.isclose(np.max(np.abs(a[:, 0])), 0.35 * 9.80665) and np.isclose(np.max(np.abs(a[:, 1])),

@@ -23,6 +23,7 @@ import jax
 import jax.numpy as jnp
 
 from .._config import require_x64
+from .._deprecate import renamed
 from .._results import RESULTS, ResultError, message
 from .._validate import finite, positive
 from ..model.edit import add_nodal
@@ -131,7 +132,7 @@ def _matrix(model, theta, q):
     return state_matrix(linear_model(model.at(q, rotor), basis), speed)
 
 
-def _solve(model, n_iter, theta, q0):
+def _solve(model, max_iter, theta, q0):
     """The primal ``q*`` and the least stable eigenvalue there: the bracket ``[0, q_hi]`` grown by doubling
     ``q0`` until the rotor is unstable, then :func:`rotorjax.analysis.linear.crossing.newton` in it on
     ``g(q) = max Re(lambda)``, the slope by first-order eigenvalue perturbation on the plain LAPACK
@@ -155,13 +156,13 @@ def _solve(model, n_iter, theta, q0):
 
     # g(0) < 0 <= g(q_hi): the lower end's residual only gives the sign. The eigenvalue returned is the one of
     # the last evaluated iterate (converged: the root's to 1e-13), which picks the mode in the implicit rule.
-    q, lam = newton(evaluate, 0.5 * q_hi, jnp.zeros((), complex), n_iter,
+    q, lam = newton(evaluate, 0.5 * q_hi, jnp.zeros((), complex), max_iter,
                     bracket=(jnp.zeros_like(q_hi), q_hi, -1.0), tol=1e-13)
     return jnp.where(g0 >= 0, 0.0, q), lam
 
 
-def _qstar(model, rotor, speed, basis, n_iter, q0):
-    return crossing_root(functools.partial(_solve, model, n_iter), functools.partial(_matrix, model),
+def _qstar(model, rotor, speed, basis, max_iter, q0):
+    return crossing_root(functools.partial(_solve, model, max_iter), functools.partial(_matrix, model),
                          1.0, 0.0, 0.0, (rotor, speed, basis), q0)[0]
 
 
@@ -170,7 +171,7 @@ def _qstar(model, rotor, speed, basis, n_iter, q0):
 _qstar_jit = jax.jit(_qstar, static_argnums=(0, 4))
 
 
-def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=40, throw=True):
+def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, max_iter=40, throw=True, n_iter=None):
     """Threshold leakage cross-coupling ``q*`` [N/m] at ``speed``, differentiable.
 
     Parameters
@@ -185,7 +186,7 @@ def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=
         Reduced basis (held fixed under differentiation when passed as a constant).
     q_guess : float
         Initial bracket end [N/m]; doubled until the rotor is unstable.
-    n_iter : int
+    max_iter : int
         Largest number of Newton/bisection iterations (it stops when q* has
         converged to 1e-13 relative).
     throw : bool
@@ -198,9 +199,10 @@ def leakage_threshold(model, speed, rotor=None, basis=None, q_guess=1e5, n_iter=
         refuses such a start).
     """
     require_x64()
+    max_iter = renamed("leakage_threshold", "n_iter", n_iter, "max_iter", max_iter)
     r = model.rotor if rotor is None else rotor
     key = dataclasses.replace(model, rotor=None)        # slots and weights: static
-    q = _qstar_jit(key, r, jnp.asarray(speed, dtype=float), basis, int(n_iter), jnp.asarray(q_guess, dtype=float))
+    q = _qstar_jit(key, r, jnp.asarray(speed, dtype=float), basis, int(max_iter), jnp.asarray(q_guess, dtype=float))
     if throw and not isinstance(q, jax.core.Tracer) and not np.isfinite(float(q)):
         raise ResultError(f"leakage_threshold: {message(RESULTS.nonfinite)} [result code {RESULTS.nonfinite}: "
                           f"nonfinite]; q* = {float(q)!r} at speed {float(speed):.6g} rad/s (no stable bracket "

@@ -25,28 +25,32 @@ FiniteJournalBearing, bearing_equilibrium, bearing_coefficients
     (:mod:`rotorjax.forces.reynolds`), bores as data (:mod:`rotorjax.forces.film_geometry`).
 TiltingPadBearing
     n-pad tilting-pad bearing with position-dependent coefficients (hydropower thesis 2022 eq. 28-39).
-LinearBearingForce, from_bearing, from_rotor_bearing
-    Linear 8-coefficient bearings, and wrappers of :class:`rotorjax.Bearing`.
+LinearBearingForce, TabulatedBearingForce, from_bearing, from_rotor_bearing
+    Linear 8-coefficient bearings (constant or tabulated over speed), and wrappers of :class:`rotorjax.Bearing`.
+FilmSurrogateBearing, film_surrogate
+    A finite-length bearing's force tabulated once and interpolated (:mod:`rotorjax.forces.film_surrogate`).
 """
-from .linear import (ForceElement, LinearBearingForce, TabulatedBearingForce, from_bearing,  # noqa: F401
-                     from_rotor_bearing)
-from .journal import ShortJournalBearing, short_film_force, short_film_force_quadrature  # noqa: F401
-from .sfd import SqueezeFilmDamper  # noqa: F401
-from .ball import BallBearing, intershaft_ball_bearing  # noqa: F401
-from .tilting_pad import TiltingPadBearing  # noqa: F401
+# the protocol and the linear elements
+from .linear import ForceElement, LinearBearingForce, TabulatedBearingForce, from_bearing, from_rotor_bearing
+# short-bearing and rolling-element models
+from .journal import ShortJournalBearing, short_film_force, short_film_force_quadrature
+from .sfd import SqueezeFilmDamper
+from .ball import BallBearing, intershaft_ball_bearing
+from .tilting_pad import TiltingPadBearing
+# finite-length fluid-film bearings (Reynolds equation) and their surrogate
+from .film_geometry import Pad, axial_groove_pads, film_mesh, lobed_pads, partial_arc_pads, plain_pads
+from .reynolds import film_outputs, solve_reynolds
+from .finite_journal import FiniteJournalBearing, bearing_coefficients, bearing_equilibrium
+from .film_surrogate import FilmSurrogateBearing, film_surrogate
 
-__all__ = ["ForceElement", "LinearBearingForce", "TabulatedBearingForce", "from_bearing", "from_rotor_bearing",
-           "ShortJournalBearing", "short_film_force", "short_film_force_quadrature", "SqueezeFilmDamper", "BallBearing", "intershaft_ball_bearing",
-           "TiltingPadBearing"]
-
-# finite-length fluid-film bearings (Reynolds equation)
-from .film_geometry import (Pad, film_mesh, plain_pads, axial_groove_pads, lobed_pads,  # noqa: E402,F401
-                            partial_arc_pads)
-from .reynolds import solve_reynolds, film_outputs  # noqa: E402,F401
-from .finite_journal import FiniteJournalBearing, bearing_equilibrium, bearing_coefficients  # noqa: E402,F401
-
-__all__ += ["Pad", "film_mesh", "plain_pads", "axial_groove_pads", "lobed_pads", "partial_arc_pads",
-            "solve_reynolds", "film_outputs", "FiniteJournalBearing", "bearing_equilibrium", "bearing_coefficients"]
-from .film_surrogate import FilmSurrogateBearing, film_surrogate  # noqa: E402,F401
-
-__all__ += ["FilmSurrogateBearing", "film_surrogate"]
+__all__ = [
+    # the protocol and the linear elements
+    "ForceElement", "LinearBearingForce", "TabulatedBearingForce", "from_bearing", "from_rotor_bearing",
+    # short-bearing and rolling-element models
+    "ShortJournalBearing", "short_film_force", "short_film_force_quadrature", "SqueezeFilmDamper", "BallBearing",
+    "intershaft_ball_bearing", "TiltingPadBearing",
+    # finite-length fluid-film bearings and their surrogate
+    "Pad", "film_mesh", "plain_pads", "axial_groove_pads", "lobed_pads", "partial_arc_pads", "solve_reynolds",
+    "film_outputs", "FiniteJournalBearing", "bearing_equilibrium", "bearing_coefficients", "FilmSurrogateBearing",
+    "film_surrogate",
+]

@@ -26,7 +26,9 @@ from .shaft import element_matrices
 
 from .rotor import Rotor
 
-__all__ = ["System", "assemble", "assemble_parts", "bearing_port_matrix"]
+__all__ = ["System", "assemble", "assemble_parts", "bearing_port_matrix",
+           # internal building blocks of the analyses (not re-exported by rotorjax.model)
+           "index_maps", "port_bearing_blocks"]
 
 
 @pytree_dataclass
@@ -55,8 +57,13 @@ class System(PyTree):
 
 
 @functools.lru_cache(maxsize=64)
-def _index_maps(topo):
-    """Static scatter indices (numpy) for a topology; cached per hashable topology."""
+def index_maps(topo):
+    """Static scatter indices (numpy) for a topology; cached per hashable topology.
+
+    Internal (used by the analyses' own assemblies): a dict of ``edofs`` (n_el, 8) element DOFs, ``ddofs`` and
+    ``ndofs`` (4 DOFs of each disk and nodal element), ``bj``/``bo`` (journal and other-side x, y DOFs of each
+    bearing, -1 for ground), ``sdofs`` (support DOFs), ``free`` (kept DOFs) and ``n_all``.
+    """
     el = np.asarray(topo.element_nodes, dtype=int)
     edofs = (4 * el[:, None] + np.arange(8)[None, :])                     # (n_el, 8)
     dn = np.asarray(topo.disk_nodes, dtype=int)
@@ -100,13 +107,19 @@ def _port_blocks(A):
     return jnp.kron(jnp.asarray(_PORTS), A)
 
 
-def _bearing_blocks(bearings, speed):
-    """(n_b, 4, 4) stiffness and damping blocks on [journal x, y, other x, y] (one vmapped kernel)."""
+def port_bearing_blocks(bearings, speed):
+    """(n_b, 4, 4) stiffness and damping blocks on [journal x, y, other x, y] (one vmapped kernel).
+
+    Internal: the bearing coefficients of :func:`rotorjax.model.bearing.bearing_blocks` placed on the bearing
+    ports ``index_maps(topology)["bj"], ["bo"]``."""
     if not len(bearings):
         z = jnp.zeros((0, 4, 4))
         return z, z
     K, C, _ = bearing_blocks(bearings, speed)
     return _port_blocks(K), _port_blocks(C)
+
+
+_bearing_blocks = port_bearing_blocks      # old name, still imported by analysis/time/transient.py
 
 
 def _bearing_mass_blocks(bearings, speed):
@@ -150,7 +163,7 @@ def assemble_parts(rotor: "Rotor", speed: float | jax.Array | None = None) -> di
         sign follows each shaft's spin direction).
     """
     topo = rotor.topology
-    idx = _index_maps(topo)
+    idx = index_maps(topo)
     n = idx["n_all"]
     s = rotor.shaft
     mats = _element_matrices(s)
@@ -191,8 +204,8 @@ def assemble_parts(rotor: "Rotor", speed: float | jax.Array | None = None) -> di
 
 def bearing_matrices(rotor, speed):
     """Bearing stiffness and damping on all DOFs at ``speed`` (n_all x n_all each)."""
-    idx = _index_maps(rotor.topology)
-    Kb, Cb = _bearing_blocks(rotor.bearings, speed)
+    idx = index_maps(rotor.topology)
+    Kb, Cb = port_bearing_blocks(rotor.bearings, speed)
     ports = _bearing_ports(idx)
     n = idx["n_all"]
     return _scatter(n, ports, Kb), _scatter(n, ports, Cb)
@@ -205,7 +218,7 @@ def _free(A, free):
 def _assemble(rotor, speed):
     p = assemble_parts(rotor, speed)
     Kb, Cb = bearing_matrices(rotor, speed)
-    free = _index_maps(rotor.topology)["free"]
+    free = index_maps(rotor.topology)["free"]
     K = p["K0"] + Kb + speed * p["Kc1"] + p["Kh"]
     C = p["C0"] + Cb
     return System(M=_free(p["M"], free), C=_free(C, free), G=_free(p["G"], free), K=_free(K, free),
@@ -244,7 +257,7 @@ def assemble(rotor: "Rotor", speed: float | jax.Array = 0.0) -> System:
 
 def bearing_port_matrix(rotor):
     """(4 nb, n_free) selection of bearing port displacements (ground/fixed rows zero)."""
-    idx = _index_maps(rotor.topology)
+    idx = index_maps(rotor.topology)
     free = {g: i for i, g in enumerate(idx["free"])}
     ports = np.concatenate([idx["bj"], idx["bo"]], axis=1).reshape(-1)
     P = np.zeros((ports.size, len(idx["free"])))

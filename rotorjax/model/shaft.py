@@ -29,13 +29,15 @@ from .._validate import check, finite, integer, is_traced, nonnegative, positive
 from .material import Material
 
 __all__ = ["ShaftElement", "element_matrices", "shaft_element_matrices", "shear_coefficient",
-           "tapered_element_matrices"]
+           "tapered_element_matrices",
+           # internal building blocks, also used by the distributed unbalance load (not re-exported)
+           "GAUSS_POINTS", "GAUSS_WEIGHTS", "shape_functions"]
 
 # 5-point Gauss-Legendre on [0, 1]: exact for polynomials up to degree 9; the
 # products of the cubic shape functions are of degree 6 at most.
 _GX, _GW = np.polynomial.legendre.leggauss(5)
-_XI = 0.5 * (_GX + 1.0)
-_W = 0.5 * _GW
+GAUSS_POINTS = 0.5 * (_GX + 1.0)
+GAUSS_WEIGHTS = 0.5 * _GW
 
 
 def shear_coefficient(nu, ratio):
@@ -74,7 +76,7 @@ def _kappa(nu, ratio, hutchinson):
     return (1.0 - hutchinson) * shear_coefficient(nu, ratio) + hutchinson * shear_coefficient_hutchinson(nu, ratio)
 
 
-def _shape(xi, L, phi):
+def shape_functions(xi, L, phi):
     """Nelson's shape functions at ``xi = s/L`` for one bending plane.
 
     Returns ``(Nt, dNt, Nr, dNr)``: translation, its s-derivative, rotation and
@@ -177,18 +179,18 @@ def element_matrices(L, dol, dil, dor, dir_, E, G, rho, added_mass=0.0, axial_fo
     I = math.pi / 64.0 * (do**4 - di**4)
     kappa = _kappa(nu, di / do, hutchinson)
     phi = shear * 12.0 * E * I / (kappa * G * A * L**2)
-    xi = jnp.asarray(_XI)
+    xi = jnp.asarray(GAUSS_POINTS)
     dog, dig = dol + xi * (dor - dol), dil + xi * (dir_ - dil)       # diameters at the Gauss points
     Ag = math.pi / 4.0 * (dog**2 - dig**2)
     Ig = math.pi / 64.0 * (dog**4 - dig**4)
 
     # shape functions at all Gauss points at once: each (4, n_gauss) -> interpolation rows (n_gauss, 8)
-    Nt, dNt, Nr, dNr = _shape(xi, L, phi)
+    Nt, dNt, Nr, dNr = shape_functions(xi, L, phi)
     X, Y = Nt.T @ _SX, Nt.T @ _SY                  # x(s), y(s)
     dX, dY = dNt.T @ _SX, dNt.T @ _SY
     B, dB = Nr.T @ _SX, dNr.T @ _SX               # beta(s) and its derivative
     A_, dA = -(Nr.T @ _SY), -(dNr.T @ _SY)        # alpha(s) = minus the y-plane rotation
-    w = jnp.asarray(_W) * L                        # quadrature weights on [0, L]
+    w = jnp.asarray(GAUSS_WEIGHTS) * L                        # quadrature weights on [0, L]
 
     def integ(c, P, Q):
         """sum_g w_g c_g P_g^T Q_g for rows P, Q (n_gauss, 8) and a coefficient (scalar or per point)."""

@@ -15,6 +15,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._deprecate import renamed
 from .._pytree import pytree_dataclass
 
 __all__ = ["smooth_indicator", "expectation", "failure_probability", "RBDOResult", "rbdo"]
@@ -56,7 +57,7 @@ class RBDOResult:
     iterations: int
 
 
-def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_size=64, maxiter=50):
+def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_size=64, max_iter=50, maxiter=None):
     """Minimise ``cost(design)`` subject to smoothed ``P(limit_state(design, X) < 0) <= p_max``.
 
     Parameters
@@ -74,11 +75,18 @@ def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_s
     width : float
         Smoothing width of the indicator, in units of ``limit_state``.
     bounds : sequence of (low, high), optional
+    batch_size : int
+        Samples per batch of the failure probability.
+    max_iter : int
+        Iteration cap of SLSQP.
+    maxiter : int, optional
+        Deprecated name of ``max_iter``.
 
     Returns
     -------
     RBDOResult
     """
+    max_iter = renamed("rbdo", "maxiter", maxiter, "max_iter", max_iter)
     try:
         from scipy.optimize import minimize
     except ImportError:       # pragma: no cover
@@ -93,7 +101,7 @@ def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_s
     c0 = abs(float(c_vg(jnp.asarray(d0))[0])) or 1.0
     r = minimize(lambda d: float(c_vg(jnp.asarray(d))[0]) / c0, d0,
                  jac=lambda d: np.asarray(c_vg(jnp.asarray(d))[1]) / c0, method="SLSQP",
-                 constraints=[cons], bounds=bounds, options=dict(maxiter=maxiter, ftol=1e-9))
+                 constraints=[cons], bounds=bounds, options=dict(maxiter=max_iter, ftol=1e-9))
     d = jnp.asarray(r.x)
     g = _map(lambda p: limit_state(d, p), samples, batch_size)
     return RBDOResult(design=d, cost=c_vg(d)[0], probability=p_of(d), probability_indicator=jnp.mean(g < 0),

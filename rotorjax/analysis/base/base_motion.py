@@ -80,20 +80,19 @@ from ..._config import require_x64
 from ..._pytree import StaticArray, pytree_dataclass
 from ..._results import RESULTS, ResultError, message
 from ..._validate import check_array, finite, grid, positive, show
-from ...model.assembly import _index_maps, assemble, assemble_parts
+from ...model.assembly import index_maps, assemble, assemble_parts
 from ...model.rotor import Rotor
 from ...units import G0
-from ..linear._tracking import n_candidates, track_modes
 from ..linear.campbell import CampbellResult
 from ..linear.state_space import linear_model, node_xy_index
-from ..linear._modes import modal_core, modal_quantities
+from ..linear._sweep import campbell_arrays
 from ..time.ports import gravity_load, load_vector
 from ..time.rk4 import RK4_LIMIT, highest_frequency
 from ..time.transient import output_grid, as_profile, transient
 from ..linear.unbalance import Unbalance
 
 __all__ = ["BaseMotion", "base_motion_matrices", "base_motion_load", "base_motion_force", "base_transient",
-           "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "TABLE3", "G0"]
+           "manoeuvre_system", "manoeuvre_static", "manoeuvre_campbell", "manoeuvre", "G0"]
 
 _Z3 = (0.0, 0.0, 0.0)
 
@@ -282,7 +281,7 @@ def _load(P, a, w, wd, speed):
 
 
 def _mats_impl(rotor, w, wd, origin, P=None):
-    fr = _index_maps(rotor.topology)["free"]
+    fr = index_maps(rotor.topology)["free"]
     return tuple(A[np.ix_(fr, fr)] for A in _matrices(_parts(rotor, origin) if P is None else P, w, wd))
 
 
@@ -290,7 +289,7 @@ def _added_impl(rotor, a, w, wd, speed, origin):
     """``(C_B, K_B, f_B)`` on the free DOFs from one set of parts."""
     P = _parts(rotor, origin)
     C, K0, K1 = _mats_impl(rotor, w, wd, origin, P)
-    return C, K0 + speed * K1, _load(P, a, w, wd, speed)[_index_maps(rotor.topology)["free"]]
+    return C, K0 + speed * K1, _load(P, a, w, wd, speed)[index_maps(rotor.topology)["free"]]
 
 
 _mats_jit = jax.jit(_mats_impl)
@@ -328,7 +327,7 @@ def base_motion_force(rotor, motion, speed=0.0, origin=0.0):
     ``a(t), w(t), wd(t)`` of ``motion`` and the speed of the profile ``speed`` (number, callable or profile).
     The added matrices are not included (:func:`base_transient` adds them)."""
     _check(rotor, motion, "base_motion_force")
-    prof, P, fr = as_profile(speed), _parts_jit(rotor, jnp.asarray(origin, float)), _index_maps(rotor.topology)["free"]
+    prof, P, fr = as_profile(speed), _parts_jit(rotor, jnp.asarray(origin, float)), index_maps(rotor.topology)["free"]
 
     def force(t):
         a, w, wd = motion.at(t)
@@ -346,7 +345,7 @@ def _base_transient_impl(rotor, t, motion, prof, origin, omega_ref, opts, *, k, 
     """Traced body of :func:`base_transient`: the base-motion data are arguments, so one compiled program
     serves every call of the same structure (the force closure below is rebuilt only when this traces)."""
     static = dict(static)
-    P, fr = _parts(rotor, origin), _index_maps(rotor.topology)["free"]
+    P, fr = _parts(rotor, origin), index_maps(rotor.topology)["free"]
     if varying:               # matrices follow w(t), wd(t): every term with its coefficient at each step
         Cs, Ks = (X[:, fr][:, :, fr] for X in _terms(P))
         n = fr.size
@@ -488,30 +487,23 @@ def manoeuvre_static(rotor, motion, speed=0.0, gravity=None, loads=None, origin=
 
 
 def _campbell_impl(rotor, w, wd, origin, speeds, n_modes, ix, iy):
-    lm, fr = linear_model(rotor), _index_maps(rotor.topology)["free"]
+    lm, fr = linear_model(rotor), index_maps(rotor.topology)["free"]
     M = assemble_parts(rotor)["M"][np.ix_(fr, fr)]
     MiC, MiK0, MiK1 = jnp.split(jnp.linalg.solve(M, jnp.concatenate(_mats_impl(rotor, w, wd, origin), 1)), 3, 1)
     lm = lm.replace(MiC=lm.MiC + MiC, MiK=lm.MiK + MiK0, MiKc1=lm.MiKc1 + MiK1)
-    r = jax.vmap(lambda sp: modal_core(lm, sp, n_candidates(lm.n, n_modes), np.asarray(ix), np.asarray(iy)))(speeds)
-    order, mmin = track_modes(r["shapes"], n_modes, r["rigid"])
-    take = lambda a: jnp.take_along_axis(a, order, axis=1)          # noqa: E731
-    lam = take(r["eigenvalues"])
-    wdm, wn, zeta, ld = modal_quantities(lam, take(r["rigid"]))
-    return dict(speeds=speeds, eigenvalues=lam, wd=wdm, wn=wn, damping_ratio=zeta, log_dec=ld, whirl=take(r["whirl"]),
-                whirl_ratio=take(r["whirl_ratio"]), modes=jnp.take_along_axis(r["shapes"], order[:, None, :], axis=2),
-                mac_min=mmin)
+    return campbell_arrays(lm, speeds, n_modes, ix, iy, None)      # the sweep of rotorjax.campbell
 
 
 _campbell_jit = jax.jit(_campbell_impl, static_argnums=(5, 6, 7))
 
 
-def manoeuvre_campbell(rotor, motion, speeds, n_modes=8, origin=0.0):
+def manoeuvre_campbell(rotor, motion, speeds, n_modes=12, origin=0.0):
     """Campbell diagram (:class:`CampbellResult`) of the augmented system of a constant manoeuvre.
 
     :func:`rotorjax.campbell` builds its linear model from the rotor alone, so here ``M^-1 C_B``,
     ``M^-1 K_B0`` and ``M^-1 K_B1`` (per unit speed) are added to the :class:`LinearModel` and all speeds
-    are solved by ``jax.vmap`` of :func:`rotorjax.analysis.linear.modal.modal_core`, modes tracked by MAC. Full
-    model only (no reduction basis).
+    are solved by the sweep of :func:`rotorjax.campbell` (``vmap`` of the one-speed eigen-solution), modes
+    tracked by MAC. Full model only (no reduction basis).
     """
     require_x64()
     _check(rotor, motion, "manoeuvre_campbell", constant=True)
@@ -524,12 +516,6 @@ def manoeuvre_campbell(rotor, motion, speeds, n_modes=8, origin=0.0):
     return CampbellResult(topology=rotor.topology, **out)
 
 
-# Zheng et al. 2021 Table 3 as printed: manoeuvre, overload [g], Zd_B [m/s], w_By [rad/s], Yd_B [m/s], w_Bz [rad/s].
-TABLE3 = {1: ("Hovering", 10, 12.12, 8.08, 0.0, 0.0), 2: ("Hovering", 20, 17.15, 11.43, 0.0, 0.0),
-          3: ("Hovering", 30, 21.0, 14.0, 0.0, 0.0), 4: ("Rolling", 10, 0.0, 0.0, 12.12, 8.08),
-          5: ("Rolling", 20, 0.0, 0.0, 17.15, 11.43), 6: ("Rolling", 30, 0.0, 0.0, 21.0, 14.0),
-          7: ("Synthetic", 10, 10.5, 7.0, 6.06, 4.03), 8: ("Synthetic", 20, 14.85, 9.90, 8.57, 5.72),
-          9: ("Synthetic", 30, 18.19, 12.12, 10.5, 7.0)}
 _PITCH = {"hovering": 0.0, "rolling": 90.0, "synthetic": 30.0}
 
 

@@ -24,7 +24,7 @@ import jax
 import jax.numpy as jnp
 
 from ... import _banded
-from ...model.assembly import _bearing_blocks, _index_maps, bearing_port_matrix
+from ...model.assembly import port_bearing_blocks, index_maps, bearing_port_matrix
 from .state_space import reduced_parts
 
 __all__ = ["solver_parts", "sweep", "auto_batch", "band_structure", "BANDED_MIN_DOF"]
@@ -40,7 +40,7 @@ def band_structure(topo):
     Returns a dict with the RCM permutation ``perm`` (and its inverse ``inv``), the bandwidths ``kl, ku``
     of the structural pattern (shaft elements, disks, nodal elements, pedestals and bearing ports).
     """
-    idx = _index_maps(topo)
+    idx = index_maps(topo)
     free = idx["free"]
     n = free.size
     if n < BANDED_MIN_DOF:
@@ -188,7 +188,7 @@ def _point_banded(parts, Kb, Cb, Zb, W, w, B):
 
 def _point(parts, bearings, W, w, B):
     """Solve ``D(W, w) X = B`` at one point; returns X, rcond estimate, bearing K and C blocks."""
-    Kb, Cb = _bearing_blocks(bearings, W)             # (nb, 4, 4) on [journal x, y, other x, y]
+    Kb, Cb = port_bearing_blocks(bearings, W)             # (nb, 4, 4) on [journal x, y, other x, y]
     Zb = Kb + 1j * w * Cb
     solve = _point_banded if "band" in parts else _point_dense
     X, rc = solve(parts, Kb, Cb, Zb, W, w, B)

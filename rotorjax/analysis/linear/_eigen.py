@@ -33,7 +33,7 @@ import jax.numpy as jnp
 
 from ... import _blocktri
 from ..._pytree import StaticArray, pytree_dataclass
-from ...model.assembly import _bearing_blocks, _index_maps
+from ...model.assembly import port_bearing_blocks, index_maps
 from .state_space import reduced_parts
 
 __all__ = ["FullModel", "full_model", "refine_pairs", "NEWTON_STEPS", "RESIDUAL_TOL"]
@@ -45,7 +45,7 @@ RESIDUAL_TOL = 1e-11      # backward error above this marks the pair for the fal
 @functools.lru_cache(maxsize=64)
 def _layout_of(topology):
     """Block layout and the bearing scatter positions (static per topology)."""
-    idx = _index_maps(topology)
+    idx = index_maps(topology)
     free = np.asarray(idx["free"])
     n = free.size
     g2f = -np.ones(idx["n_all"], int)
@@ -133,7 +133,7 @@ def speed_parts(fm, speed):
     D = fm.C + speed * fm.G
     bpos = fm.bpos.a
     if bpos.shape[0]:
-        Kb, Cb = _bearing_blocks(fm.bearings, speed)
+        Kb, Cb = port_bearing_blocks(fm.bearings, speed)
         keep = bpos >= 0
         K = K.at[bpos[keep]].add(Kb[keep])
         D = D.at[bpos[keep]].add(Cb[keep])

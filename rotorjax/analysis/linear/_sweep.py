@@ -10,18 +10,21 @@ import jax.numpy as jnp
 from ..._config import fast_compile_jit
 from ..._results import RESULTS
 from ...model.assembly import bearing_port_matrix
-from ...reduction import _basis_stage1, _basis_stage2, modal_basis
+from ...reduction import basis_stage1, basis_stage2, modal_basis
 from . import _eigen
 from ._modes import modal_core, modal_quantities, normalise, whirl_of
 from ._tracking import MAC_TRACK_MIN, greedy_assign, mac, n_candidates, track_modes
 from .state_space import linear_model
 
-__all__ = ["campbell_jit", "refined_jit", "campbell_refined", "ritz_basis", "auto_batch", "n_ritz", "result_code",
+__all__ = ["campbell_arrays", "campbell_jit", "refined_jit", "campbell_refined", "ritz_basis", "auto_batch", "n_ritz", "result_code",
            "resolve_method", "DENSE_MAX"]
 
 
-def _campbell_arrays(lm, speeds, n_modes, ix, iy, batch):
-    """The sweep on a built :class:`~rotorjax.analysis.linear.LinearModel` (its program is shared)."""
+def campbell_arrays(lm, speeds, n_modes, ix, iy, batch):
+    """The sweep on a built :class:`~rotorjax.analysis.linear.LinearModel` (its program is shared): every speed
+    by :func:`~rotorjax.analysis.linear._modes.modal_core` (``vmap``, or ``lax.map`` in batches of ``batch``),
+    modes tracked by MAC; the arrays of a :class:`~rotorjax.analysis.linear.campbell.CampbellResult`.
+    Also the sweep of an augmented model (:func:`rotorjax.analysis.base.base_motion.manoeuvre_campbell`)."""
     ix, iy = np.asarray(ix), np.asarray(iy)
     n_cand = n_candidates(lm.n, n_modes)
     f = lambda s: modal_core(lm, s, n_cand, ix, iy)
@@ -40,7 +43,7 @@ def _campbell_arrays(lm, speeds, n_modes, ix, iy, batch):
                 whirl=take(r["whirl"]), whirl_ratio=take(r["whirl_ratio"]), modes=shapes, mac_min=mmin)
 
 
-campbell_jit = fast_compile_jit(_campbell_arrays, static_argnums=(2, 3, 4, 5))
+campbell_jit = fast_compile_jit(campbell_arrays, static_argnums=(2, 3, 4, 5))
 
 
 DENSE_MAX = 64          # models with at most this many DOFs keep the dense eig (measured, benchmarks/campbell.py)
@@ -63,9 +66,9 @@ def ritz_basis(rotor, n_modes):
     P = bearing_port_matrix(rotor)
     P = jnp.asarray(P[np.abs(P).sum(axis=1) > 0])
     sp = jnp.zeros(())
-    Phi, S, g, U, _ = _basis_stage1(rotor, sp, nb, P, None)
+    Phi, S, g, U, _ = basis_stage1(rotor, sp, nb, P, None)
     keep = jnp.arange(min(P.shape[0], rotor.n_dof - nb))
-    return _basis_stage2(rotor, sp, Phi, S, g, U, keep[::-1] + (P.shape[0] - keep.shape[0]))
+    return basis_stage2(rotor, sp, Phi, S, g, U, keep[::-1] + (P.shape[0] - keep.shape[0]))
 
 
 def _refined_impl(rotor, speeds, lam0, x0, ix, iy):

@@ -16,7 +16,7 @@ import jax.numpy as jnp
 from ..._config import fast_compile_jit, require_x64
 from ..._limits import check_memory
 from ..._pytree import pytree_dataclass
-from ...model.assembly import _bearing_blocks, _index_maps, assemble, assemble_parts, bearing_port_matrix
+from ...model.assembly import port_bearing_blocks, index_maps, assemble, assemble_parts, bearing_port_matrix
 
 __all__ = ["LinearModel", "linear_model", "state_matrix", "node_xy_index"]
 
@@ -47,7 +47,7 @@ class LinearModel:
 def reduced_parts(rotor):
     """Assembled speed-independent matrices on the free DOFs and the port matrix."""
     p = assemble_parts(rotor)
-    free = _index_maps(rotor.topology)["free"]
+    free = index_maps(rotor.topology)["free"]
     sel = lambda A: A[np.ix_(free, free)]
     return dict(M=sel(p["M"]), K=sel(p["K0"] + p["Kh"]), C=sel(p["C0"]), G=sel(p["G"]), Kc1=sel(p["Kc1"]),
                 P=jnp.asarray(bearing_port_matrix(rotor)))
@@ -127,7 +127,7 @@ def _check_mass(mass_diag):
 
 def speed_matrices(lm, speed):
     """``(M^-1 K(Omega), M^-1 (C(Omega) + Omega G))`` at one speed."""
-    Kb, Cb = _bearing_blocks(lm.bearings, speed)
+    Kb, Cb = port_bearing_blocks(lm.bearings, speed)
     nb = Kb.shape[0]
     if nb:
         # M^-1 P^T blockdiag(K_b) P as one contraction over the stacked (nb, 4, 4) blocks (no per-bearing

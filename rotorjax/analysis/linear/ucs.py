@@ -109,7 +109,7 @@ class CriticalSpeedMap:
         return plot_critical_speed_map(self, unit=unit, ax=ax)
 
 
-def critical_speed_map(rotor, stiffness, n_modes=4, bearings=None):
+def critical_speed_map(rotor, stiffness, n_modes=8, bearings=None):
     """Undamped critical speed map: critical speeds against bearing stiffness.
 
     Parameters

@@ -42,9 +42,9 @@ import jax.numpy as jnp
 
 from ..._pytree import pytree_dataclass
 from ..._validate import finite, integer, is_traced, nonnegative
-from ...model.shaft import _W as _GW
-from ...model.shaft import _XI as _GXI
-from ...model.shaft import _shape, shear_coefficient
+from ...model.shaft import GAUSS_WEIGHTS as _GW
+from ...model.shaft import GAUSS_POINTS as _GXI
+from ...model.shaft import shape_functions, shear_coefficient
 
 __all__ = ["Unbalance", "unbalance_load", "Peak", "peaks", "api684_required_margin"]
 
@@ -218,7 +218,7 @@ def _element_load(rotor, e, c):
     phi = s.shear[e] * 12.0 * E * I / (shear_coefficient(nu, di / do) * G * A * L**2)
     mu = s.inertia[e] * (rho * A + s.added_mass[e])
     xi = jnp.asarray(_GXI)
-    Nt = _shape(xi, L, phi)[0]                       # (4, n_gauss) translational shape functions
+    Nt = shape_functions(xi, L, phi)[0]                       # (4, n_gauss) translational shape functions
     cs = c[0] * (1.0 - xi) + c[1] * xi                # Hassan 2000 eq. 3.59 (linear distribution)
     wq = jnp.asarray(_GW) * L * mu * cs              # quadrature weights times the load density
     qx = (Nt.T @ _PX).T @ wq                          # Hassan 2000 eq. 3.57-3.58: int N_t^T mu c(s) ds

@@ -25,6 +25,7 @@ import jax
 import jax.numpy as jnp
 
 from ..._config import require_x64
+from ..._deprecate import renamed
 from ..._pytree import StaticArray, pytree_dataclass
 from ..._results import RESULTS, HasResult
 from ..._validate import grid
@@ -165,7 +166,7 @@ _eq_jit = jax.jit(_eq_impl, static_argnames=("maxiter", "U_key"))
 
 
 def static_equilibrium(rotor, elements=(), speed=0.0, gravity=None, loads=None, t=0.0, q0=None, tol=1e-10,
-                       maxiter=100, raise_on_failure=True):
+                       max_iter=100, raise_on_failure=True, maxiter=None):
     """Static equilibrium of a rotor with nonlinear force elements (module docstring).
 
     Parameters
@@ -184,9 +185,12 @@ def static_equilibrium(rotor, elements=(), speed=0.0, gravity=None, loads=None, 
         Initial guess (default: the linearisation at the element centres, scaled into the clearances).
     tol : float
         Convergence on the Newton step relative to ``clearance + |q|``.
-    maxiter : int
+    max_iter : int
+        Iteration cap of the Newton solver.
     raise_on_failure : bool
         Raise ``ValueError`` when Newton does not converge (outside transformations).
+    maxiter : int, optional
+        Deprecated name of ``max_iter``.
 
     Returns
     -------
@@ -199,13 +203,14 @@ def static_equilibrium(rotor, elements=(), speed=0.0, gravity=None, loads=None, 
     solver reports ``converged=False``.
     """
     require_x64()
+    max_iter = renamed("static_equilibrium", "maxiter", maxiter, "max_iter", max_iter)
     elements = check_elements(rotor, elements)
     M = assemble(rotor, 0.0).M
     f0 = gravity_load(rotor, M, gravity) + load_vector(rotor, loads)
     U = port_matrix(rotor, elements)
     eq = _eq_jit(rotor, elements, jnp.asarray(speed, float), assemble(rotor, speed).K, M, f0, jnp.asarray(t, float),
                  jnp.zeros(rotor.n_dof) if q0 is None else jnp.asarray(q0, float), jnp.asarray(q0 is not None),
-                 jnp.asarray(tol, float), int(maxiter), _key(U))
+                 jnp.asarray(tol, float), int(max_iter), _key(U))
     if raise_on_failure and not isinstance(eq.converged, jax.core.Tracer) and not bool(eq.converged):
         raise ValueError(f"static_equilibrium: Newton did not converge in {int(eq.iterations)} iterations at "
                          f"speed {float(speed):.6g} rad/s (residual {float(eq.residual):.3g} N, eccentricity ratios "
@@ -222,13 +227,14 @@ def _linearize_all(elements, dps, speed, t):
     return jnp.stack([k for k, _ in KC]), jnp.stack([c for _, c in KC])
 
 
-def bearing_tables(rotor, elements, speeds, gravity=None, loads=None, t=0.0, tol=1e-10, maxiter=100):
+def bearing_tables(rotor, elements, speeds, gravity=None, loads=None, t=0.0, tol=1e-10, max_iter=100, maxiter=None):
     """Equilibrium and linearised coefficients of every element at every speed of a grid.
 
     Continuation: the equilibrium is solved from the highest speed down, each
     from the previous converged solution (one compiled equilibrium solver,
     called once per speed; not itself traceable; differentiate
-    :func:`static_equilibrium` instead).
+    :func:`static_equilibrium` instead). ``max_iter`` is the Newton iteration cap at each speed (``maxiter``:
+    its deprecated name).
 
     Returns
     -------
@@ -237,6 +243,7 @@ def bearing_tables(rotor, elements, speeds, gravity=None, loads=None, t=0.0, tol
         (:class:`Equilibrium` with a leading speed axis), ``converged`` (n_s,).
     """
     require_x64()
+    max_iter = renamed("bearing_tables", "maxiter", maxiter, "max_iter", max_iter)
     elements = check_elements(rotor, elements)
     grid("bearing_tables.speeds", speeds)
     sp = np.atleast_1d(np.asarray(speeds, float))
@@ -249,7 +256,7 @@ def bearing_tables(rotor, elements, speeds, gravity=None, loads=None, t=0.0, tol
     for i in np.argsort(-sp, kind="stable"):                 # continuation from the highest speed down
         w = jnp.asarray(sp[i])
         eq = _eq_jit(rotor, elements, w, assemble(rotor, w).K, M, f0, jnp.asarray(t, float), q, use,
-                     jnp.asarray(tol, float), int(maxiter), key)
+                     jnp.asarray(tol, float), int(max_iter), key)
         if bool(eq.converged):
             q, use = eq.q, jnp.asarray(True)
         Ks[i], Cs[i] = _linearize_all(bound, eq.displacements, w, jnp.asarray(t, float))
