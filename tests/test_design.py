@@ -101,7 +101,7 @@ def test_projection_is_the_kkt_point():
 
 
 def test_optimise_diameters_improves_q_at_equal_mass(leak):
-    res = optimise_diameters(leak, 300.0, range(6), (0.03, 0.08), steps=40)
+    res = optimise_diameters(leak, 300.0, range(6), (0.03, 0.08), max_iter=40)
     assert res.mass_final <= res.mass_limit * (1 + 1e-9)
     assert res.mass_final == pytest.approx(res.mass_initial, rel=1e-6)     # the constraint is active
     assert res.q_final > 2.0 * res.q_initial
@@ -109,6 +109,10 @@ def test_optimise_diameters_improves_q_at_equal_mass(leak):
     assert float(leakage_threshold(leak, 300.0, rotor=res.rotor_final)) == pytest.approx(res.q_final, rel=1e-9)
     # material moves towards midspan, where the bending strain energy of the first mode is largest
     assert res.d_final[2] > res.d_initial[2] and res.d_final[0] < res.d_initial[0]
+    # the old name of the iteration cap still works, with a DeprecationWarning (same compiled programs)
+    with pytest.warns(DeprecationWarning, match="'steps=' is deprecated"):
+        one = optimise_diameters(leak, 300.0, range(6), (0.03, 0.08), steps=1)
+    assert one.n_evaluations == 2 and one.q_final == pytest.approx(res.history[1], rel=1e-12)
 
 
 def test_optimise_bad_input(leak):

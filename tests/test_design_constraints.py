@@ -53,12 +53,12 @@ def seeds(leak, sweep):
 
 # ------------------------------------------------------------------------------------- separation constraint
 def test_separation_constraint_keeps_the_critical_speed_out_of_the_band(leak, seeds, sweep):
-    unc = optimise_diameters(leak, SPEED, range(6), (0.03, 0.08), steps=40)
+    unc = optimise_diameters(leak, SPEED, range(6), (0.03, 0.08), max_iter=40)
     # the unconstrained optimum stiffens midspan and pulls the 2nd forward critical (281.7 rad/s) into the band
     w_unc = float(critical_speed(unc.rotor_final, seeds[1]))
     assert LOWER < w_unc < UPPER
 
-    con = optimise_diameters(leak, SPEED, range(6), (0.03, 0.08), steps=60, separation=BAND, margin=MARGIN)
+    con = optimise_diameters(leak, SPEED, range(6), (0.03, 0.08), max_iter=60, separation=BAND, margin=MARGIN)
     assert con.separation == pytest.approx((LOWER, UPPER), rel=1e-15)
     assert con.critical_sides == ("below", "below")
     np.testing.assert_allclose(con.critical_initial, [c.speed for c in seeds], rtol=1e-9)

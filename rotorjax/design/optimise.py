@@ -31,6 +31,7 @@ import jax.numpy as jnp
 import optax
 
 from .._config import require_x64
+from .._deprecate import renamed
 from ..progress import as_progress
 from ._results import OptimisationResult
 from .leakage import leakage_threshold, max_real_part
@@ -62,9 +63,9 @@ def project_diameters(y, lo, hi, a, c):
     return jnp.where(mass(0.0) <= c, clip(0.0), clip(mu))
 
 
-def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60, learning_rate=0.02,
+def optimise_diameters(model, speed, elements, bounds, mass_limit=None, max_iter=60, learning_rate=0.02,
                        optimizer=None, basis=None, q_guess=1e5, tol=1e-6, separation=None, margin=0.0,
-                       critical=None, penalty=1e3, progress=None):
+                       critical=None, penalty=1e3, progress=None, steps=None):
     """Maximise the leakage threshold ``q*`` over element outer diameters.
 
     Parameters
@@ -79,8 +80,8 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
         Diameter bounds (``lo`` above each element's inner diameter).
     mass_limit : float, optional
         Largest shaft mass [kg]; default the initial shaft mass.
-    steps : int
-        Iterations of projected gradient ascent (each one evaluation of ``q*`` and its
+    max_iter : int
+        Iteration cap of projected gradient ascent (each one evaluation of ``q*`` and its
         gradient; with ``separation``, rejected trial steps and re-evaluations after a
         multiplier update count too).
     learning_rate : float
@@ -119,6 +120,8 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
         by 10 when an outer iteration has not reduced the violation by a factor 4.
     progress : None, True, 'text', 'tqdm' or a :mod:`rotorjax.progress` meter
         Report the iterations (q*, gradient norm; default None: silent).
+    steps : int, optional
+        Deprecated name of ``max_iter``.
 
     Returns
     -------
@@ -155,7 +158,7 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
     1.25 up to ``learning_rate``.  When the sub-problem has converged (merit change below
     ``tol`` over 5 accepted steps, or ``lr < learning_rate / 1024``) or after 15
     iterations, the multipliers are updated, ``mu <- max(0, mu + rho c)``; the run stops
-    when converged with no violation and steady multipliers, or after ``steps``.  A user
+    when converged with no violation and steady multipliers, or after ``max_iter``.  A user
     ``optimizer`` takes every step it proposes (no merit test), with a multiplier update
     every 15 iterations.  Mode-switch guard: a trial step that moves a tracked critical
     speed by more than 2 % (or whose evaluation is not finite) is rejected and the step
@@ -164,6 +167,7 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
     accepted iterates.
     """
     require_x64()
+    max_iter = renamed("optimise_diameters", "steps", steps, "max_iter", max_iter)
     t0 = time.perf_counter()
     rotor0 = model.rotor
     elements = tuple(int(e) for e in elements)
@@ -221,7 +225,7 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
         if not seeds:
             raise ValueError("optimise_diameters.critical: no critical speed to track (the sweep found none); "
                              "pass the seeds (CriticalSpeed)")
-        return optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, steps,
+        return optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, max_iter,
                                    learning_rate, optimizer, basis, q_guess, tol, float(penalty), rotor0, m_init,
                                    m_max, t0, progress)
 
@@ -239,8 +243,8 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
     n_eval += 1
     q_scale = max(abs(float(v)), 1.0)            # scales the gradient of a user-given optimizer
     q_first = -float(v)
-    bar = as_progress(progress).start(steps, "optimise_diameters")
-    for k in range(steps):
+    bar = as_progress(progress).start(max_iter, "optimise_diameters")
+    for k in range(max_iter):
         hist.append(-float(v))
         bar.set(k, q=hist[-1], grad_norm=float(jnp.linalg.norm(g)))
         gn = g / jnp.maximum(jnp.max(jnp.abs(g)), 1e-300) if optimizer is None else g / q_scale
@@ -251,7 +255,7 @@ def optimise_diameters(model, speed, elements, bounds, mass_limit=None, steps=60
         if len(hist) > 5 and abs(hist[-1] - hist[-6]) <= tol * abs(hist[-1]):
             break
     hist.append(-float(v))
-    bar.set(min(k + 1, steps), q=hist[-1])
+    bar.set(min(k + 1, max_iter), q=hist[-1])
     bar.close()
     d_final = np.asarray(x * d0j)
     r_final = rotor_of(jnp.asarray(d_final))

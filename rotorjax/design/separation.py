@@ -263,7 +263,7 @@ def _model_step(dq_s, J, c, mult, rho, alpha):
     return p
 
 
-def optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, steps, learning_rate,
+def optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, band, max_iter, learning_rate,
                         optimizer, basis, q_guess, tol, penalty, rotor0, m_init, m_max, t0, progress=None):
     """Projected steps on the augmented Lagrangian of the separation constraint (see optimise_diameters)."""
     lower, upper = band
@@ -298,8 +298,8 @@ def optimise_separated(model, speed, rotor_of, project, x, d0, elements, seeds, 
     opt = optimizer
     state = opt.init(x) if opt is not None else None
     lr, inner, prev_viol, merits, u_scale = learning_rate, 0, np.inf, [L], 1.0
-    bar = as_progress(progress).start(steps, "optimise_diameters (separation)")
-    while n_eval < steps + 1:
+    bar = as_progress(progress).start(max_iter, "optimise_diameters (separation)")
+    while n_eval < max_iter + 1:
         bar.set(n_eval - 1, q=q, merit=float(L), grad_norm=float(np.linalg.norm(g)))
         if opt is None:
             # gradient step of largest component lr for the objective part, preconditioned by the Gauss-Newton
