@@ -19,6 +19,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._deprecate import renamed
 from .._pytree import pytree_dataclass
 
 __all__ = ["smooth_indicator", "expectation", "failure_probability", "log_failure_probability", "RBDOResult",
@@ -74,7 +75,7 @@ class RBDOResult:
     iterations: int
 
 
-def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_size=64, maxiter=50):
+def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_size=64, max_iter=50, maxiter=None):
     """Minimise ``cost(design)`` subject to smoothed ``P(limit_state(design, X) < 0) <= p_max``.
 
     Parameters
@@ -92,11 +93,18 @@ def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_s
     width : float
         Smoothing width of the indicator, in units of ``limit_state``.
     bounds : sequence of (low, high), optional
+    batch_size : int
+        Samples per batch of the failure probability.
+    max_iter : int
+        Iteration cap of SLSQP.
+    maxiter : int, optional
+        Deprecated name of ``max_iter``.
 
     Returns
     -------
     RBDOResult
     """
+    max_iter = renamed("rbdo", "maxiter", maxiter, "max_iter", max_iter)
     try:
         from scipy.optimize import minimize
     except ImportError:       # pragma: no cover
@@ -114,7 +122,7 @@ def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_s
     c0 = abs(float(c_vg(jnp.asarray(d0))[0])) or 1.0
     r = minimize(lambda d: float(c_vg(jnp.asarray(d))[0]) / c0, d0,
                  jac=lambda d: np.asarray(c_vg(jnp.asarray(d))[1]) / c0, method="SLSQP",
-                 constraints=[cons], bounds=bounds, options=dict(maxiter=maxiter, ftol=1e-9))
+                 constraints=[cons], bounds=bounds, options=dict(maxiter=max_iter, ftol=1e-9))
     d = jnp.asarray(r.x)
     # smoothed and plain probabilities at the optimum in one program (one pass over the samples)
     final = jax.jit(lambda d: jax.lax.map(lambda p: (lambda g: (smooth_indicator(g, width), g < 0))(limit_state(d, p)),
