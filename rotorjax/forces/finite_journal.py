@@ -30,7 +30,7 @@ from .._results import RESULTS
 from .._validate import nonnegative, positive
 from .film_geometry import Pad, film_mesh, plain_pads
 from .linear import ForceElement, check_node_fields, shaft_ratio
-from .reynolds import JFO, SWIFT_STIEBER, film_outputs, solve_reynolds
+from .reynolds import JFO, SWIFT_STIEBER, cold_start, film_outputs, solve_reynolds
 
 __all__ = ["FiniteJournalBearing", "bearing_equilibrium", "bearing_coefficients"]
 
@@ -127,6 +127,21 @@ class FiniteJournalBearing(ForceElement):
     def force(self, d, v, speed, t, angle=None):
         """Film force on the journal [N]."""
         return self.solve(jnp.asarray(d), jnp.asarray(v), speed).force
+
+    def initial_state(self, d, v, speed, t, angle=None):
+        """The first warm start of :meth:`stateful_force`: the cold-start set at ``(d, v)`` (no solve)."""
+        return cold_start(self.mesh(), d, v, self.omega_bar(speed), self.radius, self.length, self.clearance,
+                          self.viscosity)
+
+    def stateful_force(self, d, v, speed, t, angle, state):
+        """``(force, cavitated set)``, the active-set iteration started from ``state`` (a previous set).
+
+        A good warm start (the set of the previous Newton iterate or time step) ends the active-set loop
+        after its first solve; the converged force does not depend on the start (the complementarity
+        problem of an M-matrix has one solution).
+        """
+        sol = self.solve(jnp.asarray(d), jnp.asarray(v), speed, cavitated0=state)
+        return sol.force, sol.cavitated
 
     def outputs(self, d, v, speed):
         """Film solution plus engineering outputs (:func:`rotorjax.forces.reynolds.film_outputs`) as a dict."""

@@ -23,6 +23,14 @@ element provides
     status ``clearance_exceeded`` when it reaches 1. Elements without a
     clearance limit return 0.
 
+``initial_state(d, v, speed, t, angle=None) -> s`` and ``stateful_force(d, v, speed, t, angle, s) -> (f, s1)``
+    Optional (the mixin's defaults: an empty state, ``stateful_force`` calls
+    ``force``). An element whose force is the solution of an iterative
+    problem (the finite bearing's cavitation set) returns a warm start ``s``
+    (a pytree of arrays of fixed shapes, no derivatives) that the transient
+    engine carries from one evaluation to the next; ``f`` must not depend on
+    ``s`` beyond the solver's tolerance.
+
 ``bind(rotor) -> element``
     A copy whose shaft speed ratios (``speed_ratio`` of ``node``'s shaft,
     ``speed_ratio2`` of ``node2``'s shaft, 0 for ground) left as ``None`` are
@@ -84,6 +92,17 @@ class ForceElement:
     def clearance_ratio(self, d):
         """Validity ratio of the model at displacement ``d`` (``>= 1``: out of range); 0 by default."""
         return jnp.zeros(())
+
+    def initial_state(self, d, v, speed, t, angle=None):
+        """Warm start of :meth:`stateful_force` at state ``(d, v)`` (module docstring); empty by default."""
+        return jnp.zeros(0)
+
+    def stateful_force(self, d, v, speed, t, angle, state):
+        """``(force, state)``: the force from a warm start and the warm start for the next call (module docstring).
+
+        The default ignores ``state``: ``(self.force(d, v, speed, t, angle), state)``.
+        """
+        return self.force(d, v, speed, t, angle), state
 
     def bind(self, rotor):
         """Copy with ``speed_ratio`` / ``speed_ratio2`` taken from ``rotor`` where they are ``None``."""

@@ -76,11 +76,12 @@ import math
 import jax
 import jax.numpy as jnp
 
+from .._autodiff import known_value
 from .._pytree import pytree_dataclass
 from .._results import RESULTS
 from ._blocksolve import film_apply, film_factor
 
-__all__ = ["FilmSolution", "solve_reynolds", "film_outputs", "SWIFT_STIEBER", "JFO", "FULL_FILM"]
+__all__ = ["FilmSolution", "solve_reynolds", "film_outputs", "cold_start", "SWIFT_STIEBER", "JFO", "FULL_FILM"]
 
 SWIFT_STIEBER = "swift_stieber"
 JFO = "jfo"
@@ -192,10 +193,11 @@ def _system(co, film, cav, p_known, ps, model):
 
 
 def _linear_solve(co, film, cav, p_known, ps, model):
-    """Solve the film with the cavitated set ``cav`` fixed (:func:`_system`); returns ``(p, phi)``."""
+    """Solve the film with the cavitated set ``cav`` fixed (:func:`_system`); returns ``(p, phi, factorisation)``."""
     (a, D, c), rhs, pvar, tvar, _ = _system(co, film, cav, p_known, ps, model)
-    u = film_apply(film_factor(a, D, c), rhs)
-    return jnp.where(pvar, u, p_known), jnp.where(tvar, u * ps, 1.0)
+    fac = film_factor(a, D, c)
+    u = film_apply(fac, rhs)
+    return jnp.where(pvar, u, p_known), jnp.where(tvar, u * ps, 1.0), fac
 
 
 
@@ -207,22 +209,25 @@ def _known(mesh, cav, p_cav):
     return jnp.where(film, jnp.where(cav, p_cav, 0.0), p_fix)
 
 
-@functools.partial(jax.custom_jvp, nondiff_argnums=(4,))
-def _fixed_set(args, cavf, p, phi, model):
+@functools.partial(jax.custom_jvp, nondiff_argnums=(5, 6))
+def _fixed_set(args, cavf, p, phi, fac, kind, model):
     """``(p, phi)`` of the film with the set ``cavf > 0.5`` fixed, given its solution; derivatives implicit.
 
     ``args = (mesh, d, v, omega_bar, radius, length, clearance, viscosity, p_cav)``. The value is the given
     solution (no solve); the JVP differentiates the equations ``G(u, args) = 0`` at fixed unknowns ``u``
     and applies the factorised matrix once: ``du = -G_u^-1 G_args dargs`` for all tangents together.
+    ``(kind, fac)`` is the factorisation the solution came from (:func:`film_factor` of the same matrix):
+    the JVP reuses it instead of factorising again, and differentiates the factorisation only when it is
+    itself differentiated (:func:`rotorjax._autodiff.known_value`).
     """
     return p, phi
 
 
 @_fixed_set.defjvp
-def _fixed_set_jvp(model, primals, tangents):
-    args, cavf, p_in, phi_in = primals
+def _fixed_set_jvp(kind, model, primals, tangents):
+    args, cavf, p_in, phi_in, fac_in = primals
     dargs = tangents[0]
-    p, phi = _fixed_set(args, cavf, p_in, phi_in, model)        # differentiable again (higher orders)
+    p, phi = _fixed_set(args, cavf, p_in, phi_in, fac_in, kind, model)   # differentiable again (higher orders)
     mesh = args[0]
     nt, nz = mesh.n_theta, mesh.n_z
     cav = cavf > 0.5
@@ -237,13 +242,37 @@ def _fixed_set_jvp(model, primals, tangents):
         return jnp.where(eq, _apply(co_, jnp.where(pvar, p, pk), phi) / co["Ld"], 0.0), pk
 
     _, (dres, dpk) = jax.jvp(residual, (args,), (dargs,))
-    du = film_apply(film_factor(a, D, c), -dres)
+    fac = known_value(lambda a_, D_, c_: film_factor(a_, D_, c_)[1], jax.lax.stop_gradient(fac_in), a, D, c)
+    du = film_apply((kind, fac), -dres)
     return (p, phi), (jnp.where(pvar, du, dpk), jnp.where(tvar, du * ps, 0.0))
+
+def _factor_shapes(co, film, cav, p_known, ps, model):
+    """``(kind, shapes)`` of the factorisation :func:`_linear_solve` returns (nothing is computed)."""
+    kinds = []
+
+    def fac(co_):
+        k, f = _linear_solve(co_, film, cav, p_known, ps, model)[2]
+        kinds.append(k)
+        return f
+    shapes = jax.eval_shape(fac, co)
+    return kinds[0], shapes
+
 
 def _new_set(p, phi, lam, film, p_cav, ps, model):
     if model == JFO:
         return film & (p - p_cav < ps * (1.0 - phi))
     return film & (p - p_cav < lam)
+
+
+def cold_start(mesh, d, v, omega_bar, radius, length, clearance, viscosity):
+    """The default first cavitated set: the diverging film (where the wedge and squeeze terms draw fluid out)."""
+    nt, nz = mesh.n_theta, mesh.n_z
+    film = jnp.broadcast_to((mesh.fixed < 0.5)[:, None], (nt, nz))
+    sg = jax.lax.stop_gradient
+    co, _ = _operators(mesh, *sg((jnp.asarray(d, float), jnp.asarray(v, float), jnp.asarray(omega_bar, float),
+                                  jnp.asarray(radius, float), jnp.asarray(length, float),
+                                  jnp.asarray(clearance, float), jnp.asarray(viscosity, float))))
+    return film & (_apply(co, jnp.zeros((nt, nz)), jnp.ones((nt, nz))) > 0)
 
 
 def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, p_cav=0.0,
@@ -293,31 +322,33 @@ def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, 
     ps0 = _pressure_scale(sa[3], sa[2], sa[4], sa[6], sa[7])
     pc0 = sa[8]
     if cavitated0 is None:      # cold start: the diverging film (where the wedge and squeeze terms draw fluid out)
-        cav = film & (_apply(co0, jnp.zeros((nt, nz)), jnp.ones((nt, nz))) > 0) & (maxiter > 0)
+        cav = cold_start(mesh, *sa[1:8]) & (maxiter > 0)
     else:
         cav = jnp.asarray(cavitated0, bool) & film
 
     def body(c):
-        it, cav, _, _, _, _ = c
-        p, phi = _linear_solve(co0, film, cav, known(cav, pc0), ps0, model)
+        it, cav, _, _, _, _, _ = c
+        p, phi, fac = _linear_solve(co0, film, cav, known(cav, pc0), ps0, model)
         lam = jnp.where(film, _apply(co0, p, phi) / co0["Ld"], 0.0)
         new = _new_set(p, phi, lam, film, pc0, ps0, model)
-        return it + 1, new, jnp.any(new != cav), p, phi, cav
+        return it + 1, new, jnp.any(new != cav), p, phi, cav, fac[1]
 
     def cond(c):
         return (c[0] < maxiter) & c[2]
 
     if maxiter > 0:
         z = jnp.zeros((nt, nz))
-        it, _, changed, p_, phi_, cav = jax.lax.while_loop(
-            cond, body, (jnp.zeros((), jnp.int32), cav, jnp.asarray(True), z, z + 1.0, cav))
+        kind, shapes = _factor_shapes(co0, film, cav, known(cav, pc0), ps0, model)
+        fac0 = jax.tree_util.tree_map(lambda s_: jnp.zeros(s_.shape, s_.dtype), shapes)
+        it, _, changed, p_, phi_, cav, fac = jax.lax.while_loop(
+            cond, body, (jnp.zeros((), jnp.int32), cav, jnp.asarray(True), z, z + 1.0, cav, fac0))
     else:                       # full film: one solve
         it, changed = jnp.zeros((), jnp.int32), jnp.asarray(False)
-        p_, phi_ = _linear_solve(co0, film, cav, known(cav, pc0), ps0, model)
+        p_, phi_, (kind, fac) = _linear_solve(co0, film, cav, known(cav, pc0), ps0, model)
     # (p_, phi_) solve the film with the set ``cav`` they were computed with; their derivatives are those of that
     # linear problem (the implicit function theorem at a non-degenerate active set), from one more application
     # of the factorised matrix per tangent (:func:`_fixed_set`)
-    p, phi = _fixed_set(args, cav.astype(float), p_, phi_, model)
+    p, phi = _fixed_set(args, cav.astype(float), p_, phi_, fac, kind, model)
     h = clearance * mesh.h0 - (d[0] * jnp.cos(mesh.theta) + d[1] * jnp.sin(mesh.theta))[:, None]
     result = jnp.where(changed, RESULTS.max_iterations_reached, RESULTS.successful).astype(jnp.int32)
     dth = 2.0 * math.pi / nt

@@ -34,6 +34,8 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
+from ..._autodiff import known_value
+
 __all__ = ["newton_ports", "newmark_matrices", "newmark_step"]
 
 
@@ -60,103 +62,102 @@ def small_solve(J, r):
     return A[:, p] if vec else A[:, p:]
 
 
-def _block_jacobian(g, x):
-    """``g(x)`` and its 2x2 diagonal blocks ``(n_e, 2, 2)`` from two forward-mode tangents.
+def _block_jacobian(g, x, state):
+    """``g(x, state) = (F, state1)``: ``F``, its 2x2 diagonal blocks ``(n_e, 2, 2)`` and ``state1``, from two tangents.
 
     Each element's force depends on its own two port coordinates only, so the
     Jacobian of the stacked forces is block diagonal and the tangents
     ``(1, 0, 1, 0, ...)`` and ``(0, 1, 0, 1, ...)`` recover every block at once
-    (column colouring), whatever the number of elements.
+    (column colouring), whatever the number of elements. ``state`` is the
+    elements' warm start (no derivatives).
     """
     n = x.shape[0] // 2
     e = jnp.tile(jnp.eye(2), (1, n))                        # (2, p): the two colour tangents
-    gx, lin = jax.linearize(g, x)
+    gx, lin, state1 = jax.linearize(lambda y: g(y, state), x, has_aux=True)
     cols = jax.vmap(lin)(e)                                 # (2, p): row j = column j of every block
-    return gx, jnp.transpose(cols.reshape(2, n, 2), (1, 2, 0))
+    return gx, jnp.transpose(cols.reshape(2, n, 2), (1, 2, 0)), state1
 
 
-def newton_ports(g, base, S, guess, atol, rtol, maxiter, ratio=None):
+def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
     """Solve ``d = base + S g(d)`` by Newton's method, differentiable by implicit differentiation.
 
-    ``g`` maps stacked port coordinates ``(2 n_e,)`` to stacked element
-    forces; element ``i``'s force depends on its ports ``2i, 2i+1`` only (the
+    ``g(d, state) -> (F, state1)`` maps stacked port coordinates ``(2 n_e,)``
+    to stacked element forces, from the elements' warm start ``state``
+    (:meth:`rotorjax.forces.ForceElement.stateful_force`; each iterate starts
+    from the previous one's, the first from ``state``); element ``i``'s force depends on its ports ``2i, 2i+1`` only (the
     plug-in contract of :class:`rotorjax.forces.ForceElement`), so the
-    Jacobian ``I - S g'(d)`` is formed from two tangents (:func:`_block_jacobian`),
-    once, at the guess (simplified Newton). Where that stops contracting,
-    full Newton takes over; with ``ratio`` (port coordinates -> clearance
-    ratios, ``>= 1`` outside the film) its updates are halved until every
-    journal stays inside its clearance (at most 12 halvings).
-    Returns ``(d, converged)``; ``converged`` is False when the estimated
-    error (a length, from the last update and the observed contraction) did
-    not fall below ``atol + rtol |d|`` within ``maxiter`` iterations or became
-    non-finite.
+    Jacobian ``I - S g'(d)`` is formed from two tangents at every iterate
+    (:func:`_block_jacobian`: the forces and their Jacobian blocks in one
+    forward-mode pass, so full Newton costs what simplified Newton costs per
+    iteration, with quadratic instead of linear convergence). With ``ratio``
+    (port coordinates -> clearance ratios, ``>= 1`` outside the film) updates
+    are halved until every journal stays inside its clearance (at most 12
+    halvings).
+
+    Returns ``(d, converged, F, state1, iterations)``: ``converged`` is False when the
+    estimated error (a length, from the last update and the observed
+    contraction) did not fall below ``atol + rtol |d|`` within ``maxiter``
+    iterations or became non-finite; ``F`` is ``g(d)`` to first order in the
+    last update (the forces of the last iterate carried to ``d`` by its
+    Jacobian blocks; a value only, no derivatives: see
+    :func:`rotorjax._autodiff.known_value`);
+    ``state1`` the warm start of the last evaluation; ``iterations`` the number of force evaluations.
     """
     p = guess.shape[0]
     eye = jnp.eye(p)
     Sb = S.reshape(p, p // 2, 2)
 
-    def resid(d):
-        return d - base - S @ g(d)
+    sg = jax.lax.stop_gradient
+    state = jax.tree_util.tree_map(sg, state)
+    # float leaves for custom_root's aux (bool / int tangents are rejected); converted back on return
+    kinds = jax.tree_util.tree_map(lambda a: a.dtype, state)
+
+    def tofloat(st):
+        return jax.tree_util.tree_map(lambda a: jnp.asarray(a, guess.dtype), st)
+
+    def resid(d):     # only differentiated (custom_root): any warm start gives the same converged forces
+        return d - base - S @ g(d, state)[0]
 
     def newton(f, x0):
-        # simplified Newton (Hairer & Wanner, Solving ODEs II, 1996, section IV.8): the Jacobian is formed
-        # once per step at the predictor and its inverse reused; stop when the error estimate
-        # theta/(1 - theta) |dx|, theta = |dx_k| / |dx_k-1| the observed contraction (ibid. eq. 8.10), or |dx|
-        # on the first iteration, is below atol + rtol |x|. Where the frozen Jacobian stops contracting (a
-        # journal near its clearance), full Newton restarts from the guess. Both phases run in ONE while loop
-        # that evaluates the forces with their Jacobian blocks once per iteration (phase 0: simplified, 1:
-        # full, 2: done): the force code appears once in the compiled program instead of three times.
+        # Newton's method; stop when the error estimate theta/(1 - theta) |dx|, theta = |dx_k| / |dx_k-1| the
+        # observed contraction (Hairer & Wanner, Solving ODEs II, 1996, eq. IV.8.10), or |dx| on the first
+        # iteration, is below atol + rtol |x|
         def tol(x):
             return atol + rtol * jnp.max(jnp.abs(x))
 
-        def jac(blocks):
-            return eye - jnp.einsum("pej,ejk->pek", Sb, blocks).reshape(p, p)
-
-        def cond_simplified(it, x, ndx, err):
-            return (it < maxiter) & (err > tol(x)) & jnp.isfinite(ndx) & ~jnp.isposinf(err)
-
-        def cond_full(it, x, ndx, err):
-            return (it < maxiter) & (err > tol(x)) & jnp.isfinite(ndx)
-
         def line_search(x, x1):
             # halve the update until every journal stays inside its clearance (at most 12 halvings)
-            def halve(_, lam):
-                return jnp.where(jnp.max(ratio(x + lam * (x1 - x))) >= 1.0, 0.5 * lam, lam)
-            return jax.lax.fori_loop(0, 12, halve, jnp.ones(()))
+            def cond(c):
+                k, lam = c
+                return (k < 12) & (jnp.max(ratio(x + lam * (x1 - x))) >= 1.0)
+            return jax.lax.while_loop(cond, lambda c: (c[0] + 1, 0.5 * c[1]), (0, jnp.ones((), x.dtype)))[1]
 
         def body(c):
-            phase, it, x, ndx, _, Jinv = c
-            full = phase == 1
-            gx, blocks = _block_jacobian(g, x)
-            Jx = small_solve(jac(blocks), eye)
-            Jinv = jnp.where(full | (it == 0), Jx, Jinv)     # simplified: the inverse at the guess (it == 0)
-            dx = Jinv @ (x - base - S @ gx)
+            it, x, ndx, _, _, st = c
+            gx, blocks, st1 = _block_jacobian(g, x, jax.tree_util.tree_map(lambda a, k: a.astype(k), st, kinds))
+            J = eye - jnp.einsum("pej,ejk->pek", Sb, blocks).reshape(p, p)
+            dx = small_solve(J, x - base - S @ gx)
             ndx1 = jnp.max(jnp.abs(dx))
             theta = ndx1 / jnp.where(ndx > 0, ndx, 1.0)
             err = jnp.where((it > 0) & (theta < 1.0), theta / (1.0 - theta) * ndx1, ndx1)
-            err = jnp.where(~full & (it > 0) & (theta >= 1.0), jnp.inf, err)     # not contracting: give up
-            x1 = x - dx
+            lam = jnp.ones((), x.dtype)
             if ratio is not None:
-                lam = jnp.where(full, line_search(x, x1), 1.0)
-                x1 = x + lam * (x1 - x)
+                lam = line_search(x, x - dx)
                 err = jnp.where(lam < 1.0, jnp.maximum(err, tol(x) * 2.0), err)  # a cut step is no convergence
-            it1 = it + 1
-            # the simplified phase ends: converged -> done; otherwise full Newton from the guess
-            end0 = ~full & ~cond_simplified(it1, x1, ndx1, err)
-            restart = end0 & ~(err <= tol(x1))
-            phase1 = jnp.where(end0, jnp.where(restart, 1, 2), phase)
-            return (phase1, jnp.where(restart, 0, it1), jnp.where(restart, x0, x1),
-                    jnp.where(restart, 0.0, ndx1).astype(x0.dtype), jnp.where(restart, jnp.inf, err), Jinv)
+            step = -lam * dx
+            F1 = gx + jnp.einsum("ejk,ek->ej", blocks, step.reshape(-1, 2)).reshape(p)   # g(x1), first order
+            return it + 1, x + step, ndx1, err, F1, tofloat(st1)
 
         def cond(c):
-            phase, it, x, ndx, err, _ = c
-            return (phase == 0) | ((phase == 1) & cond_full(it, x, ndx, err))
+            it, x, ndx, err, _, _ = c
+            return (it < maxiter) & (err > tol(x)) & jnp.isfinite(ndx)
 
-        c = jax.lax.while_loop(cond, body, (jnp.zeros((), int), jnp.zeros((), int), x0, jnp.zeros((), x0.dtype),
-                                            jnp.asarray(jnp.inf, x0.dtype), jnp.zeros((p, p), x0.dtype)))
-        _, _, x, _, err, _ = c
+        it, x, _, err, F, st = jax.lax.while_loop(cond, body, (jnp.zeros((), int), x0, jnp.zeros((), x0.dtype),
+                                                                jnp.asarray(jnp.inf, x0.dtype), jnp.zeros_like(x0),
+                                                                tofloat(state)))
         ok = (err <= tol(x)) & jnp.all(jnp.isfinite(x))
-        return x, ok.astype(float)          # float aux: custom_root's JVP rule rejects bool aux tangents
+        # float aux: custom_root's JVP rule rejects bool and int aux tangents
+        return x, (ok.astype(x0.dtype), F, st, it.astype(x0.dtype))
 
     def tangent_solve(fl, y):
         # LAPACK solve here, not small_solve: custom_root transposes this map for reverse mode, and the
@@ -164,8 +165,9 @@ def newton_ports(g, base, S, guess, atol, rtol, maxiter, ratio=None):
         J = jax.jacfwd(fl)(y)
         return jnp.linalg.solve(J, y)
 
-    x, ok = jax.lax.custom_root(resid, guess, newton, tangent_solve, has_aux=True)
-    return x, jax.lax.stop_gradient(ok) > 0.5
+    x, (ok, F, st, it) = jax.lax.custom_root(resid, guess, newton, tangent_solve, has_aux=True)
+    st = jax.tree_util.tree_map(lambda a, k: (sg(a) > 0.5) if k == jnp.bool_ else sg(a).astype(k), st, kinds)
+    return x, sg(ok) > 0.5, sg(F), st, sg(it).astype(int)
 
 
 def newmark_matrices(M, K, D, U, h, beta, gamma):
@@ -184,18 +186,23 @@ def newmark_matrices(M, K, D, U, h, beta, gamma):
 
 
 def newmark_step(state, t1, h, beta, gamma, lin_solve, nl_force, U, newton_opts, ratio=None):
-    """One Newmark step from ``state = (q, v, a, F_prev, dF_prev)`` to time ``t1``.
+    """One Newmark step from ``state = (q, v, a, F_prev, S_prev)`` to time ``t1`` (``S_prev``: elements' warm start).
 
-    ``dF_prev`` is the change of the element forces over the previous step;
-    the Newton guess extrapolates it linearly (``F_prev + dF_prev``), which
-    cuts the predictor error from ``O(h)`` to ``O(h^2)``.
+    The Newton guess for the port displacements is the Taylor predictor
+    ``U^T (q + h v + h^2/2 a)`` (error ``O(h^3)``). Predicting the forces instead
+    (``d = U^T q_lin + S F~``, ``F~`` extrapolated) is far worse with stiff films:
+    the film damping makes the forces follow the port velocity, which rings
+    from step to step in the average-acceleration method (measured on the
+    benchmark rotor: force-extrapolated guesses 1e-8 .. 5e-7 m off, the Taylor
+    predictor about 1e-9 m, 2.2 against 5 Newton iterations per step).
 
     Parameters
     ----------
     lin_solve : callable ``(q~, v~, t1) -> (q_lin, AiU, S)``
         Linear part: ``A^-1 b`` and the port products at ``t1``.
-    nl_force : callable ``(d, vd, t1) -> F`` or None
-        Stacked element forces (p,) from port displacements/velocities.
+    nl_force : callable ``(d, vd, t1, s) -> (F, s1)`` or None
+        Stacked element forces (p,) from port displacements/velocities and the elements' warm start ``s``
+        (:func:`rotorjax.analysis.time.ports.element_forces_stateful`).
     U : (m, p) port matrix (``p = 0`` without elements).
     newton_opts : (atol, rtol, maxiter)
     ratio : callable ``d -> (n_e,)``, optional
@@ -204,24 +211,27 @@ def newmark_step(state, t1, h, beta, gamma, lin_solve, nl_force, U, newton_opts,
 
     Returns
     -------
-    (q1, v1, a1, F1, converged)
+    (q1, v1, a1, F1, S1, converged, iterations)
+        ``S1``: the warm start for the next step; ``iterations``: Newton iterations (force evaluations).
     """
-    q, v, a, F_prev, dF_prev = state   # dF_prev = (dF_n, dF_n-1)
+    q, v, a, F_prev, S_prev = state
     qt = q + h * v + h * h * (0.5 - beta) * a
     vt = v + h * (1.0 - gamma) * a
     q_lin, AiU, S = lin_solve(qt, vt, t1)
     if nl_force is None:
-        q1, F1, ok = q_lin, F_prev, jnp.asarray(True)
+        q1, F1, S1, ok, nit = q_lin, F_prev, S_prev, jnp.asarray(True), jnp.zeros((), int)
     else:
         c1 = gamma / (beta * h)
         dl, qtp, vtp = U.T @ q_lin, U.T @ qt, U.T @ vt
 
-        def g(dp):
-            return nl_force(dp, vtp + c1 * (dp - qtp), t1)
+        def g(dp, s):
+            return nl_force(dp, vtp + c1 * (dp - qtp), t1, s)
 
-        dp, ok = newton_ports(g, dl, S, dl + S @ (F_prev + 2.0 * dF_prev[0] - dF_prev[1]), *newton_opts, ratio=ratio)
-        F1 = nl_force(dp, vtp + c1 * (dp - qtp), t1)
+        guess = qtp + beta * h * h * (U.T @ a)             # U^T (q + h v + h^2/2 a)
+        dp, ok, Fk, S1, nit = newton_ports(g, dl, S, guess, S_prev, *newton_opts, ratio=ratio)
+        gc, consts = jax.closure_convert(lambda x: g(x, S1)[0], dp)
+        F1 = known_value(gc, Fk, dp, *consts)    # no film solve more: the last iterate's forces, g's derivatives
         q1 = q_lin + AiU @ F1
     a1 = (q1 - qt) / (beta * h * h)
     v1 = vt + gamma * h * a1
-    return q1, v1, a1, F1, ok
+    return q1, v1, a1, F1, S1, ok, nit

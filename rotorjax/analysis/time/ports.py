@@ -16,7 +16,7 @@ import jax.numpy as jnp
 from ...forces.linear import ForceElement
 
 __all__ = ["port_matrix", "gravity_vector", "gravity_load", "load_vector", "element_forces", "check_elements",
-           "clearance_ratios", "length_scale", "translation_masks"]
+           "clearance_ratios", "length_scale", "translation_masks", "element_states", "element_forces_stateful"]
 
 
 def check_elements(rotor, elements, where="elements"):
@@ -121,8 +121,12 @@ def _anonymous(e):
         return e
 
 
-def _map_elements(elements, fn, *per_element):
-    """``fn(element, *args_i)`` for every element, vmapped within groups of identical structure; stacked in order."""
+def _map_elements_tree(elements, fn, *per_element):
+    """``fn(element, *args_i)`` for every element (pytree results), vmapped within groups of identical structure.
+
+    ``per_element``: sequences indexed by element (an array's rows, or a tuple of pytrees). Returns the list
+    of results in element order.
+    """
     out = [None] * len(elements)
     for idx in _groups(elements):
         if len(idx) == 1:
@@ -131,11 +135,16 @@ def _map_elements(elements, fn, *per_element):
             continue
         stacked = jax.tree_util.tree_map(lambda *xs: jnp.stack([jnp.asarray(x, float) for x in xs]),
                                          *[_anonymous(elements[i]) for i in idx])
-        sel = np.asarray(idx)
-        res = jax.vmap(fn)(stacked, *(a[sel] for a in per_element))
+        args = [jax.tree_util.tree_map(lambda *xs: jnp.stack(xs), *[a[i] for i in idx]) for a in per_element]
+        res = jax.vmap(fn)(stacked, *args)
         for j, i in enumerate(idx):
-            out[i] = res[j]
-    return jnp.stack(out)
+            out[i] = jax.tree_util.tree_map(lambda r: r[j], res)
+    return out
+
+
+def _map_elements(elements, fn, *per_element):
+    """``fn(element, *args_i)`` for every element, vmapped within groups of identical structure; stacked in order."""
+    return jnp.stack(_map_elements_tree(elements, fn, *per_element))
 
 
 def element_forces(elements, dp, vp, speed, t, angle=None):
@@ -147,6 +156,24 @@ def element_forces(elements, dp, vp, speed, t, angle=None):
         return jnp.zeros(0)
     d, v = dp.reshape(-1, 2), vp.reshape(-1, 2)
     return _map_elements(elements, lambda e, di, vi: e.force(di, vi, speed, t, angle), d, v).reshape(-1)
+
+
+def element_states(elements, dp, vp, speed, t, angle=None):
+    """Tuple of the elements' warm starts (:meth:`ForceElement.initial_state`) at stacked port states."""
+    if not elements:
+        return ()
+    d, v = dp.reshape(-1, 2), vp.reshape(-1, 2)
+    return tuple(_map_elements_tree(elements, lambda e, di, vi: e.initial_state(di, vi, speed, t, angle), d, v))
+
+
+def element_forces_stateful(elements, dp, vp, speed, t, angle, states):
+    """``(F, states1)``: stacked forces (2 n_e,) from warm starts ``states`` (:func:`element_states`), new starts."""
+    if not elements:
+        return jnp.zeros(0), ()
+    d, v = dp.reshape(-1, 2), vp.reshape(-1, 2)
+    res = _map_elements_tree(elements, lambda e, di, vi, si: e.stateful_force(di, vi, speed, t, angle, si),
+                             d, v, tuple(states))
+    return jnp.stack([f for f, _ in res]).reshape(-1), tuple(s for _, s in res)
 
 
 def clearance_ratios(elements, dp):

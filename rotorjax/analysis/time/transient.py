@@ -54,8 +54,8 @@ from .rk4 import RK4_LIMIT, highest_frequency, linearised_eigenvalues, rk4_step,
 from .speed import ConstantSpeed, LinearRamp, SpeedFunction, angle_increment, as_profile, coast_down, run_up
 from .basis import transient_basis
 from .equilibrium import static_equilibrium
-from .ports import (check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector, length_scale,
-                    load_vector, port_matrix)
+from .ports import (check_elements, clearance_ratios, element_forces, element_forces_stateful, element_states,
+                    gravity_load, gravity_vector, length_scale, load_vector, port_matrix)
 from ..linear.unbalance import Unbalance, unbalance_load      # the forced-response module's unbalance (point or distributed)
 from ...progress import as_progress
 
@@ -89,6 +89,8 @@ class TransientResult(HasResult):
     result : int, :data:`rotorjax.RESULTS` code: ``successful``, ``diverged``, ``clearance_exceeded``, or
         ``inaccurate_step`` (finished, but the RK4 step is outside the stability region of a damped mode of
         the linearised model: the numbers may be wrong; ``ok`` stays True, ``successful`` is False)
+    newton_iterations : int, Newmark's Newton iterations (element-force evaluations) summed over all steps
+        (0 for RK4 and without elements)
     """
 
     t: object
@@ -108,6 +110,7 @@ class TransientResult(HasResult):
     method: str = "newmark"
     dof_labels: object = None
     result: object = None
+    newton_iterations: object = None
 
     @property
     def status_name(self):
@@ -308,12 +311,13 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
         if method == "newmark":
             th1 = angle_at(t, h, c["th"])
             ls = lambda qt, vt, tt: lin_solve(qt, vt, tt, th1)                         # noqa: E731
-            nlf = (lambda dp, vp, tt: F_el(dp, vp, tt, th1)) if ne else None           # noqa: E731
-            z1, v1, a1, F1, ok = newmark_step((c["z"], c["v"], c["a"], c["F"], (c["dF"], c["dF1"])), t1, h, beta, gamma, ls, nlf, U,
-                                              nopts, ratio=lambda dp: clearance_ratios(elements, dp))
+            nlf = (lambda dp, vp, tt, s: element_forces_stateful(elements, dp, vp, prof.speed(tt), tt, th1, s)
+                   ) if ne else None                                                    # noqa: E731
+            z1, v1, a1, F1, S1, ok, nit = newmark_step((c["z"], c["v"], c["a"], c["F"], c["S"]), t1, h, beta, gamma,
+                                                       ls, nlf, U, nopts, ratio=lambda dp: clearance_ratios(elements, dp))
         else:
             z1, v1, th1, _ = rk4_step((c["z"], c["v"], c["th"]), t, h, accel, angle_at)
-            a1, F1, ok = c["a"], c["F"], jnp.asarray(True)
+            a1, F1, S1, ok, nit = c["a"], c["F"], c["S"], jnp.asarray(True), jnp.zeros((), int)
         good = jnp.all(jnp.isfinite(z1)) & jnp.all(jnp.isfinite(v1)) & jnp.all(jnp.isfinite(a1)) & ok
         clear, worst = jnp.asarray(True), jnp.asarray(-1)
         near = jnp.asarray(False)
@@ -331,12 +335,14 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
         first = (c["status"] == 0) & (new != 0)
         upd = (c["status"] == 0) & (new == 0)
         out = dict(c)
-        for key, val in (("z", z1), ("v", v1), ("a", a1), ("F", F1), ("dF", F1 - c["F"]), ("dF1", c["dF"]), ("th", th1)):
+        for key, val in (("z", z1), ("v", v1), ("a", a1), ("F", F1), ("th", th1)):
             out[key] = jnp.where(upd, val, c[key])           # freeze on failure: no NaN reaches the outputs
         out["status"] = jnp.where(first, new, c["status"])
         out["fail_t"] = jnp.where(first, t1, c["fail_t"])
         out["fail_el"] = jnp.where(first & (new == 2), worst, c["fail_el"])
         out["i"] = c["i"] + 1
+        out["S"] = jax.tree_util.tree_map(lambda x1, x: jnp.where(upd, x1, x), S1, c["S"])     # elements' warm start
+        out["nit"] = c["nit"] + nit                          # Newton iterations (force evaluations), all steps
         return out
 
     def observe(c):
@@ -358,7 +364,9 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
     a0 = Minv @ (f_lin(t0, th0) - K0_ @ z0 - D0_ @ w0 + (U @ F0 if ne else 0.0))
     r0 = clearance_ratios(elements, U.T @ z0) if ne else jnp.zeros(1)
     bad0 = jnp.any(r0 >= 1.0)
-    carry = dict(z=z0, v=w0, a=a0, F=jnp.where(jnp.isfinite(F0), F0, 0.0), dF=jnp.zeros_like(F0), dF1=jnp.zeros_like(F0), th=jnp.asarray(th0, float), i=jnp.zeros((), jnp.int64),
+    S0 = element_states(elements, U.T @ z0, U.T @ w0, prof.speed(t0), t0, th0) if method == "newmark" else ()
+    carry = dict(z=z0, v=w0, a=a0, F=jnp.where(jnp.isfinite(F0), F0, 0.0), th=jnp.asarray(th0, float), S=S0,
+                 i=jnp.zeros((), jnp.int64), nit=jnp.zeros((), jnp.int64),
                  status=jnp.where(bad0, 2, 0).astype(jnp.int32), fail_t=jnp.where(bad0, t0, jnp.nan),
                  fail_el=jnp.where(bad0 & (ne > 0), jnp.argmax(r0), -1).astype(jnp.int64))
 
@@ -378,7 +386,8 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
     obs = jax.tree_util.tree_map(lambda a, b: jnp.concatenate([a[None], b], axis=0), obs0, obs)
     qf = carry["z"] if basis is None else basis @ carry["z"]
     vf = carry["v"] if basis is None else basis @ carry["v"]
-    return obs, dict(status=carry["status"], fail_t=carry["fail_t"], fail_el=carry["fail_el"], q=qf, v=vf, h=h)
+    return obs, dict(status=carry["status"], fail_t=carry["fail_t"], fail_el=carry["fail_el"], q=qf, v=vf, h=h,
+                     nit=carry["nit"])
 
 
 _impl_jit = fast_compile_jit(_impl, static_argnames=("method", "k", "n_out", "probe_idx", "store_velocity",
@@ -581,7 +590,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), unbalance=(), gravity=None, l
                           speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
                           fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
                           probes=probes, method=method, dof_labels=labels,
-                          result=_result_code(fin["status"], inaccurate))
+                          result=_result_code(fin["status"], inaccurate), newton_iterations=fin["nit"])
     if throw and not isinstance(res.status, jax.core.Tracer) and int(res.status) != 0:
         check_result(res.result, "transient", when=f"t = {float(res.fail_time):.6g} s, element "
                      f"{int(res.fail_element)}")
