@@ -78,6 +78,16 @@ def _block_jacobian(g, x, state):
     return gx, jnp.transpose(cols.reshape(2, n, 2), (1, 2, 0)), state1
 
 
+def _floats(tree, dtype):
+    """Every leaf of ``tree`` as ``dtype`` (bool and int warm starts through custom_root and closure_convert)."""
+    return jax.tree_util.tree_map(lambda a: jnp.asarray(a).astype(dtype), tree)
+
+
+def _restore(tree, kinds):
+    """Undo :func:`_floats`: leaves back to the dtypes ``kinds`` (a tree of dtypes; bool by ``> 0.5``)."""
+    return jax.tree_util.tree_map(lambda a, k: (a > 0.5) if k == jnp.bool_ else a.astype(k), tree, kinds)
+
+
 def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
     """Solve ``d = base + S g(d)`` by Newton's method, differentiable by implicit differentiation.
 
@@ -112,9 +122,6 @@ def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
     # float leaves for custom_root's aux (bool / int tangents are rejected); converted back on return
     kinds = jax.tree_util.tree_map(lambda a: a.dtype, state)
 
-    def tofloat(st):
-        return jax.tree_util.tree_map(lambda a: jnp.asarray(a, guess.dtype), st)
-
     def resid(d):     # only differentiated (custom_root): any warm start gives the same converged forces
         return d - base - S @ g(d, state)[0]
 
@@ -134,7 +141,7 @@ def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
 
         def body(c):
             it, x, ndx, _, _, st = c
-            gx, blocks, st1 = _block_jacobian(g, x, jax.tree_util.tree_map(lambda a, k: a.astype(k), st, kinds))
+            gx, blocks, st1 = _block_jacobian(g, x, _restore(st, kinds))
             J = eye - jnp.einsum("pej,ejk->pek", Sb, blocks).reshape(p, p)
             dx = small_solve(J, x - base - S @ gx)
             ndx1 = jnp.max(jnp.abs(dx))
@@ -146,7 +153,7 @@ def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
                 err = jnp.where(lam < 1.0, jnp.maximum(err, tol(x) * 2.0), err)  # a cut step is no convergence
             step = -lam * dx
             F1 = gx + jnp.einsum("ejk,ek->ej", blocks, step.reshape(-1, 2)).reshape(p)   # g(x1), first order
-            return it + 1, x + step, ndx1, err, F1, tofloat(st1)
+            return it + 1, x + step, ndx1, err, F1, _floats(st1, x.dtype)
 
         def cond(c):
             it, x, ndx, err, _, _ = c
@@ -154,7 +161,7 @@ def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
 
         it, x, _, err, F, st = jax.lax.while_loop(cond, body, (jnp.zeros((), int), x0, jnp.zeros((), x0.dtype),
                                                                 jnp.asarray(jnp.inf, x0.dtype), jnp.zeros_like(x0),
-                                                                tofloat(state)))
+                                                                _floats(state, x0.dtype)))
         ok = (err <= tol(x)) & jnp.all(jnp.isfinite(x))
         # float aux: custom_root's JVP rule rejects bool and int aux tangents
         return x, (ok.astype(x0.dtype), F, st, it.astype(x0.dtype))
@@ -166,7 +173,7 @@ def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
         return jnp.linalg.solve(J, y)
 
     x, (ok, F, st, it) = jax.lax.custom_root(resid, guess, newton, tangent_solve, has_aux=True)
-    st = jax.tree_util.tree_map(lambda a, k: (sg(a) > 0.5) if k == jnp.bool_ else sg(a).astype(k), st, kinds)
+    st = _restore(sg(st), kinds)
     return x, sg(ok) > 0.5, sg(F), st, sg(it).astype(int)
 
 
@@ -188,13 +195,16 @@ def newmark_matrices(M, K, D, U, h, beta, gamma):
 def newmark_step(state, t1, h, beta, gamma, lin_solve, nl_force, U, newton_opts, ratio=None):
     """One Newmark step from ``state = (q, v, a, F_prev, S_prev)`` to time ``t1`` (``S_prev``: elements' warm start).
 
-    The Newton guess for the port displacements is the Taylor predictor
-    ``U^T (q + h v + h^2/2 a)`` (error ``O(h^3)``). Predicting the forces instead
-    (``d = U^T q_lin + S F~``, ``F~`` extrapolated) is far worse with stiff films:
-    the film damping makes the forces follow the port velocity, which rings
-    from step to step in the average-acceleration method (measured on the
-    benchmark rotor: force-extrapolated guesses 1e-8 .. 5e-7 m off, the Taylor
-    predictor about 1e-9 m, 2.2 against 5 Newton iterations per step).
+    The Newton guess for the port displacements is their value at the start
+    of the step, ``U^T q``. Extrapolations do worse with stiff films: the
+    average-acceleration method leaves the stiff film modes undamped, so the
+    port velocity and acceleration ring from step to step, and predicting the
+    forces (``d = U^T q_lin + S F~``, ``F~`` extrapolated; the film damping
+    makes the force follow the ringing velocity) is worst. Measured on the
+    40-element rotor of benchmarks/bearings.py on two finite bearings, Newton
+    iterations per step: ``U^T q`` 2.5 (2.7 with the surrogate bearings),
+    ``U^T (q + h v)`` 2.9, the Taylor predictor ``U^T (q + h v + h^2/2 a)`` 3.2
+    (3.9), the quadratically extrapolated forces 21 (23) with simplified Newton.
 
     Parameters
     ----------
@@ -227,10 +237,14 @@ def newmark_step(state, t1, h, beta, gamma, lin_solve, nl_force, U, newton_opts,
         def g(dp, s):
             return nl_force(dp, vtp + c1 * (dp - qtp), t1, s)
 
-        guess = qtp + beta * h * h * (U.T @ a)             # U^T (q + h v + h^2/2 a)
+        guess = U.T @ q                                     # the last step's port displacements (docstring)
         dp, ok, Fk, S1, nit = newton_ports(g, dl, S, guess, S_prev, *newton_opts, ratio=ratio)
-        gc, consts = jax.closure_convert(lambda x: g(x, S1)[0], dp)
-        F1 = known_value(gc, Fk, dp, *consts)    # no film solve more: the last iterate's forces, g's derivatives
+        # no film solve more: the last iterate's forces, with g's derivatives. The warm start goes in as a
+        # float argument: closure_convert hoists only float tracers, a closed-over bool set would leak
+        kinds = jax.tree_util.tree_map(lambda x: x.dtype, S1)
+        S1f = _floats(S1, dp.dtype)
+        gc, consts = jax.closure_convert(lambda x, sf: g(x, _restore(sf, kinds))[0], dp, S1f)
+        F1 = known_value(gc, Fk, dp, S1f, *consts)
         q1 = q_lin + AiU @ F1
     a1 = (q1 - qt) / (beta * h * h)
     v1 = vt + gamma * h * a1
