@@ -16,9 +16,10 @@ at every Newton iteration), then the same with the bearings replaced by their ta
 
 Floor, measured in the same run (the machine is shared, so only ratios mean something): one film solve of
 the same 24 x 3 matrix by ``scipy.sparse.linalg.splu`` (factor + solve), and a linear Newmark step of the
-40-element rotor written in numpy (one precomputed matrix-vector product per step, a Python loop). rotorjax's
-film-force call (both bearings, forward-mode Jacobian included, as Newmark's Newton uses it) is timed beside
-them.
+40-element rotor written in numpy (one precomputed matrix-vector product per step, a Python loop; 16 x 48 for
+the modal basis). Each transient line prints its Newton iterations per step and the floor beside it (for direct
+solves also the linear step plus two scipy film solves per Newton iteration). rotorjax's film-force call (both
+bearings, forward-mode Jacobian included, as Newmark's Newton uses it) is timed beside them.
 
     OPENBLAS_NUM_THREADS=1 python benchmarks/bearings.py [--quick]
 """
@@ -120,6 +121,9 @@ def floor():
     W = np.linalg.solve(A_, np.concatenate([M / (0.25 * h * h) + Dd / (0.5 * h), -Dd, np.eye(M.shape[0])], 1))
     x = np.zeros(W.shape[1])
     t_np = _median_time(lambda: W @ x, inner=2000)
+    n_red = 16                                    # the modal basis of transient_rate(reduced=True): 12 modes + 4 ports
+    Wr, xr = W[:n_red, :3 * n_red].copy(), np.zeros(3 * n_red)
+    t_np_red = _median_time(lambda: Wr @ xr, inner=2000)
 
     @jax.jit
     def fj(dp, vp):
@@ -131,11 +135,12 @@ def floor():
     t_rj = _median_time(lambda: jax.block_until_ready(fj(dp, vp)), inner=200)
     print(f"floor: scipy splu film solve (72 unknowns, factor + solve) {t_sp * 1e6:.0f} us; numpy linear Newmark step "
           f"(40 elements, {M.shape[0]} DOFs) {t_np * 1e6:.0f} us")
-    print(f"rotorjax film force + Jacobian, two bearings, {int(sol.iterations)} active-set iterations each: "
-          f"{t_rj * 1e6:.0f} us per call (= {t_rj / (2 * t_sp):.1f} scipy solves per bearing)")
+    print(f"rotorjax film force + Jacobian, two bearings, {int(sol.iterations)} active-set iterations each (cold "
+          f"start): {t_rj * 1e6:.0f} us per call (= {t_rj / (2 * t_sp):.1f} scipy solves per bearing)")
+    return dict(step=t_np, step_reduced=t_np_red, film=t_sp)
 
 
-def transient_rate(n_steps, surrogate=False, reduced=False):
+def transient_rate(n_steps, surrogate=False, reduced=False, fl=None):
     rotor = build_rotor(40)
     brg = [FiniteJournalBearing(n, radius=0.025, length=0.025, clearance=50e-6, viscosity=0.02, n_theta=24, n_z=3)
            for n in (0, 40)]
@@ -165,8 +170,17 @@ def transient_rate(n_steps, surrogate=False, reduced=False):
     what = "surrogates of two finite bearings" if surrogate else "two finite bearings (24 x 3, direct solves)"
     if reduced:
         what += f", modal basis ({basis.shape[1]} coordinates)"
+    nit = int(r.newton_iterations) / n_steps
     print(f"transient: 40-element rotor on {what}: {n_steps / t:.0f} Newmark steps/s "
-          f"({n_steps} steps in {t:.2f} s, compile {ct.total:.1f} s, status {r.status_name})")
+          f"({n_steps} steps in {t:.2f} s, compile {ct.total:.1f} s, status {r.status_name}), "
+          f"{nit:.2f} Newton iterations (force + Jacobian evaluations) per step")
+    if fl is not None:
+        t_lin = fl["step_reduced" if reduced else "step"]
+        line = f"    numpy floor: linear Newmark step {1.0 / t_lin:.0f} steps/s (one matrix-vector product)"
+        if not surrogate:
+            line += (f"; linear step + {nit:.2f} x 2 scipy film solves {1.0 / (t_lin + 2 * nit * fl['film']):.0f} "
+                     f"steps/s")
+        print(line + f"; rotorjax / linear floor = {(n_steps / t) * t_lin:.3f}")
 
 
 if __name__ == "__main__":
@@ -180,7 +194,7 @@ if __name__ == "__main__":
     if a.only != "transient":
         coefficients(a.speeds, a.ross_speeds or (2 if a.quick else 5))
     if a.only != "coefficients":
-        floor()
-        transient_rate(200 if a.quick else 2000)
-        transient_rate(2000 if a.quick else 20000, surrogate=True)
-        transient_rate(2000 if a.quick else 20000, surrogate=True, reduced=True)
+        fl = floor()
+        transient_rate(400 if a.quick else 4000, fl=fl)
+        transient_rate(4000 if a.quick else 20000, surrogate=True, fl=fl)
+        transient_rate(4000 if a.quick else 20000, surrogate=True, reduced=True, fl=fl)

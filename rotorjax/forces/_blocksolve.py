@@ -30,9 +30,11 @@ import jax.numpy as jnp
 
 __all__ = ["cyclic_block_solve", "cyclic_block_factor", "cyclic_block_apply", "film_factor", "film_apply"]
 
-# up to this many unknowns a dense LU (one LAPACK call) beats the block sweeps, whose scan steps cost more
-# than their arithmetic (measured on CPU: 72 unknowns 64 vs 150 us, 144: 200 vs 435 us, 450: 3.1 vs 1.6 ms)
-DENSE_MAX = 200
+# up to this many unknowns a dense LU (one LAPACK call) is as fast as the block sweeps. Measured on CPU inside a
+# compiled loop (factor + solve; one film / a vmapped pair as in the transient engine): 24 unknowns 7 / 16 us
+# dense vs 7 / 14 us block, 48: 41 / 44 vs 22 / 70 us, 72: 126 / 195 vs 32 / 85 us, 144: - / 470 vs - / 155 us
+# (an earlier threshold of 200 came from timings of single eager calls, dominated by dispatch)
+DENSE_MAX = 48
 
 
 def _inv(S):
