@@ -20,11 +20,15 @@ coordinates: with ``q_lin = A^-1 b`` and ``S = U^T A^-1 U``,
     d = U^T q_lin + S F(d, U^T v~ + gamma/(beta h) (d - U^T q~)),
     q1 = q_lin + A^-1 U F.
 
-Newton's method on that small system uses the Jacobian of ``F`` from
-``jax.linearize`` (forward mode, two tangents: it is block diagonal) and is
-wrapped in ``jax.lax.custom_root``,
-so forward- and reverse-mode derivatives of a step are those of the exact
-discrete solution (implicit function theorem), not of the iterations.
+Full Newton on that small system (from the last step's port displacements)
+uses the Jacobian of ``F`` from ``jax.linearize`` at every iterate (forward
+mode, two tangents: it is block diagonal) and is wrapped in
+``jax.lax.custom_root``, so forward- and reverse-mode derivatives of a step
+are those of the exact discrete solution (implicit function theorem), not of
+the iterations. Elements with a warm start (the finite bearing's cavitation
+set, :meth:`rotorjax.forces.ForceElement.stateful_force`) get it from the
+previous iterate and step; the step's forces are those of the last iterate
+(no extra evaluation).
 ``beta = 1/4, gamma = 1/2`` (average acceleration) is unconditionally stable
 and conserves the energy of undamped linear systems; ``gamma > 1/2`` adds
 numerical damping.
@@ -94,8 +98,9 @@ def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
     ``g(d, state) -> (F, state1)`` maps stacked port coordinates ``(2 n_e,)``
     to stacked element forces, from the elements' warm start ``state``
     (:meth:`rotorjax.forces.ForceElement.stateful_force`; each iterate starts
-    from the previous one's, the first from ``state``); element ``i``'s force depends on its ports ``2i, 2i+1`` only (the
-    plug-in contract of :class:`rotorjax.forces.ForceElement`), so the
+    from the previous one's, the first from ``state``); element ``i``'s force
+    depends on its ports ``2i, 2i+1`` only (the plug-in contract of
+    :class:`rotorjax.forces.ForceElement`), so the
     Jacobian ``I - S g'(d)`` is formed from two tangents at every iterate
     (:func:`_block_jacobian`: the forces and their Jacobian blocks in one
     forward-mode pass, so full Newton costs what simplified Newton costs per
@@ -104,14 +109,14 @@ def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
     are halved until every journal stays inside its clearance (at most 12
     halvings).
 
-    Returns ``(d, converged, F, state1, iterations)``: ``converged`` is False when the
-    estimated error (a length, from the last update and the observed
+    Returns ``(d, converged, F, state1, iterations)``: ``converged`` is False
+    when the estimated error (a length, from the last update and the observed
     contraction) did not fall below ``atol + rtol |d|`` within ``maxiter``
     iterations or became non-finite; ``F`` is ``g(d)`` to first order in the
     last update (the forces of the last iterate carried to ``d`` by its
     Jacobian blocks; a value only, no derivatives: see
-    :func:`rotorjax._autodiff.known_value`);
-    ``state1`` the warm start of the last evaluation; ``iterations`` the number of force evaluations.
+    :func:`rotorjax._autodiff.known_value`); ``state1`` the warm start of the
+    last evaluation; ``iterations`` the number of force evaluations.
     """
     p = guess.shape[0]
     eye = jnp.eye(p)

@@ -313,8 +313,9 @@ def _impl(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_ou
             ls = lambda qt, vt, tt: lin_solve(qt, vt, tt, th1)                         # noqa: E731
             nlf = (lambda dp, vp, tt, s: element_forces_stateful(elements, dp, vp, prof.speed(tt), tt, th1, s)
                    ) if ne else None                                                    # noqa: E731
-            z1, v1, a1, F1, S1, ok, nit = newmark_step((c["z"], c["v"], c["a"], c["F"], c["S"]), t1, h, beta, gamma,
-                                                       ls, nlf, U, nopts, ratio=lambda dp: clearance_ratios(elements, dp))
+            z1, v1, a1, F1, S1, ok, nit = newmark_step(
+                (c["z"], c["v"], c["a"], c["F"], c["S"]), t1, h, beta, gamma, ls, nlf, U, nopts,
+                ratio=lambda dp: clearance_ratios(elements, dp))
         else:
             z1, v1, th1, _ = rk4_step((c["z"], c["v"], c["th"]), t, h, accel, angle_at)
             a1, F1, S1, ok, nit = c["a"], c["F"], c["S"], jnp.asarray(True), jnp.zeros((), int)
