@@ -14,7 +14,7 @@ ROOT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
 # and the state space of linear) -> base (moving base, which runs transients and Campbell diagrams).
 LAYERS = [
     ("ground floor", ("_config", "_pytree", "_validate", "_limits", "_results", "_banded", "_blocktri",
-                      "_excitation", "_whirl", "_deprecate", "units", "linalg", "progress")),
+                      "_excitation", "_whirl", "_deprecate", "_autodiff", "units", "linalg", "progress")),
     ("model", ("model",)),
     ("forces, reduction", ("forces", "reduction")),
     ("analysis.linear", ("analysis.linear",)),
