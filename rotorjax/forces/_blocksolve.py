@@ -33,7 +33,9 @@ __all__ = ["cyclic_block_solve", "cyclic_block_factor", "cyclic_block_apply", "f
 # up to this many unknowns a dense LU (one LAPACK call) is as fast as the block sweeps. Measured on CPU inside a
 # compiled loop (factor + solve; one film / a vmapped pair as in the transient engine): 24 unknowns 7 / 16 us
 # dense vs 7 / 14 us block, 48: 41 / 44 vs 22 / 70 us, 72: 126 / 195 vs 32 / 85 us, 144: - / 470 vs - / 155 us
-# (an earlier threshold of 200 came from timings of single eager calls, dominated by dispatch)
+# (an earlier threshold of 200 came from timings of single eager calls, dominated by dispatch). Cost: the sweeps
+# compile longer: benchmarks/bearings.py's direct-solve transient (72 unknowns) 1086 -> 3497 steps/s, compile
+# 7.0 -> 9.6 s
 DENSE_MAX = 48
 
 
