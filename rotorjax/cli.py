@@ -159,7 +159,7 @@ def _save_plot(make_plot, path):
     :func:`_output_path`); a failed or empty write is an error, not "wrote"."""
     import matplotlib
     matplotlib.use("Agg")
-    from .plot import pyplot_free
+    from .plot import pyplot_free       # deferred: rotorjax.plot imports matplotlib, needed only to write a figure
     with pyplot_free():                 # plain Figures: pyplot is not imported (~0.7 s)
         out = make_plot()
     fig = _figure_of(out)

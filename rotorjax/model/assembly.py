@@ -119,7 +119,6 @@ def port_bearing_blocks(bearings, speed):
     return _port_blocks(K), _port_blocks(C)
 
 
-_bearing_blocks = port_bearing_blocks      # old name, still imported by analysis/time/transient.py
 
 
 def _bearing_mass_blocks(bearings, speed):

@@ -34,6 +34,8 @@ class TransientResult(HasResult):
     result : int, :data:`rotorjax.RESULTS` code: ``successful``, ``diverged``, ``clearance_exceeded``, or
         ``inaccurate_step`` (finished, but the RK4 step is outside the stability region of a damped mode of
         the linearised model: the numbers may be wrong; ``ok`` stays True, ``successful`` is False)
+    newton_iterations : int, Newmark's Newton iterations (element-force evaluations) summed over all steps
+        (0 for RK4 and without elements)
     """
 
     t: object
@@ -53,6 +55,7 @@ class TransientResult(HasResult):
     method: str = "newmark"
     dof_labels: object = None
     result: object = None
+    newton_iterations: object = None
 
     @property
     def status_name(self):

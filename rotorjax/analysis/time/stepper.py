@@ -26,15 +26,16 @@ class Stepper(NamedTuple):
     ----------
     init : dict
         Initial state, a pytree: generalised displacement ``z``, velocity ``v``, acceleration ``a``, element
-        forces ``F`` (and their last changes ``dF``, ``dF1``), shaft angle ``th``, step count ``i``, and the
-        failure record ``status`` (0 ok, 1 diverged, 2 clearance_exceeded), ``fail_t``, ``fail_el``.
+        forces ``F``, the elements' warm-start state ``S`` (e.g. a finite bearing's cavitation set), shaft
+        angle ``th``, step count ``i``, Newton iterations so far ``nit``, and the failure record ``status``
+        (0 ok, 1 diverged, 2 clearance_exceeded), ``fail_t``, ``fail_el``.
     step : callable ``state -> state``
         One integration step of ``dt`` (a failed step freezes the state and records the failure).
     observe : callable ``state -> dict``
         What :func:`rotorjax.transient` stores: ``t``, ``q`` (probes), ``v`` (with ``SaveAt(velocity=True)``),
         ``speed``, ``angle``, element forces ``F`` and displacements ``d``.
     finish : callable ``state -> dict``
-        Physical final state ``q``, ``v`` and ``status``, ``fail_t``, ``fail_el``.
+        Physical final state ``q``, ``v`` and ``status``, ``fail_t``, ``fail_el``, ``nit``.
     dt : float
         Integration step [s] (output spacing / steps per output).
     substeps : int

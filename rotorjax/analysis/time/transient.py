@@ -49,15 +49,15 @@ from ..._pytree import StaticArray
 from ..._results import RESULTS, ResultWarning, check_result
 from .result import STATUS, TransientResult
 from ..._validate import finite, positive, time_grid
-from ...model.assembly import _bearing_blocks
+from ...model.assembly import port_bearing_blocks
 from ..linear.state_space import reduced_parts
 from .newmark import newmark_matrices, newmark_step
 from .rk4 import RK4_LIMIT, highest_frequency, linearised_eigenvalues, rk4_step, rk4_step_in_doubt
 from .speed import ConstantSpeed, LinearRamp, SpeedFunction, angle_increment, as_profile, coast_down, run_up
 from .basis import transient_basis
 from .equilibrium import static_equilibrium
-from .ports import (check_elements, clearance_ratios, element_forces, gravity_load, gravity_vector, length_scale,
-                    port_matrix)
+from .ports import (check_elements, clearance_ratios, element_forces, element_forces_stateful, element_states,
+                    gravity_load, gravity_vector, length_scale, port_matrix)
 from ..linear.unbalance import Unbalance, unbalance_load      # the forced-response module's unbalance (point or distributed)
 from .forcing import BaseTerms, Forcing
 from .solvers import RK4, Newmark
@@ -116,7 +116,7 @@ def _speed_matrices(pl, bearings, W):
     K = pl["K0"] + W * pl["Kc1"]
     D = pl["C0"] + W * pl["G"]
     if bearings:
-        Kb, Cb = _bearing_blocks(bearings, W)
+        Kb, Cb = port_bearing_blocks(bearings, W)
         Pr = pl["P"].reshape(len(bearings), 4, -1)
         K = K + jnp.einsum("bkm,bkl,bln->mn", Pr, Kb, Pr)
         D = D + jnp.einsum("bkm,bkl,bln->mn", Pr, Cb, Pr)
@@ -224,12 +224,14 @@ def _system(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_
         if method == "newmark":
             th1 = angle_at(t, h, c["th"])
             ls = lambda qt, vt, tt: lin_solve(qt, vt, tt, th1)                         # noqa: E731
-            nlf = (lambda dp, vp, tt: F_el(dp, vp, tt, th1)) if ne else None           # noqa: E731
-            z1, v1, a1, F1, ok = newmark_step((c["z"], c["v"], c["a"], c["F"], (c["dF"], c["dF1"])), t1, h, beta, gamma, ls, nlf, U,
-                                              nopts, ratio=lambda dp: clearance_ratios(elements, dp))
+            nlf = (lambda dp, vp, tt, s: element_forces_stateful(elements, dp, vp, prof.speed(tt), tt, th1, s)
+                   ) if ne else None                                                    # noqa: E731
+            z1, v1, a1, F1, S1, ok, nit = newmark_step(
+                (c["z"], c["v"], c["a"], c["F"], c["S"]), t1, h, beta, gamma, ls, nlf, U, nopts,
+                ratio=lambda dp: clearance_ratios(elements, dp))
         else:
             z1, v1, th1, _ = rk4_step((c["z"], c["v"], c["th"]), t, h, accel, angle_at)
-            a1, F1, ok = c["a"], c["F"], jnp.asarray(True)
+            a1, F1, S1, ok, nit = c["a"], c["F"], c["S"], jnp.asarray(True), jnp.zeros((), int)
         good = jnp.all(jnp.isfinite(z1)) & jnp.all(jnp.isfinite(v1)) & jnp.all(jnp.isfinite(a1)) & ok
         clear, worst = jnp.asarray(True), jnp.asarray(-1)
         near = jnp.asarray(False)
@@ -247,12 +249,14 @@ def _system(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_
         first = (c["status"] == 0) & (new != 0)
         upd = (c["status"] == 0) & (new == 0)
         out = dict(c)
-        for key, val in (("z", z1), ("v", v1), ("a", a1), ("F", F1), ("dF", F1 - c["F"]), ("dF1", c["dF"]), ("th", th1)):
+        for key, val in (("z", z1), ("v", v1), ("a", a1), ("F", F1), ("th", th1)):
             out[key] = jnp.where(upd, val, c[key])           # freeze on failure: no NaN reaches the outputs
         out["status"] = jnp.where(first, new, c["status"])
         out["fail_t"] = jnp.where(first, t1, c["fail_t"])
         out["fail_el"] = jnp.where(first & (new == 2), worst, c["fail_el"])
         out["i"] = c["i"] + 1
+        out["S"] = jax.tree_util.tree_map(lambda x1, x: jnp.where(upd, x1, x), S1, c["S"])     # elements' warm start
+        out["nit"] = c["nit"] + nit                          # Newton iterations (force evaluations), all steps
         return out
 
     def observe(c):
@@ -274,14 +278,16 @@ def _system(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_
     a0 = Minv @ (f_lin(t0, th0) - K0_ @ z0 - D0_ @ w0 + (U @ F0 if ne else 0.0))
     r0 = clearance_ratios(elements, U.T @ z0) if ne else jnp.zeros(1)
     bad0 = jnp.any(r0 >= 1.0)
-    carry = dict(z=z0, v=w0, a=a0, F=jnp.where(jnp.isfinite(F0), F0, 0.0), dF=jnp.zeros_like(F0), dF1=jnp.zeros_like(F0), th=jnp.asarray(th0, float), i=jnp.zeros((), jnp.int64),
+    S0 = element_states(elements, U.T @ z0, U.T @ w0, prof.speed(t0), t0, th0) if method == "newmark" else ()
+    carry = dict(z=z0, v=w0, a=a0, F=jnp.where(jnp.isfinite(F0), F0, 0.0), th=jnp.asarray(th0, float), S=S0,
+                 i=jnp.zeros((), jnp.int64), nit=jnp.zeros((), jnp.int64),
                  status=jnp.where(bad0, 2, 0).astype(jnp.int32), fail_t=jnp.where(bad0, t0, jnp.nan),
                  fail_el=jnp.where(bad0 & (ne > 0), jnp.argmax(r0), -1).astype(jnp.int64))
 
     def finish(c):
         qf = c["z"] if basis is None else basis @ c["z"]
         vf = c["v"] if basis is None else basis @ c["v"]
-        return dict(status=c["status"], fail_t=c["fail_t"], fail_el=c["fail_el"], q=qf, v=vf, h=h)
+        return dict(status=c["status"], fail_t=c["fail_t"], fail_el=c["fail_el"], q=qf, v=vf, h=h, nit=c["nit"])
 
     return carry, step, observe, finish
 
@@ -418,7 +424,7 @@ def transient(rotor, t, *, speed=0.0, elements=(), forcing=None, solver=None, sa
                           speed=obs["speed"], angle=obs["angle"], status=fin["status"], fail_time=fin["fail_t"],
                           fail_element=fin["fail_el"], q_final=fin["q"], v_final=fin["v"], dt=fin["h"],
                           probes=saveat.probes, method=solver.method, dof_labels=run["labels"],
-                          result=_result_code(fin["status"], run["inaccurate"]))
+                          result=_result_code(fin["status"], run["inaccurate"]), newton_iterations=fin["nit"])
     if throw and not isinstance(res.status, jax.core.Tracer) and int(res.status) != 0:
         check_result(res.result, "transient", when=f"t = {float(res.fail_time):.6g} s, element "
                      f"{int(res.fail_element)}")
