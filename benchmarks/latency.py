@@ -87,7 +87,7 @@ def _worker(n_el, n_speeds, remesh):
         _, rows["critical_speeds"] = timed(lambda: rj.critical_speeds(rotor, camp))
         _, rows["unbalance_response"] = timed(lambda: rj.unbalance_response(rotor, speeds, unb).response)
         _, rows["transient"] = timed(lambda: rj.transient(rotor, t_out, speed=400.0,
-                                                          forcing=rj.Forcing(unbalance=unb),
+                                                          forcing=rj.Forcing(unbalances=unb),
                                                           solver=rj.Newmark(substeps=10)).q)
         return rotor, rows
 

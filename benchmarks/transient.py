@@ -196,7 +196,7 @@ def main(argv=None):
                      ("rotorjax reduced, Newmark", dict(solver=Newmark(substeps=args.every), basis=T)),
                      ("rotorjax reduced, RK4", dict(solver=RK4(substeps=args.every), basis=T))):
         run = lambda: transient(rotor, t_out, speed=W, elements=sfds, # noqa
-                                **kw, forcing=Forcing(unbalance=unb), saveat=SaveAt(probes=probes))
+                                **kw, forcing=Forcing(unbalances=unb), saveat=SaveAt(probes=probes))
         with COMPILE:
             r, first = wall(run)
         comp = COMPILE.total
@@ -208,7 +208,7 @@ def main(argv=None):
               flush=True)
     q_full = np.asarray(res["rotorjax full, Newmark"].q)
     # accuracy reference: the full model at a quarter of the step (Newmark is 2nd order: error / 16)
-    fine = transient(rotor, t_out, speed=W, elements=sfds, forcing=Forcing(unbalance=unb),
+    fine = transient(rotor, t_out, speed=W, elements=sfds, forcing=Forcing(unbalances=unb),
                      solver=Newmark(substeps=4 * args.every), saveat=SaveAt(probes=probes))
     ref = np.asarray(fine.q)
     scr = run_scipy(rotor, sfds, unb, W, t_out, "DOP853", basis=T, rtol=1e-10, atol=1e-14)
@@ -249,7 +249,7 @@ def main(argv=None):
                   flush=True)
     # bifurcation sweep: vmap vs sequential
     speeds = np.linspace(200.0, 800.0, args.sweep)
-    kw = dict(n_rev=60, n_keep=20, steps_per_rev=64, elements=sfds, forcing=Forcing(unbalance=unb), basis=T)
+    kw = dict(n_rev=60, n_keep=20, steps_per_rev=64, elements=sfds, forcing=Forcing(unbalances=unb), basis=T)
     pr = [(dn[1], "x"), (dn[1], "y")]
     with COMPILE:
         _, first = wall(lambda: bifurcation(rotor, speeds, pr, **kw)["samples"])
@@ -261,7 +261,7 @@ def main(argv=None):
         for w in speeds:
             k = np.arange(61, dtype=float)
             r = transient(rotor, 2 * np.pi * k / w, speed=float(w), elements=sfds, basis=T,
-                          check_dt=False, forcing=Forcing(unbalance=unb), solver=Newmark(substeps=64),
+                          check_dt=False, forcing=Forcing(unbalances=unb), solver=Newmark(substeps=64),
                           saveat=SaveAt(probes=pr))
             out.append(r.q[-20:])
         return jnp.stack(out)
@@ -285,7 +285,7 @@ def main(argv=None):
 
         def seq_lin():
             return jnp.stack([transient(lin, 2 * np.pi * np.arange(61.0) / w, speed=float(w), basis=Tl,
-                                        check_dt=False, forcing=Forcing(unbalance=unb), solver=Newmark(substeps=64),
+                                        check_dt=False, forcing=Forcing(unbalances=unb), solver=Newmark(substeps=64),
                                         saveat=SaveAt(probes=pr)).q[-20:] for w in speeds])
         wall(seq_lin)
         tls = min(wall(seq_lin)[1] for _ in range(max(1, args.repeats - 1)))

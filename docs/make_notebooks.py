@@ -154,7 +154,7 @@ ringing at its natural frequency (about 13 Hz) long after, the horizontal band o
 from rotorjax.design.api684 import standard_unbalances
 unb = standard_unbalances(rotor, float(to_rads(4000.0, "rpm")))
 t = np.linspace(0.0, 2.0, 4001)
-ru = transient(rotor, t, speed=run_up(0.0, float(to_rads(4000.0, "rpm")), 2.0), forcing=Forcing(unbalance=unb),
+ru = transient(rotor, t, speed=run_up(0.0, float(to_rads(4000.0, "rpm")), 2.0), forcing=Forcing(unbalances=unb),
                solver=Newmark(substeps=4), saveat=SaveAt(probes=[(3, "x"), (3, "y")]), progress=True)
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4))
 plot_time(ru, ax=a1)

@@ -61,7 +61,7 @@ def run(pad=PAD, duration=0.5, per_rev=48, substeps=2):
     t = np.linspace(0.0, (n_out - 1) * 2 * np.pi / SPEED / per_rev, n_out)
     probes = [(n, d) for n in (*BEARING_NODES, DISK_NODE) for d in ("x", "y")]
     return rj.transient(rotor(), t, speed=SPEED, elements=bearings(pad),
-                        forcing=rj.Forcing(unbalance=[rj.Unbalance(node=DISK_NODE, amount=UNBALANCE)]),
+                        forcing=rj.Forcing(unbalances=[rj.Unbalance(node=DISK_NODE, amount=UNBALANCE)]),
                         solver=rj.Newmark(substeps=substeps), saveat=rj.SaveAt(probes=probes))
 
 

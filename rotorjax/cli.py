@@ -335,7 +335,7 @@ def _cmd_transient(args):
         unb = standard_unbalances(rotor, w_max)
     t = np.linspace(0.0, float(args.duration), int(args.outputs))
     node = args.node if args.node is not None else (unb[0].node if unb else rotor.n_nodes // 2)
-    res = transient(rotor, t, speed=speed, forcing=Forcing(unbalance=unb, gravity=args.gravity),
+    res = transient(rotor, t, speed=speed, forcing=Forcing(unbalances=unb, gravity=args.gravity),
                     solver=Newmark(substeps=args.substeps), saveat=SaveAt(probes=[(node, "x"), (node, "y")]),
                     progress=not args.quiet)
     if not res.ok:

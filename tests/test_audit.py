@@ -118,7 +118,7 @@ def test_rk4_flags_step_outside_damped_stability_region():
     t = np.linspace(0.0, 2 * np.pi / W, 5)
     with pytest.warns(ResultWarning, match="inaccurate_step"):
         res = rj.transient(r, t, speed=W, elements=jb,
-                           forcing=Forcing(unbalance=[rj.Unbalance(3, 1e-3)], gravity=9.81), solver=RK4(dt=dt),
+                           forcing=Forcing(unbalances=[rj.Unbalance(3, 1e-3)], gravity=9.81), solver=RK4(dt=dt),
                            initial=InitialState(q=q0))
     assert res.ok and not res.successful and res.status_name == "inaccurate_step"
     assert int(res.result) == RESULTS.inaccurate_step

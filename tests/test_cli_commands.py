@@ -78,7 +78,7 @@ def test_transient_constant_speed_orbit_waterfall_and_progress(capsys, tmp_path)
     rotor = load_model(COMPRESSOR)
     t = np.linspace(0, 0.4, 401)
     res = transient(rotor, t, speed=float(to_rads(3000.0, "rpm")),
-                    forcing=Forcing(unbalance=[rj.Unbalance(node=3, amount=1e-4)]), solver=Newmark(substeps=2),
+                    forcing=Forcing(unbalances=[rj.Unbalance(node=3, amount=1e-4)]), solver=Newmark(substeps=2),
                     saveat=SaveAt(probes=[(3, "x"), (3, "y")]))
     x = np.asarray(res.displacement(3, "x"))
     assert float(m.group(1)) == pytest.approx(1e6 * np.ptp(x[t >= 0.2]), rel=1e-3)

@@ -47,7 +47,7 @@ def test_nonlinear_intershaft_bearing_produces_combination_tones():
     late = t >= 8 * period
     spectra = {}
     for name, r, el in (("linear", linear, ()), ("ball", rotor, (ball,))):
-        res = transient(r, t, speed=W1, elements=el, forcing=Forcing(unbalance=UNB, gravity=9.81),
+        res = transient(r, t, speed=W1, elements=el, forcing=Forcing(unbalances=UNB, gravity=9.81),
                         solver=Newmark(substeps=8), saveat=SaveAt(probes=[(14, "x")]),
                         initial=InitialState(q="equilibrium"))
         assert res.status_name == "ok"
@@ -89,7 +89,7 @@ def test_dual_rotor_on_squeeze_film_dampers_speed_sweep_by_vmap():
     def run(w):
         t = 2 * jnp.pi / w * jnp.arange(n_rev * per_rev + 1) / per_rev
         r = transient(rotor, t, speed=w, elements=el, basis=T, check_dt=False,
-                      forcing=Forcing(unbalance=UNB, gravity=9.81), solver=Newmark(substeps=4),
+                      forcing=Forcing(unbalances=UNB, gravity=9.81), solver=Newmark(substeps=4),
                       saveat=SaveAt(probes=[(14, "x")]), initial=InitialState(q=q0))
         return r.q[:, 0], r.status, jnp.max(jnp.hypot(r.displacements[..., 0], r.displacements[..., 1]), axis=0)
 

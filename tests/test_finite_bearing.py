@@ -182,7 +182,7 @@ def _unbalance_orbit_error(rotor, brg, w, me):
     unb = [rj.Unbalance(2, me)]
     Q = np.asarray(rj.unbalance_response(lin, [w], unb).response)[0]
     t = np.linspace(0.0, 3 * 2 * np.pi / w, 3 * 64 + 1)
-    res = transient(rotor, t, speed=w, elements=brg, forcing=Forcing(unbalance=unb, gravity=9.81),
+    res = transient(rotor, t, speed=w, elements=brg, forcing=Forcing(unbalances=unb, gravity=9.81),
                     initial=InitialState(q=np.asarray(eq.q) + Q.real, v=np.real(1j * w * Q)))
     assert res.ok
     ql = np.asarray(eq.q)[None] + np.real(Q[None] * np.exp(1j * w * np.asarray(res.t)[:, None]))

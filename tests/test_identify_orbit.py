@@ -52,7 +52,7 @@ def rotor():
 @pytest.fixture(scope="module")
 def clean(rotor):
     """Noise-free orbits from rest at the three speeds."""
-    return [np.asarray(transient(rotor, T, speed=w, forcing=Forcing(unbalance=UNB), solver=Newmark(substeps=SUB),
+    return [np.asarray(transient(rotor, T, speed=w, forcing=Forcing(unbalances=UNB), solver=Newmark(substeps=SUB),
                                  saveat=SaveAt(probes=PROBES)).q) for w in SPEEDS]
 
 
@@ -129,7 +129,7 @@ def test_journal_bearing_orbits_give_its_linearised_coefficients(rotor):
     cases = ((Unbalance(2, me, 0.0), Unbalance(4, 0.0, 0.0)), (Unbalance(2, 0.0, 0.0), Unbalance(4, me, 1.5)))
     meas, amp = [], 0.0
     for ub in cases:
-        res = transient(meas_rotor, T, speed=w, elements=[jb], forcing=Forcing(unbalance=ub, gravity=9.81),
+        res = transient(meas_rotor, T, speed=w, elements=[jb], forcing=Forcing(unbalances=ub, gravity=9.81),
                         solver=Newmark(substeps=SUB), saveat=SaveAt(probes=PROBES), initial=InitialState(q=eq.q))
         assert res.ok
         dd = np.asarray(res.displacements)[:, 0] - d0
@@ -203,7 +203,7 @@ def from_static_deflection(rotor):
     rg = np.zeros(rotor.n_dof)
     rg[[rotor.dof_index(n, "y") for n in range(rotor.n_nodes)]] = -9.81
     qs = np.linalg.solve(np.asarray(s.K), np.asarray(s.M) @ rg)
-    q = transient(rotor, T, speed=250.0, forcing=Forcing(unbalance=UNB, gravity=9.81), solver=Newmark(substeps=SUB),
+    q = transient(rotor, T, speed=250.0, forcing=Forcing(unbalances=UNB, gravity=9.81), solver=Newmark(substeps=SUB),
                   saveat=SaveAt(probes=PROBES), initial=InitialState(q=qs)).q
     m = OrbitMeasurement(t=T, speed=250.0, unbalances=UNB, probes=PROBES, values=np.asarray(q), sigma=1e-6,
                          gravity=9.81, t_skip=SKIP)

@@ -111,7 +111,7 @@ def rig_waterfall(motion, speeds, n_rev=24, per_rev=16, substeps=4):
 
     def one(w):
         t = 2 * jnp.pi * k / (w * per_rev)
-        res = bm.base_transient(RIG, t, motion, speed=w, forcing=Forcing(unbalance=RIG_UNB),
+        res = bm.base_transient(RIG, t, motion, speed=w, forcing=Forcing(unbalances=RIG_UNB),
                                 solver=Newmark(substeps=substeps), saveat=SaveAt(probes=[(DISK3, "x")]),
                                 initial=InitialState(q="equilibrium"))
         return t, res.q[:, 0]
@@ -179,7 +179,7 @@ def dual_run(ratio, motion, ball=True, n_periods=8):
     t = np.arange(n_periods * 256 + 1) * PERIOD / 256
     late = t >= 0.5 * n_periods * PERIOD
     q0 = static_equilibrium(rotor, el, W1, 9.81, bm.base_motion_load(rotor, motion.accel, motion.omega, speed=W1)).q
-    res = bm.base_transient(rotor, t, motion, speed=W1, elements=el, forcing=Forcing(unbalance=DUAL_UNB, gravity=9.81),
+    res = bm.base_transient(rotor, t, motion, speed=W1, elements=el, forcing=Forcing(unbalances=DUAL_UNB, gravity=9.81),
                             solver=Newmark(substeps=8),
                             saveat=SaveAt(probes=[(14, "x"), (6, "x"), (6, "y"), (15, "x"), (15, "y")]),
                             initial=InitialState(q=q0))

@@ -36,11 +36,11 @@ def test_no_progress_traces_no_callback_and_text_progress_does():
 
 
 def test_text_progress_reports_from_inside_the_scan_and_results_are_unchanged():
-    ref = transient(R, T, speed=300.0, forcing=Forcing(unbalance=[(2, 1e-4, 0.0)]))
+    ref = transient(R, T, speed=300.0, forcing=Forcing(unbalances=[(2, 1e-4, 0.0)]))
     err = io.StringIO()
     with contextlib.redirect_stderr(err):
         res = transient(R, T, speed=300.0, progress=TextProgress(updates=4),
-                        forcing=Forcing(unbalance=[(2, 1e-4, 0.0)]))
+                        forcing=Forcing(unbalances=[(2, 1e-4, 0.0)]))
     text = err.getvalue()
     # 40 output intervals, stride 10: reports at 10, 20, 30, 40 (order of debug callbacks is not guaranteed)
     reported = sorted(int(s.split()[0].split("/")[0]) for s in text.split("%")[1:])
@@ -96,7 +96,7 @@ def test_least_squares_reports_loss_and_gradient_norm_per_iteration():
 
 def test_bifurcation_sweep_reports_one_bar_over_its_revolutions():
     from rotorjax.signal import bifurcation
-    kw = dict(n_rev=4, n_keep=2, steps_per_rev=8, forcing=Forcing(unbalance=[(2, 1e-4, 0.0)]),
+    kw = dict(n_rev=4, n_keep=2, steps_per_rev=8, forcing=Forcing(unbalances=[(2, 1e-4, 0.0)]),
               initial=InitialState(q=np.zeros(R.n_dof)))
     ref = bifurcation(R, [250.0, 300.0], [(2, "x")], **kw)
     err = io.StringIO()

@@ -48,7 +48,7 @@ def test_steady_state_equals_harmonic_unbalance_response():
     Fe[R6.dof_index(4, "x")] = 50.0
     Qu, Qe = harmonic(R6, W, Fu, W), harmonic(R6, W, Fe, 150.0)
     res = transient(R6, np.linspace(0.0, 6.0, 2001), speed=W,
-                    forcing=Forcing(unbalance=[Unbalance(UNB_NODE, me)], force=ext_force), solver=Newmark(substeps=60))
+                    forcing=Forcing(unbalances=[Unbalance(UNB_NODE, me)], force=ext_force), solver=Newmark(substeps=60))
     assert res.ok and float(res.dt) == pytest.approx(5e-5)
     t = np.asarray(res.t)
     qh = np.real(Qu[None] * np.exp(1j * W * t[:, None]) + Qe[None] * np.exp(1j * 150.0 * t[:, None]))
@@ -65,7 +65,7 @@ def test_energy_conserved_and_static_load_with_average_acceleration():
     T = np.asarray(rj.modal_basis(und, 6))
     q0 = 1e-4 * (T[:, 0] + T[:, 3])
     kw = dict(speed=W, saveat=SaveAt(velocity=True))
-    res = transient(und, np.linspace(0.0, 0.6, 2001), forcing=Forcing(unbalance=[Unbalance(UNB_NODE, 0.0)]),
+    res = transient(und, np.linspace(0.0, 0.6, 2001), forcing=Forcing(unbalances=[Unbalance(UNB_NODE, 0.0)]),
                     solver=Newmark(substeps=60), initial=InitialState(q=q0), **kw)
     s = rj.assemble(und, W)
     M, K = np.asarray(s.M), np.asarray(s.K)
@@ -76,7 +76,7 @@ def test_energy_conserved_and_static_load_with_average_acceleration():
     # gamma = 0.6, beta = (gamma + 1/2)^2 / 4: unconditionally stable with numerical damping of the lightly
     # damped high modes, which would otherwise still ring at 6 s
     res = transient(R6, np.linspace(0.0, 6.0, 2001), **kw,
-                    forcing=Forcing(unbalance=[Unbalance(UNB_NODE, 0.0)], gravity=9.81, loads=[(3, "x", 200.0)]),
+                    forcing=Forcing(unbalances=[Unbalance(UNB_NODE, 0.0)], gravity=9.81, loads=[(3, "x", 200.0)]),
                     solver=Newmark(beta=0.3025, gamma=0.6, substeps=60))
     s = rj.assemble(R6, W)
     rg = np.zeros(R6.n_dof)
@@ -130,7 +130,7 @@ def test_run_up_matches_scipy_with_angular_acceleration():
     me, ph, a = 1e-4, 0.3, 800.0
     probes = [(UNB_NODE, "x"), (UNB_NODE, "y")]
     res = transient(r, np.linspace(0.0, 0.5, 501), speed=run_up(0.0, 400.0, 0.5),
-                    basis=T, forcing=Forcing(unbalance=[Unbalance(UNB_NODE, me, ph)]), solver=RK4(substeps=20),
+                    basis=T, forcing=Forcing(unbalances=[Unbalance(UNB_NODE, me, ph)]), solver=RK4(substeps=20),
                     saveat=SaveAt(probes=probes))
     assert res.ok
     s = rj.assemble(r, 0.0)
@@ -182,11 +182,11 @@ def test_modal_reduction_accuracy_with_nonlinear_sfds():
     full 28-DOF model, nonlinear SFD forces kept physical: orbits agree to 1e-3 of the orbit size (8e-5 seen;
     with 8 modes, 12 coordinates, the difference is 4e-3)."""
     unb = [Unbalance(UNB_NODE, 2e-3)]
-    full = transient(SFD_ROTOR, SFD_T, elements=SFDS, **SFD_KW, forcing=Forcing(unbalance=unb))
+    full = transient(SFD_ROTOR, SFD_T, elements=SFDS, **SFD_KW, forcing=Forcing(unbalances=unb))
     T = SFD_BASIS
     assert T.shape == (SFD_ROTOR.n_dof, 16)
     np.testing.assert_allclose(T.T @ np.asarray(rj.assemble(SFD_ROTOR).M) @ T, np.eye(16), atol=1e-10)
-    red = transient(SFD_ROTOR, SFD_T, elements=SFDS, basis=T, **SFD_KW, forcing=Forcing(unbalance=unb))
+    red = transient(SFD_ROTOR, SFD_T, elements=SFDS, basis=T, **SFD_KW, forcing=Forcing(unbalances=unb))
     assert full.ok and red.ok
     qf, qr = np.asarray(full.q), np.asarray(red.q)
     assert 0.05 < np.max(np.asarray(full.displacements[:, 0]) / 2e-4) < 0.9          # nonlinear range of the film
@@ -203,12 +203,12 @@ def test_new_numbers_reuse_the_compiled_run():
     of the test above is reused, nothing is compiled again, and the response does change."""
     tr = importlib.import_module("rotorjax.analysis.time.transient")   # the module (the package attribute is the function)
     first = transient(SFD_ROTOR, SFD_T, elements=SFDS, basis=SFD_BASIS,
-                      **SFD_KW, forcing=Forcing(unbalance=[Unbalance(UNB_NODE, 2e-3)]))
+                      **SFD_KW, forcing=Forcing(unbalances=[Unbalance(UNB_NODE, 2e-3)]))
     n_plant, n_run = tr._plant_jit._cache_size(), tr._impl_jit._cache_size()
     el = [e.replace(viscosity=0.02) for e in SFDS]
     kw = dict(SFD_KW, speed=350.0)
     again = transient(SFD_ROTOR, SFD_T, elements=el, basis=SFD_BASIS,
-                      **kw, forcing=Forcing(unbalance=[Unbalance(UNB_NODE, 3e-3, 0.5)]),
+                      **kw, forcing=Forcing(unbalances=[Unbalance(UNB_NODE, 3e-3, 0.5)]),
                       initial=InitialState(angle=0.1))
     assert (tr._plant_jit._cache_size(), tr._impl_jit._cache_size()) == (n_plant, n_run)
     assert first.ok and again.ok
@@ -224,7 +224,7 @@ def test_gradient_through_transient_matches_central_differences():
 
     def loss(mu):
         el = [e.replace(viscosity=mu) for e in SFDS]
-        q = transient(SFD_ROTOR, SFD_T, elements=el, basis=SFD_BASIS, **SFD_KW, forcing=Forcing(unbalance=unb)).q[250:]
+        q = transient(SFD_ROTOR, SFD_T, elements=el, basis=SFD_BASIS, **SFD_KW, forcing=Forcing(unbalances=unb)).q[250:]
         return jnp.mean(jnp.sum(q**2, axis=1))
 
     mu = 0.01
@@ -242,7 +242,7 @@ def test_vmap_over_speeds_equals_sequential_runs():
     """A speed sweep as one vmap (bifurcation-diagram style) equals the runs one after another (1e-12)."""
     T = SFD_BASIS
     unb = [Unbalance(UNB_NODE, 2e-3)]
-    kw = dict(SFD_KW, elements=SFDS, forcing=Forcing(unbalance=unb), basis=T)
+    kw = dict(SFD_KW, elements=SFDS, forcing=Forcing(unbalances=unb), basis=T)
     kw.pop("speed")
     speeds = jnp.array([200.0, 300.0, 450.0])
     batched = jax.vmap(lambda w: transient(SFD_ROTOR, SFD_T, speed=w, **kw).q)(speeds)
@@ -257,10 +257,10 @@ def test_failure_is_recorded_and_the_state_frozen():
     steps the journal to its clearance: status 'clearance_exceeded' with time and element, no NaN, outputs frozen
     after the failure. An RK4 step 20x beyond the limit (check disabled) gives 'diverged' with finite outputs."""
     unb = [Unbalance(UNB_NODE, 0.2)]
-    ok = transient(SFD_ROTOR, SFD_T, elements=SFDS, **SFD_KW, forcing=Forcing(unbalance=unb))
+    ok = transient(SFD_ROTOR, SFD_T, elements=SFDS, **SFD_KW, forcing=Forcing(unbalances=unb))
     ecc = np.max(np.hypot(*np.moveaxis(np.asarray(ok.displacements), -1, 0)), axis=0) / SFDS[0].clearance
     assert ok.status_name == "ok" and 0.95 < np.max(ecc) < 1.0
-    res = transient(SFD_ROTOR, SFD_T, speed=W, elements=SFDS, forcing=Forcing(unbalance=unb), solver=RK4(substeps=20),
+    res = transient(SFD_ROTOR, SFD_T, speed=W, elements=SFDS, forcing=Forcing(unbalances=unb), solver=RK4(substeps=20),
                     saveat=SFD_SAVE)
     assert res.status_name == "clearance_exceeded"
     assert int(res.fail_element) in (0, 1) and 0.0 < float(res.fail_time) < 0.5
@@ -282,7 +282,7 @@ def test_failure_is_recorded_and_the_state_frozen():
     assert int(res.result) == RESULTS.clearance_exceeded and int(bad.result) == RESULTS.diverged
     with pytest.raises(ResultError, match=r"transient: a nonlinear element reached its clearance .*clearance_exceeded"
                                           r".*; t = .* s, element [01]"):
-        transient(SFD_ROTOR, SFD_T, speed=W, elements=SFDS, throw=True, forcing=Forcing(unbalance=unb),
+        transient(SFD_ROTOR, SFD_T, speed=W, elements=SFDS, throw=True, forcing=Forcing(unbalances=unb),
                   solver=RK4(substeps=20), saveat=SFD_SAVE)
 
 
@@ -399,7 +399,7 @@ def test_reverse_mode_memory_is_bounded_by_checkpointing():
         def loss(mu):
             el = [e.replace(viscosity=mu) for e in SFDS]
             r = transient(SFD_ROTOR, t, elements=el, basis=SFD_BASIS,
-                          speed=W, forcing=Forcing(unbalance=[Unbalance(UNB_NODE, 2e-3)]), solver=Newmark(substeps=k),
+                          speed=W, forcing=Forcing(unbalances=[Unbalance(UNB_NODE, 2e-3)]), solver=Newmark(substeps=k),
                           saveat=SaveAt(probes=[(UNB_NODE, "x")], checkpoint=checkpoint))
             return jnp.sum(r.q**2)
         return jax.jit(jax.grad(loss)).lower(0.01).compile().memory_analysis().temp_size_in_bytes

@@ -45,8 +45,8 @@ def test_config_objects_validate_and_split_leaves_from_static_fields():
     assert SaveAt(probes=[[3, "x"]]).probes == ((3, "x"),)
     ini = InitialState(q="equilibrium", angle=0.5)
     assert ini.equilibrium and ini.q is None and jax.tree_util.tree_leaves(ini) == [0.5]
-    f = Forcing(unbalance=[(2, 1e-4, 0.3)], gravity=9.81)
-    assert isinstance(f.unbalance[0], Unbalance) and jax.tree_util.tree_leaves(f) == [1e-4, 0.3, 9.81]
+    f = Forcing(unbalances=[(2, 1e-4, 0.3)], gravity=9.81)
+    assert isinstance(f.unbalances[0], Unbalance) and jax.tree_util.tree_leaves(f) == [1e-4, 0.3, 9.81]
     with pytest.raises(ValueError, match=r"Newmark\.beta: must be positive"):
         Newmark(beta=0.0)
     with pytest.raises(ValueError, match=r"Newmark\.gamma: must be >= 0\.5"):
@@ -76,7 +76,7 @@ def test_deprecated_keywords_warn_and_give_identical_numbers():
     bit-for-bit identical (Newmark with its options and the SFDs; RK4 on the linear rotor)."""
     q0 = 1e-6 * np.sin(np.arange(R6.n_dof))
     new = transient(R6, T, speed=W, elements=SFDS,
-                    forcing=Forcing(unbalance=[Unbalance(2, 2e-4, 0.3)], gravity=9.81, loads=[(3, "x", 20.0)],
+                    forcing=Forcing(unbalances=[Unbalance(2, 2e-4, 0.3)], gravity=9.81, loads=[(3, "x", 20.0)],
                                     force=ext_force),
                     solver=Newmark(beta=0.3, gamma=0.6, newton_tol=1e-9, max_iter=25, substeps=4),
                     saveat=SaveAt(probes=PROBES, velocity=True, checkpoint=False),
@@ -92,7 +92,7 @@ def test_deprecated_keywords_warn_and_give_identical_numbers():
     assert new.ok and np.max(np.abs(np.asarray(new.q))) > 1e-7
     for a, b in ((new.q, old.q), (new.v, old.v), (new.forces, old.forces), (new.q_final, old.q_final)):
         assert np.array_equal(np.asarray(a), np.asarray(b))
-    rk_new = transient(R6, T, speed=W, forcing=Forcing(unbalance=[Unbalance(2, 2e-4)]), solver=RK4(dt=2.5e-5),
+    rk_new = transient(R6, T, speed=W, forcing=Forcing(unbalances=[Unbalance(2, 2e-4)]), solver=RK4(dt=2.5e-5),
                        saveat=SaveAt(probes=PROBES))
     with pytest.warns(DeprecationWarning):
         rk_old = transient(R6, T, speed=W, unbalance=[Unbalance(2, 2e-4)], method="rk4", dt=2.5e-5, probes=PROBES)
@@ -101,7 +101,7 @@ def test_deprecated_keywords_warn_and_give_identical_numbers():
 
 def _tip(g, solver=Newmark(substeps=4)):
     """x and y at node 3, last output, under gravity ``g`` plus an unbalance (linear rotor: a cheap compile)."""
-    res = transient(R6, T, speed=W, forcing=Forcing(unbalance=[Unbalance(2, 2e-4)], gravity=g), solver=solver,
+    res = transient(R6, T, speed=W, forcing=Forcing(unbalances=[Unbalance(2, 2e-4)], gravity=g), solver=solver,
                     saveat=SaveAt(probes=PROBES))
     return res.q[-1]
 
@@ -129,7 +129,7 @@ def test_grad_and_vmap_over_traced_config_leaves_without_recompiling():
 
 def test_initial_state_from_result_continues_a_run():
     """Two halves (the second from InitialState.from_result) equal one run over the whole grid."""
-    lin = dict(speed=W, forcing=Forcing(unbalance=[Unbalance(2, 2e-4)]), solver=Newmark(substeps=4))
+    lin = dict(speed=W, forcing=Forcing(unbalances=[Unbalance(2, 2e-4)]), solver=Newmark(substeps=4))
     whole = transient(R6, np.linspace(0.0, 0.08, 81), **lin)
     first = transient(R6, T, **lin)
     second = transient(R6, T + T[-1], initial=InitialState.from_result(first), **lin)
@@ -140,7 +140,7 @@ def test_base_transient_composes_the_config_objects():
     """base_transient with Forcing/Newmark/SaveAt/InitialState equals its deprecated keywords, and refuses a
     Forcing that already carries base terms."""
     motion = rj.BaseMotion(accel=(0.0, -2.0 * 9.81, 0.0), omega=(0.1, 0.0, 0.0))
-    new = rj.base_transient(R6, T, motion, speed=W, forcing=Forcing(unbalance=[Unbalance(2, 2e-4)], gravity=9.81),
+    new = rj.base_transient(R6, T, motion, speed=W, forcing=Forcing(unbalances=[Unbalance(2, 2e-4)], gravity=9.81),
                             solver=Newmark(substeps=4), saveat=SaveAt(probes=PROBES), initial=InitialState(
                                 q="equilibrium"))
     with pytest.warns(DeprecationWarning):
@@ -155,7 +155,7 @@ def test_base_transient_composes_the_config_objects():
 def test_user_scan_of_the_stepper_reproduces_transient():
     """transient_stepper's init/step pair in a user's jitted lax.scan (k steps per output, observe at each)
     gives transient's stored outputs and final state (the linear rotor of _tip: its compiled run is reused)."""
-    kw = dict(speed=W, forcing=Forcing(unbalance=[Unbalance(2, 2e-4)], gravity=9.81), solver=Newmark(substeps=4),
+    kw = dict(speed=W, forcing=Forcing(unbalances=[Unbalance(2, 2e-4)], gravity=9.81), solver=Newmark(substeps=4),
               saveat=SaveAt(probes=PROBES))
     ref = transient(R6, T, **kw)
     st = rj.transient_stepper(R6, T, **kw)
@@ -177,7 +177,7 @@ def test_deprecated_base_tuple_and_bifurcation_keywords_give_identical_numbers()
     (unbalance=, q0=, store_velocity=, beta=) equal forcing=/initial=/velocity=/solver=."""
     n = R6.n_dof
     C, K0, K1 = 5.0 * np.eye(n), 1e4 * np.eye(n), 0.1 * np.eye(n)
-    unb = Forcing(unbalance=[Unbalance(2, 2e-4)])
+    unb = Forcing(unbalances=[Unbalance(2, 2e-4)])
     new = transient(R6, T, speed=W, forcing=unb.replace(base=BaseTerms(C, K0, K1)), solver=Newmark(substeps=4),
                     saveat=SaveAt(probes=PROBES))
     plain = transient(R6, T, speed=W, forcing=unb, solver=Newmark(substeps=4), saveat=SaveAt(probes=PROBES))

@@ -51,7 +51,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from ..analysis.time.ports import gravity_load, gravity_vector, load_vector
-from ..analysis.time.transient import ConstantSpeed, transient
+from ..analysis.time.transient import ConstantSpeed, Forcing, InitialState, Newmark, SaveAt, transient
 from ..model.assembly import assemble
 from ..io.csv import read_orbit_csv, write_orbit_csv
 from ..io.measurements import OrbitMeasurement
@@ -119,8 +119,8 @@ def _signals(rotor, d, probes, skip, substeps, initial):
         if initial == "equilibrium":
             s = assemble(rotor, w)
             q0 = jnp.linalg.solve(s.K, gravity_load(rotor, s.M, g) + f)
-        res = transient(rotor, t, speed=ConstantSpeed(w), unbalance=unb, gravity=g, loads=f, substeps=substeps,
-                        q0=q0, probes=probes)
+        res = transient(rotor, t, speed=ConstantSpeed(w), forcing=Forcing(unbalances=unb, gravity=g, loads=f),
+                        solver=Newmark(substeps=substeps), saveat=SaveAt(probes=probes), initial=InitialState(q=q0))
         return res.q[skip:]
     return jax.vmap(one)(d["t"], d["speed"], d["unb"], d["g"], d["f"])
 

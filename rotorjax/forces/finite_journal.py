@@ -25,6 +25,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
+from .._deprecate import renamed
 from .._pytree import pytree_dataclass
 from .._results import RESULTS
 from .._validate import nonnegative, positive
@@ -166,7 +167,7 @@ class FiniteJournalBearing(ForceElement):
         return self.viscosity * N * self.length * 2.0 * self.radius * (self.radius / self.clearance) ** 2 / W
 
 
-def bearing_equilibrium(bearing, load, speed, d0=None, tol=1e-10, maxiter=50):
+def bearing_equilibrium(bearing, load, speed, d0=None, tol=1e-10, max_iter=50, maxiter=None):
     """Journal position of a lone bearing under a static external load: ``F(d, 0) + load = 0``.
 
     Newton's method with the exact Jacobian (the stiffness), the step limited
@@ -181,6 +182,10 @@ def bearing_equilibrium(bearing, load, speed, d0=None, tol=1e-10, maxiter=50):
         Reference speed [rad/s].
     d0 : (2,), optional
         Initial guess (default ``0.4 c``, 45 degrees ahead of the load).
+    tol : float
+        Newton step size, relative to the clearance, at which the iteration stops.
+    max_iter : int
+        Newton iteration cap (``maxiter=`` is its deprecated name).
 
     Returns
     -------
@@ -188,6 +193,7 @@ def bearing_equilibrium(bearing, load, speed, d0=None, tol=1e-10, maxiter=50):
     result : int32 (``RESULTS.max_iterations_reached`` if not converged)
     K : (2, 2) stiffness ``-dF/dd`` at the last Newton iterate [N/m]
     """
+    max_iter = renamed("bearing_equilibrium", "maxiter", maxiter, "max_iter", max_iter)
     load = jnp.asarray(load, float)
     c = bearing.clearance
     sg = jax.lax.stop_gradient
@@ -212,7 +218,7 @@ def bearing_equilibrium(bearing, load, speed, d0=None, tol=1e-10, maxiter=50):
 
     def cond(st):
         it, _, done, _ = st
-        return (it < maxiter) & ~done
+        return (it < max_iter) & ~done
 
     it, d, done, J = jax.lax.while_loop(cond, body, (jnp.zeros((), jnp.int32), sg(jnp.asarray(d0, float)),
                                                       jnp.asarray(False), jnp.eye(2)))

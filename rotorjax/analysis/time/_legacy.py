@@ -15,7 +15,7 @@ __all__ = ["from_keywords", "LEGACY"]
 
 # old keyword -> (group, field of the new object)
 LEGACY = {
-    "unbalance": ("forcing", "unbalance"), "gravity": ("forcing", "gravity"), "loads": ("forcing", "loads"),
+    "unbalance": ("forcing", "unbalances"), "gravity": ("forcing", "gravity"), "loads": ("forcing", "loads"),
     "force": ("forcing", "force"), "base": ("forcing", "base"),
     "method": ("solver", None), "beta": ("solver", "beta"), "gamma": ("solver", "gamma"),
     "newton_tol": ("solver", "newton_tol"), "newton_maxiter": ("solver", "max_iter"), "dt": ("solver", "dt"),
@@ -23,7 +23,7 @@ LEGACY = {
     "probes": ("saveat", "probes"), "store_velocity": ("saveat", "velocity"), "checkpoint": ("saveat", "checkpoint"),
     "q0": ("initial", "q"), "v0": ("initial", "v"), "angle0": ("initial", "angle"),
 }
-_HINT = {"forcing": "forcing=Forcing(unbalance=, gravity=, loads=, force=, base=BaseTerms(...))",
+_HINT = {"forcing": "forcing=Forcing(unbalances=, gravity=, loads=, force=, base=BaseTerms(...))",
          "solver": "solver=Newmark(beta=, gamma=, newton_tol=, max_iter=, dt=, substeps=) or RK4(dt=, substeps=)",
          "saveat": "saveat=SaveAt(probes=, velocity=, checkpoint=)",
          "initial": "initial=InitialState(q=, v=, angle=)"}

@@ -91,7 +91,7 @@ class Forcing(PyTree):
 
     Parameters
     ----------
-    unbalance : sequence of :class:`rotorjax.Unbalance` or ``(node, me, phase)`` tuples
+    unbalances : sequence of :class:`rotorjax.Unbalance` or ``(node, me, phase)`` tuples
         Point or distributed unbalances (amounts and phases traced, nodes static).
     gravity : float or (2,), optional (traced)
         ``g`` [m/s^2] along -y, or ``(gx, gy)``.
@@ -104,15 +104,15 @@ class Forcing(PyTree):
         Added matrices and load of a moving base (:func:`rotorjax.base_transient` builds them).
     """
 
-    unbalance: Sequence[Any] = ()
+    unbalances: Sequence[Any] = ()
     gravity: Leaf = None
     loads: Leaf = None
     force: Callable[[Any], Any] | None = static_field(default=None)
     base: BaseTerms | None = None
 
     def __post_init__(self):
-        unb = tuple(u if isinstance(u, Unbalance) else Unbalance(*u) for u in (self.unbalance or ()))
-        object.__setattr__(self, "unbalance", unb)
+        unb = tuple(u if isinstance(u, Unbalance) else Unbalance(*u) for u in (self.unbalances or ()))
+        object.__setattr__(self, "unbalances", unb)
         if self.force is not None and not callable(self.force):
             raise ValueError(f"Forcing.force: expected a function force(t) -> (n_dof,), got "
                              f"{type(self.force).__name__}")

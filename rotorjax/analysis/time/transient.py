@@ -444,7 +444,7 @@ def _prepare(rotor, t, speed, elements, forcing, solver, saveat, initial, basis,
     t0, sp, n_out, k = output_grid(t, solver.dt, solver.substeps)
     elements = check_elements(rotor, elements)
     forcing = forcing.resolve(rotor)
-    unbalance, gravity, loads = forcing.unbalance, forcing.gravity, forcing.loads
+    unbalance, gravity, loads = forcing.unbalances, forcing.gravity, forcing.loads
     for i, u in enumerate(unbalance):
         if u.node is not None:
             rotor.dof_index(u.node, "x")
