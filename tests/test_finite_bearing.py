@@ -284,3 +284,17 @@ def test_oil_whirl_onset_follows_linearised_threshold():
             spec = np.abs(np.fft.rfft(seg * np.hanning(seg.size)))
             f = np.fft.rfftfreq(seg.size, float(res.t[1] - res.t[0])) * 2 * np.pi
             assert 0.45 < f[np.argmax(spec)] / w < 0.55
+
+
+def test_old_iteration_cap_names_still_work():
+    """``maxiter=`` (FiniteJournalBearing, solve_reynolds, bearing_equilibrium) is the deprecated name of
+    ``max_iter=``: a DeprecationWarning, the same value, and the object equal to one built with the new name."""
+    import warnings
+    from rotorjax.forces import FiniteJournalBearing
+    kw = dict(radius=0.05, length=0.05, clearance=1e-4, viscosity=0.02)
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
+        old = FiniteJournalBearing(0, maxiter=12, **kw)
+    assert any(issubclass(x.category, DeprecationWarning) and "max_iter" in str(x.message) for x in w)
+    new = FiniteJournalBearing(0, max_iter=12, **kw)
+    assert old.max_iter == 12 and old.maxiter is None and old == new

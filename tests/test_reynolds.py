@@ -146,7 +146,7 @@ def test_jfo_slider_fronts_pressure_and_mass_balance_match_quadrature():
         p_s = p_frac * 6 * mu * U * Lx / h0**2
         mesh = mesh.replace(p_fixed=mesh.fixed * p_s)
         sol = {m: solve_reynolds(mesh, jnp.zeros(2), jnp.zeros(2), wbar, 1.0, 1e8 * Lx, h0, mu, model=m,
-                                 maxiter=120) for m in ("swift_stieber", "jfo")}
+                                 max_iter=120) for m in ("swift_stieber", "jfo")}
         assert all(int(s.result) == 0 for s in sol.values())
 
         def p_full(x, q, x0, p0):

@@ -36,7 +36,7 @@ from .reynolds import JFO, SWIFT_STIEBER, cold_start, film_outputs, solve_reynol
 __all__ = ["FiniteJournalBearing", "bearing_equilibrium", "bearing_coefficients"]
 
 
-@pytree_dataclass(static=("node", "node2", "n_theta", "n_z", "cavitation", "maxiter", "name"))
+@pytree_dataclass(static=("node", "node2", "n_theta", "n_z", "cavitation", "max_iter", "name", "maxiter"))
 class FiniteJournalBearing(ForceElement):
     """Finite-length fluid-film journal bearing (module docstring).
 
@@ -56,8 +56,8 @@ class FiniteJournalBearing(ForceElement):
         Cells over 360 degrees and over the half length (static; default 36 x 4).
     cavitation : {'swift_stieber', 'jfo'}
         Swift-Stieber (Reynolds) or mass-conserving JFO (Elrod-Adams) cavitation (static).
-    maxiter : int
-        Active-set iteration budget per solve (static).
+    max_iter : int
+        Active-set iteration budget per solve (static; ``maxiter=`` is its deprecated name).
     node2 : int, optional
         Node of the bush; omitted: fixed bush.
     speed_ratio, speed_ratio2 : float, optional
@@ -81,13 +81,18 @@ class FiniteJournalBearing(ForceElement):
     n_theta: int = 36
     n_z: int = 4
     cavitation: str = SWIFT_STIEBER
-    maxiter: int = 40
+    max_iter: int = 40
     node2: int = None
     speed_ratio: object = None
     speed_ratio2: object = None
     name: str = ""
+    maxiter: object = None          # deprecated name of max_iter (folded into it, then None)
 
     def __post_init__(self):
+        if self.maxiter is not None:
+            object.__setattr__(self, "max_iter", renamed("FiniteJournalBearing", "maxiter", self.maxiter, "max_iter",
+                                                         self.max_iter))
+            object.__setattr__(self, "maxiter", None)
         check_node_fields("FiniteJournalBearing", self.node, self.node2)
         for f in ("radius", "length", "clearance", "viscosity"):
             positive(f"FiniteJournalBearing.{f}", getattr(self, f))
@@ -98,7 +103,7 @@ class FiniteJournalBearing(ForceElement):
         if not pads or not all(isinstance(p, Pad) for p in pads):
             raise ValueError(f"FiniteJournalBearing.pads: expected a non-empty sequence of Pad, got {self.pads!r}")
         object.__setattr__(self, "pads", pads)
-        for f in ("n_theta", "n_z", "maxiter"):
+        for f in ("n_theta", "n_z", "max_iter"):
             v = getattr(self, f)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 1:
                 raise ValueError(f"FiniteJournalBearing.{f}: must be a positive integer, got {v!r}")
@@ -123,7 +128,7 @@ class FiniteJournalBearing(ForceElement):
     def solve(self, d, v, speed, cavitated0=None):
         """Full :class:`~rotorjax.forces.reynolds.FilmSolution` at state ``(d, v)`` and reference speed."""
         return solve_reynolds(self.mesh(), d, v, self.omega_bar(speed), self.radius, self.length, self.clearance,
-                              self.viscosity, self.cavitation_pressure, self.cavitation, self.maxiter, cavitated0)
+                              self.viscosity, self.cavitation_pressure, self.cavitation, self.max_iter, cavitated0)
 
     def force(self, d, v, speed, t, angle=None):
         """Film force on the journal [N]."""

@@ -47,7 +47,7 @@ for these piecewise-linear problems is the primal-dual active-set method
 ``A`` the problem is linear (``p = p_cav`` on ``A``; unknowns ``p`` off ``A`` and,
 for JFO, ``phi`` on ``A``); solve, update ``A`` from the min-function, stop when
 ``A`` repeats (finite termination for M-matrices). The loop has a fixed
-budget (``maxiter``) for ``jit``; a warm start passes the previous active set.
+budget (``max_iter``) for ``jit``; a warm start passes the previous active set.
 Failure is reported as ``RESULTS.max_iterations_reached``.
 
 Derivatives: the loop runs on ``stop_gradient`` values and returns the solution
@@ -77,6 +77,7 @@ import jax
 import jax.numpy as jnp
 
 from .._autodiff import known_value
+from .._deprecate import renamed
 from .._pytree import pytree_dataclass
 from .._results import RESULTS
 from ._blocksolve import film_apply, film_factor
@@ -276,7 +277,7 @@ def cold_start(mesh, d, v, omega_bar, radius, length, clearance, viscosity):
 
 
 def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, p_cav=0.0,
-                   model=SWIFT_STIEBER, maxiter=40, cavitated0=None):
+                   model=SWIFT_STIEBER, max_iter=40, cavitated0=None, maxiter=None):
     """Pressure field and film force (module docstring).
 
     Parameters
@@ -293,8 +294,8 @@ def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, 
         Cavitation pressure (gauge, ambient 0) [Pa].
     model : {'swift_stieber', 'jfo', 'full_film'}
         Cavitation model (static); ``'full_film'`` ignores cavitation (full-Sommerfeld condition).
-    maxiter : int
-        Active-set iteration budget (static).
+    max_iter : int
+        Active-set iteration budget (static; ``maxiter=`` is its deprecated name).
     cavitated0 : (n_theta, n_z) bool, optional
         Warm start (the ``cavitated`` of a previous solution); default: the diverging part of the film.
 
@@ -304,8 +305,9 @@ def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, 
     """
     if model not in (SWIFT_STIEBER, JFO, FULL_FILM):
         raise ValueError(f"solve_reynolds.model: use 'swift_stieber', 'jfo' or 'full_film', got {model!r}")
+    max_iter = renamed("solve_reynolds", "maxiter", maxiter, "max_iter", max_iter)
     if model == FULL_FILM:
-        maxiter = 0
+        max_iter = 0
     nt, nz = mesh.n_theta, mesh.n_z
     d = jnp.asarray(d, float)
     v = jnp.asarray(v, float)
@@ -322,7 +324,7 @@ def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, 
     ps0 = _pressure_scale(sa[3], sa[2], sa[4], sa[6], sa[7])
     pc0 = sa[8]
     if cavitated0 is None:      # cold start: the diverging film (where the wedge and squeeze terms draw fluid out)
-        cav = cold_start(mesh, *sa[1:8]) & (maxiter > 0)
+        cav = cold_start(mesh, *sa[1:8]) & (max_iter > 0)
     else:
         cav = jnp.asarray(cavitated0, bool) & film
 
@@ -334,9 +336,9 @@ def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, 
         return it + 1, new, jnp.any(new != cav), p, phi, cav, fac[1]
 
     def cond(c):
-        return (c[0] < maxiter) & c[2]
+        return (c[0] < max_iter) & c[2]
 
-    if maxiter > 0:
+    if max_iter > 0:
         z = jnp.zeros((nt, nz))
         kind, shapes = _factor_shapes(co0, film, cav, known(cav, pc0), ps0, model)
         fac0 = jax.tree_util.tree_map(lambda s_: jnp.zeros(s_.shape, s_.dtype), shapes)
