@@ -12,7 +12,7 @@ import pytest
 
 import rotorjax as rj
 from rotorjax.analysis.time import static_equilibrium
-from rotorjax.analysis.time.transient import transient
+from rotorjax.analysis.time.transient import Forcing, InitialState, Newmark, SaveAt, transient
 from rotorjax.forces import FiniteJournalBearing
 
 from helpers import STEEL
@@ -50,8 +50,9 @@ def test_default_newton_gives_the_tight_tolerance_orbit_and_cold_solve_forces():
     """Default newton_tol = 1e-10 against newton_tol = 1e-14 (same program, new numbers): every DOF within
     1e-9 c over 40 steps; fewer than 3.5 force evaluations per step; the stored forces (from the warm-started
     last iterate) equal cold film solves at the stored port states to 1e-9 of the largest force."""
-    kw = dict(speed=W, elements=_bearings(), gravity=9.81, q0=Q0, store_velocity=True)
-    ref = transient(ROTOR, T, newton_tol=1e-14, **kw)
+    kw = dict(speed=W, elements=_bearings(), forcing=Forcing(gravity=9.81), initial=InitialState(q=Q0),
+              saveat=SaveAt(velocity=True))
+    ref = transient(ROTOR, T, solver=Newmark(newton_tol=1e-14), **kw)
     res = transient(ROTOR, T, **kw)
     assert ref.ok and res.ok
     assert np.abs(np.asarray(res.q) - np.asarray(ref.q)).max() < 1e-9 * C
@@ -77,7 +78,8 @@ def test_gradient_and_vmap_through_the_warm_state():
     t = T[:21]
 
     def energy(mu):
-        r = transient(ROTOR, t, speed=W, elements=_bearings(mu), gravity=9.81, q0=Q0, probes=[(2, "x"), (2, "y")])
+        r = transient(ROTOR, t, speed=W, elements=_bearings(mu), forcing=Forcing(gravity=9.81),
+                      initial=InitialState(q=Q0), saveat=SaveAt(probes=[(2, "x"), (2, "y")]))
         x = r.q - r.q[0]
         return jnp.sum(x ** 2) / C ** 2
 
@@ -90,7 +92,8 @@ def test_gradient_and_vmap_through_the_warm_state():
     np.testing.assert_allclose([g_rev, float(g_fwd)], [g_cd, g_cd], rtol=1e-5)
 
     def orbit(mu):
-        return transient(ROTOR, t, speed=W, elements=_bearings(mu), gravity=9.81, q0=Q0, probes=[(2, "x")]).q
+        return transient(ROTOR, t, speed=W, elements=_bearings(mu), forcing=Forcing(gravity=9.81),
+                         initial=InitialState(q=Q0), saveat=SaveAt(probes=[(2, "x")])).q
 
     mus = jnp.array([0.01, 0.012])
     batched = np.asarray(jax.vmap(orbit)(mus))
