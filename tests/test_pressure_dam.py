@@ -32,25 +32,26 @@ def _rayleigh(theta):
 
 def _midplane(n_theta, depth=DEPTH):
     pads = (Pad(A0, A2, dam_depth=depth, dam_start=A0, dam_end=A1, dam_axial_ratio=1.0),)
-    mesh = film_mesh(pads, n_theta, 8)
+    mesh = film_mesh(pads, n_theta, 4)
     sol = solve_reynolds(mesh, jnp.zeros(2), jnp.zeros(2), 0.5 * W, R, L, C, MU)
     return np.asarray(mesh.theta), np.asarray(sol.pressure)[:, 0], sol
 
 
 def test_pressure_dam_is_rayleighs_step_bearing():
     """Peak and profile converge to Rayleigh's at first order: the step face takes the mean film of its two
-    sides, which places the discrete step within a cell of the true one (measured on 400 / 800 / 1600 cells:
-    peak 1.32e-3 / 6.7e-4 / 3.4e-4, profile 1.33e-2 / 6.65e-3 / 3.3e-3 of the peak)."""
+    sides, which places the discrete step within a cell of the true one (measured on 200 / 400 / 800 / 1600
+    cells: peak 2.58e-3 / 1.32e-3 / 6.7e-4 / 3.4e-4, profile 2.66e-2 / 1.33e-2 / 6.65e-3 / 3.3e-3 of the
+    peak; 4 or 8 axial cells give the same to three digits)."""
     peak, prof = [], []
-    for n in (400, 800):
+    for n in (200, 400):
         theta, p, _ = _midplane(n)
         pmax, exact = _rayleigh(theta)
         pad = (theta > A0) & (theta < A2)
         peak.append(abs(p.max() / pmax - 1))
         prof.append(np.max(np.abs(p[pad] - exact[pad])) / pmax)     # the whole piecewise-linear profile
         assert np.all(np.abs(p[~pad]) <= 1e-9 * pmax)                # ambient outside the arc
-    assert peak[0] < 2e-3 and peak[1] < 1e-3
-    assert prof[0] < 1.5e-2 and prof[1] < 7.5e-3
+    assert peak[0] < 3e-3 and peak[1] < 1.5e-3
+    assert prof[0] < 3e-2 and prof[1] < 1.5e-2
     for e in (peak, prof):
         assert 1.6 < e[0] / e[1] < 2.4, e                           # observed order 1
 
@@ -58,6 +59,6 @@ def test_pressure_dam_is_rayleighs_step_bearing():
 def test_a_dam_of_zero_depth_is_the_plain_arc():
     _, p_dam, s_dam = _midplane(200, depth=0.0)
     pads = (Pad(A0, A2),)
-    s = solve_reynolds(film_mesh(pads, 200, 8), jnp.zeros(2), jnp.zeros(2), 0.5 * W, R, L, C, MU)
+    s = solve_reynolds(film_mesh(pads, 200, 4), jnp.zeros(2), jnp.zeros(2), 0.5 * W, R, L, C, MU)
     np.testing.assert_array_equal(np.asarray(s_dam.pressure), np.asarray(s.pressure))
     assert float(np.max(np.abs(p_dam))) < 1e-6            # centred journal, uniform film: no pressure
