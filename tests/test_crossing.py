@@ -1,6 +1,7 @@
 """The one eigenvalue-crossing root (rotorjax.analysis.linear.crossing) on closed forms: the bracket rescues
 Newton where it diverges, a zero slope keeps the iterate instead of NaN, and the implicit derivative of a
 crossing equals the closed form (grad and jvp) while the primal loop is never differentiated."""
+import dataclasses
 import functools
 
 import numpy as np
@@ -63,3 +64,18 @@ def test_implicit_derivative_of_a_crossing_matches_the_closed_form():
     # vmapped over designs equals the loop
     ths = jnp.asarray([2.0, 3.0, 4.0])
     np.testing.assert_allclose(jax.vmap(lambda t: root(t, t ** 2 - 1.0)[0])(ths), np.asarray(ths) ** 2, rtol=1e-13)
+
+
+def test_critical_speeds_and_threshold_carry_the_root_result_code():
+    """Every refined crossing reports its root's RESULTS code (successful here), as does the threshold."""
+    from helpers import compressor
+    import rotorjax as rj
+    from rotorjax._results import RESULTS
+    r = compressor(6, cxx=100.0, kxy=2e4, kyx=-2e4)
+    c = rj.campbell(r, np.linspace(0.0, 3000.0, 31), 6)
+    cs = rj.critical_speeds(r, c)
+    assert cs and all(x.result == RESULTS.successful for x in cs)
+    t = rj.stability_threshold(r, None, 6, campbell_result=c)
+    assert t.status == "threshold" and t.root_result == RESULTS.successful and t.result == RESULTS.successful
+    bad = dataclasses.replace(t, root_result=int(RESULTS.max_iterations_reached))
+    assert bad.result == RESULTS.max_iterations_reached

@@ -63,6 +63,9 @@ class CriticalSpeed:
     order : float, optional
         Slope of the excitation line, ``frequency / speed`` (``k |r_shaft|``;
         default ``harmonic``).
+    result : int
+        :data:`rotorjax.RESULTS` code of the refined root: ``successful``, ``max_iterations_reached`` (the
+        crossing residual stayed above ``ROOT_TOL`` relative) or ``nonfinite``.
     """
 
     harmonic: float
@@ -75,6 +78,7 @@ class CriticalSpeed:
     shaft: int = None
     direction: int = 1
     order: float = None
+    result: int = 0
 
     def __post_init__(self):
         if self.order is None:
@@ -144,14 +148,14 @@ def critical_speeds(rotor, campbell_result, harmonics=(1,), basis=None, whirl="a
         r = solve_brackets(rotor, campbell_result, basis, br, 0.0, 1.0, order)
         if r is None:
             continue
-        s, lam, rigid, wh, j = r
+        s, lam, rigid, wh, j, code = r
         wdv, _, zeta, ld = (np.asarray(x) for x in _quantities(jnp.asarray(lam), jnp.asarray(rigid)))
         for n in range(len(s)):
             if whirl == "excitation" and int(wh[n]) * direction < 0:
                 continue
             out.append(CriticalSpeed(harmonic=k, mode=int(j[n]), whirl=int(wh[n]), speed=float(s[n]),
                                      frequency=float(wdv[n]), log_dec=float(ld[n]), damping_ratio=float(zeta[n]),
-                                     shaft=shaft, direction=direction, order=order))
+                                     shaft=shaft, direction=direction, order=order, result=int(code[n])))
     return sorted(out, key=lambda c: (c.speed, c.harmonic, -1 if c.shaft is None else c.shaft))
 
 

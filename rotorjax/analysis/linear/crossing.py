@@ -287,6 +287,8 @@ def brackets(speeds, g):
 
 
 def solve_brackets(rotor, res, basis, brackets, a, b, k):
+    """Refine the crossings of ``brackets`` (grid interval, tracked mode) of a Campbell result ``res``:
+    ``(speed, eigenvalue, rigid, whirl, mode, result code)`` arrays, or None without brackets."""
     if not brackets:
         return None
     ix, iy = node_xy_index(rotor)
@@ -312,12 +314,19 @@ def solve_brackets(rotor, res, basis, brackets, a, b, k):
             jnp.float64(a), jnp.float64(b), jnp.float64(k), StaticArray(ix), StaticArray(iy))
         ok = np.asarray(resid)[:nb] <= RESIDUAL_TOL
         if ok.all():
-            return np.asarray(s)[:nb], np.asarray(lam)[:nb], np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j
+            return _roots(s, lam, rigid, whirl, j, nb, a, b, k)
     s, lam, rigid, whirl = refine_v(linear_model(rotor, basis), jnp.asarray(pad(lo)), jnp.asarray(pad(hi)),
                                     jnp.asarray(pad(s0)), jnp.asarray(pad(g0)), jnp.asarray(pad(ref.T).T),
                                     jnp.float64(a), jnp.float64(b), jnp.float64(k), n_cand, StaticArray(ix),
                                     StaticArray(iy))
-    return np.asarray(s)[:nb], np.asarray(lam)[:nb], np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j
+    return _roots(s, lam, rigid, whirl, j, nb, a, b, k)
+
+
+def _roots(s, lam, rigid, whirl, j, nb, a, b, k):
+    """The first ``nb`` refined roots as numpy arrays, with each root's :func:`root_result` code."""
+    s, lam = np.asarray(s)[:nb], np.asarray(lam)[:nb]
+    code = np.asarray(root_result(jnp.asarray(s), jnp.asarray(lam), a, b, k))
+    return s, lam, np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j, code
 
 
 def check_same_rotor(where, rotor, basis, res):

@@ -39,9 +39,12 @@ class ThresholdResult(HasResult):
     status : str
         'threshold' (found and refined), 'stable' (no crossing in range) or
         'unstable_at_start' (a mode is already unstable at the first speed).
+    root_result : int
+        :data:`rotorjax.RESULTS` code of the refined root (``successful`` unless the crossing Newton failed).
     result : int (property)
         The status as a :data:`rotorjax.RESULTS` code: ``successful``, ``no_root_in_range``
-        (stable over the range) or ``unstable_at_start``.
+        (stable over the range) or ``unstable_at_start``; a threshold whose root did not converge gives
+        the root's code (``max_iterations_reached`` or ``nonfinite``).
     """
 
     speed: float
@@ -49,10 +52,13 @@ class ThresholdResult(HasResult):
     mode: int
     whirl: int
     status: str
+    root_result: int = 0
 
     @property
     def result(self):
         """The status as a :data:`rotorjax.RESULTS` code."""
+        if self.status == "threshold" and self.root_result != RESULTS.successful:
+            return np.int32(self.root_result)
         return np.int32(_THRESHOLD_RESULT[self.status])
 
     @property
@@ -118,10 +124,10 @@ def stability_threshold(rotor, speeds, n_modes=12, basis=None, campbell_result=N
         return _checked(ThresholdResult(float("inf"), float("nan"), -1, 0, "stable"), throw)
     first = min(i for i, _ in br)
     br = [p for p in br if p[0] == first]
-    s, lam, rigid, whirl, j = solve_brackets(rotor, res, basis, br, 1.0, 0.0, 0.0)
+    s, lam, rigid, whirl, j, code = solve_brackets(rotor, res, basis, br, 1.0, 0.0, 0.0)
     n = int(np.argmin(s))
     return _checked(ThresholdResult(float(s[n]), float(abs(np.imag(lam[n]))), int(j[n]), int(whirl[n]),
-                                    "threshold"), throw)
+                                    "threshold", int(code[n])), throw)
 
 
 def _checked(res, throw):
