@@ -92,7 +92,7 @@ def _restore(tree, kinds):
     return jax.tree_util.tree_map(lambda a, k: (a > 0.5) if k == jnp.bool_ else a.astype(k), tree, kinds)
 
 
-def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
+def newton_ports(g, base, S, guess, state, atol, rtol, max_iter, ratio=None):
     """Solve ``d = base + S g(d)`` by Newton's method, differentiable by implicit differentiation.
 
     ``g(d, state) -> (F, state1)`` maps stacked port coordinates ``(2 n_e,)``
@@ -111,7 +111,7 @@ def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
 
     Returns ``(d, converged, F, state1, iterations)``: ``converged`` is False
     when the estimated error (a length, from the last update and the observed
-    contraction) did not fall below ``atol + rtol |d|`` within ``maxiter``
+    contraction) did not fall below ``atol + rtol |d|`` within ``max_iter``
     iterations or became non-finite; ``F`` is ``g(d)`` to first order in the
     last update (the forces of the last iterate carried to ``d`` by its
     Jacobian blocks; a value only, no derivatives: see
@@ -162,7 +162,7 @@ def newton_ports(g, base, S, guess, state, atol, rtol, maxiter, ratio=None):
 
         def cond(c):
             it, x, ndx, err, _, _ = c
-            return (it < maxiter) & (err > tol(x)) & jnp.isfinite(ndx)
+            return (it < max_iter) & (err > tol(x)) & jnp.isfinite(ndx)
 
         it, x, _, err, F, st = jax.lax.while_loop(cond, body, (jnp.zeros((), int), x0, jnp.zeros((), x0.dtype),
                                                                 jnp.asarray(jnp.inf, x0.dtype), jnp.zeros_like(x0),
@@ -219,7 +219,7 @@ def newmark_step(state, t1, h, beta, gamma, lin_solve, nl_force, U, newton_opts,
         Stacked element forces (p,) from port displacements/velocities and the elements' warm start ``s``
         (:func:`rotorjax.analysis.time.ports.element_forces_stateful`).
     U : (m, p) port matrix (``p = 0`` without elements).
-    newton_opts : (atol, rtol, maxiter)
+    newton_opts : (atol, rtol, max_iter)
     ratio : callable ``d -> (n_e,)``, optional
         Clearance ratios of the elements at port coordinates (keeps Newton
         iterates inside the films, :func:`newton_ports`).
