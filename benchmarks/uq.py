@@ -5,7 +5,8 @@ The rotor of ``benchmarks/_common.py`` (1.5 m x 50 mm steel shaft, two disks) on
 kxx = 1e6, kyy = 8e5 N/m, cxx = cyy = 100 N s/m; uncertain: the four coefficients of each bearing (lognormal
 factors, CoV 15 % for stiffness, 25 % for damping) and the two disk masses (normal, CoV 3 %): 10 parameters.
 rotorjax evaluates ``rj.campbell(rotor_i, speeds, 8, basis=T)`` per sample with ``T`` the nominal rotor's
-30-mode reduced basis with bearing attachment shapes (``rj.modal_basis(rotor, 30)``); the error of the
+``--n-basis``-mode reduced basis with bearing attachment shapes (``rj.modal_basis(rotor, n_basis)``, 30 by
+default); the error of the
 reduced basis against the full model is reported on a few samples.  ROSS runs ``ST_Rotor.run_campbell``
 (a Python loop building and solving one full rotor per sample) on the first few of the same samples.
 
@@ -50,10 +51,10 @@ def rss_mb():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
-def model():
+def model(n_basis=30):
     rotor = build_rotor(N_EL, BEARING)
     speeds = jnp.linspace(0.0, MAX_SPEED, N_SPEEDS)
-    T = rj.modal_basis(rotor, 30)
+    T = rj.modal_basis(rotor, n_basis)
 
     def apply(p):
         r = rotor
@@ -86,6 +87,7 @@ def main(argv=None):
     ap.add_argument("--ross", type=int, default=24, help="ROSS samples (default 24)")
     ap.add_argument("--chunk", type=int, default=512, help="chunk size (default 512)")
     ap.add_argument("--batch", type=int, default=32, help="vmap batch (default 32)")
+    ap.add_argument("--n-basis", type=int, default=30, help="undamped modes in the reduced basis (default 30)")
     ap.add_argument("--no-dask", action="store_true")
     ap.add_argument("--quick", action="store_true", help="512 samples, 3 ROSS samples, chunks of 128")
     a = ap.parse_args(argv)
@@ -94,10 +96,10 @@ def main(argv=None):
     print(f"rotorjax {rj.__version__}, jax {jax.__version__}; OPENBLAS_NUM_THREADS="
           f"{os.environ.get('OPENBLAS_NUM_THREADS')}; {os.cpu_count()} CPUs, load average "
           f"{os.getloadavg()[0]:.1f} (a machine shared with other sessions: timings are indicative)", flush=True)
-    rotor, speeds, fn, fn_full = model()
+    rotor, speeds, fn, fn_full = model(a.n_basis)
     key = jax.random.key(0)
     kw = dict(method="lhs", chunk_size=a.chunk, batch_size=a.batch)
-    print(f"model: {N_EL} elements, {rotor.n_dof} DOFs, reduced basis 30 modes + attachments; {N_SPEEDS} speeds "
+    print(f"model: {N_EL} elements, {rotor.n_dof} DOFs, reduced basis {a.n_basis} modes + attachments; {N_SPEEDS} speeds "
           f"0..{MAX_SPEED:g} rad/s, {N_MODES} modes; 10 uncertain parameters; chunks of {a.chunk}, "
           f"vmap batch {a.batch}", flush=True)
 

@@ -155,6 +155,17 @@ def _host_devices_requested():
     return 1
 
 
+def _restore_affinity(cpus):
+    """Give every thread of the process the CPU set ``cpus`` again: the threads XLA started while the process
+    was pinned (its pool and executor threads) inherited the one-CPU mask, and ``sched_setaffinity(0, ...)``
+    sets only the calling thread's (two such processes would otherwise share one core)."""
+    for tid in os.listdir("/proc/self/task") if os.path.isdir("/proc/self/task") else [0]:
+        try:
+            os.sched_setaffinity(int(tid), cpus)
+        except OSError:          # a thread that ended meanwhile
+            pass
+
+
 def _one_thread_pool(factory):
     """``factory`` run with the process pinned to one CPU, so that XLA sizes its intra-op pool to one thread
     (the pool is sized from the affinity mask when the client starts); the mask is restored at once."""
@@ -166,7 +177,7 @@ def _one_thread_pool(factory):
         try:
             return factory(*args, **kwargs)
         finally:
-            os.sched_setaffinity(0, full)
+            _restore_affinity(full)
     make.__wrapped__ = factory  # type: ignore[attr-defined]
     return make
 

@@ -66,7 +66,8 @@ A = jax.random.normal(jax.random.key(0), (256, 20, 20)) + 5 * jnp.eye(20)
 b = jnp.ones((256, 20))
 for i in range(int(sys.argv[1])):
     g(A * (1 + 1e-3 * i), b)[0].block_until_ready()
-print("POOL_OK", cpus, len(os.sched_getaffinity(0)))
+threads = {len(os.sched_getaffinity(int(t))) for t in os.listdir("/proc/self/task")}
+print("POOL_OK", cpus, min(threads))
 """
 
 
@@ -75,7 +76,9 @@ print("POOL_OK", cpus, len(os.sched_getaffinity(0)))
 def test_batched_lapack_in_a_gradient_program_does_not_deadlock():
     """Two vmapped solves in one value_and_grad program, 200 calls: on 2 CPUs with XLA's default pool this hangs
     (jaxlib 0.10's LAPACK kernels wait on the pool for their own chunks); with the one-thread pool that
-    ``import rotorjax`` installs it finishes in seconds, and the process keeps all its CPUs."""
+    ``import rotorjax`` installs it finishes in seconds, and every thread of the process (XLA's own included,
+    started while the process was pinned) keeps all its CPUs: two such processes run in parallel (14.3 s
+    each, against 27.5 s when XLA's threads stayed on one CPU)."""
     import os
     import subprocess
     import sys
