@@ -26,7 +26,7 @@ def _force_and_jac(mesh, L, model="swift_stieber", **kw):
     """jit(vmap) of (force, d force / d(d, v)) over a batch of states; one compiled program per call site."""
     def one(x):
         def f(y):
-            s = solve_reynolds(mesh, y[:2], y[2:], W / 2, R, L, C, MU, model=model, **kw)
+            s = solve_reynolds(mesh, y[:2], y[2:], W / 2, R, L, C, MU, cavitation=model, **kw)
             return s.force, s.result
         J, res = jax.jacfwd(f, has_aux=True)(x)
         return f(x)[0], J, res
@@ -63,7 +63,7 @@ def test_long_bearing_limit_and_mesh_convergence_order():
     eps = 0.5
     d = jnp.array([eps * C, 0.0])              # h = c (1 - eps cos theta): thickest at theta = pi
     mesh = film_mesh(plain_pads(), 96, 8)
-    s = solve_reynolds(mesh, d, jnp.zeros(2), W / 2, R, 40 * 2 * R, C, MU, model="full_film")
+    s = solve_reynolds(mesh, d, jnp.zeros(2), W / 2, R, 40 * 2 * R, C, MU, cavitation="full_film")
     t = np.asarray(mesh.theta) - np.pi          # angle from the thickest film, h = c (1 + eps cos t)
     U = 2 * R * W / 2
     p_ref = 6 * MU * U * R * eps * np.sin(t) * (2 + eps * np.cos(t)) / (C**2 * (2 + eps**2) * (1 + eps * np.cos(t)) ** 2)
@@ -72,7 +72,7 @@ def test_long_bearing_limit_and_mesh_convergence_order():
     F = []
     for nt, nz in ((16, 2), (32, 4), (64, 8)):
         m = film_mesh(plain_pads(), nt, nz)
-        F.append(np.asarray(solve_reynolds(m, d, jnp.zeros(2), W / 2, R, 2 * R, C, MU, model="full_film").force))
+        F.append(np.asarray(solve_reynolds(m, d, jnp.zeros(2), W / 2, R, 2 * R, C, MU, cavitation="full_film").force))
     order = math.log2(np.linalg.norm(F[0] - F[1]) / np.linalg.norm(F[1] - F[2]))
     assert order >= 1.8
 
@@ -145,7 +145,7 @@ def test_jfo_slider_fronts_pressure_and_mass_balance_match_quadrature():
         mesh, Lx, xc, xf, hx = _slider(N, a, 0.0, h0)
         p_s = p_frac * 6 * mu * U * Lx / h0**2
         mesh = mesh.replace(p_fixed=mesh.fixed * p_s)
-        sol = {m: solve_reynolds(mesh, jnp.zeros(2), jnp.zeros(2), wbar, 1.0, 1e8 * Lx, h0, mu, model=m,
+        sol = {m: solve_reynolds(mesh, jnp.zeros(2), jnp.zeros(2), wbar, 1.0, 1e8 * Lx, h0, mu, cavitation=m,
                                  max_iter=120) for m in ("swift_stieber", "jfo")}
         assert all(int(s.result) == 0 for s in sol.values())
 

@@ -277,7 +277,7 @@ def cold_start(mesh, d, v, omega_bar, radius, length, clearance, viscosity):
 
 
 def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, p_cav=0.0,
-                   model=SWIFT_STIEBER, max_iter=40, cavitated0=None, maxiter=None):
+                   cavitation=SWIFT_STIEBER, max_iter=40, cavitated0=None, maxiter=None, model=None):
     """Pressure field and film force (module docstring).
 
     Parameters
@@ -292,8 +292,9 @@ def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, 
         ``R``, ``L`` [m], clearance ``c`` [m] (the scale of ``h0``), ``mu`` [Pa s].
     p_cav : float
         Cavitation pressure (gauge, ambient 0) [Pa].
-    model : {'swift_stieber', 'jfo', 'full_film'}
-        Cavitation model (static); ``'full_film'`` ignores cavitation (full-Sommerfeld condition).
+    cavitation : {'swift_stieber', 'jfo', 'full_film'}
+        Cavitation model (static; as ``FiniteJournalBearing.cavitation``; ``model=`` is its deprecated name);
+        ``'full_film'`` ignores cavitation (full-Sommerfeld condition).
     max_iter : int
         Active-set iteration budget (static; ``maxiter=`` is its deprecated name).
     cavitated0 : (n_theta, n_z) bool, optional
@@ -303,8 +304,9 @@ def solve_reynolds(mesh, d, v, omega_bar, radius, length, clearance, viscosity, 
     -------
     FilmSolution
     """
+    model = renamed("solve_reynolds", "model", model, "cavitation", cavitation)
     if model not in (SWIFT_STIEBER, JFO, FULL_FILM):
-        raise ValueError(f"solve_reynolds.model: use 'swift_stieber', 'jfo' or 'full_film', got {model!r}")
+        raise ValueError(f"solve_reynolds.cavitation: use 'swift_stieber', 'jfo' or 'full_film', got {model!r}")
     max_iter = renamed("solve_reynolds", "maxiter", maxiter, "max_iter", max_iter)
     if model == FULL_FILM:
         max_iter = 0
