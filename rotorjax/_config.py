@@ -143,8 +143,8 @@ def use_fast_cpu_compile():
 # ------------------------------------------------------------------------------ XLA:CPU intra-op thread pool
 def _host_devices_requested():
     """CPU devices asked for through ``jax_num_cpu_devices`` or ``--xla_force_host_platform_device_count``."""
-    n = jax.config.jax_num_cpu_devices  # type: ignore[attr-defined]
-    if n is not None and n > 0:
+    n = getattr(jax.config, "jax_num_cpu_devices", None)
+    if isinstance(n, int) and n > 0:
         return int(n)
     for tok in os.environ.get("XLA_FLAGS", "").split():
         if tok.startswith("--xla_force_host_platform_device_count="):

@@ -16,8 +16,8 @@ from ._modes import modal_core, modal_quantities, normalise, whirl_of
 from ._tracking import MAC_TRACK_MIN, greedy_assign, mac, n_candidates, track_modes
 from .state_space import linear_model
 
-__all__ = ["campbell_arrays", "campbell_jit", "refined_jit", "campbell_refined", "ritz_basis", "auto_batch", "n_ritz", "result_code",
-           "resolve_method", "DENSE_MAX"]
+__all__ = ["campbell_arrays", "campbell_jit", "refined_jit", "campbell_refined", "ritz_basis", "auto_batch", "n_ritz",
+           "result_code", "resolve_method", "DENSE_MAX"]
 
 
 def campbell_arrays(lm, speeds, n_modes, ix, iy, batch):
