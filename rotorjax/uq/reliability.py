@@ -31,12 +31,9 @@ def smooth_indicator(g, width):
     return jax.nn.sigmoid(-jnp.asarray(g) / width)
 
 
-def _n_samples(samples):
-    return jax.tree_util.tree_leaves(samples)[0].shape[0]
-
-
 def _map(f, samples, batch_size):
-    return jax.lax.map(f, samples, batch_size=min(batch_size, _n_samples(samples)))
+    n = jax.tree_util.tree_leaves(samples)[0].shape[0]
+    return jax.lax.map(f, samples, batch_size=min(batch_size, n))
 
 
 def expectation(fn, design, samples, batch_size=64):
@@ -125,8 +122,10 @@ def rbdo(cost, limit_state, design0, samples, p_max, width, bounds=None, batch_s
                  constraints=[cons], bounds=bounds, options=dict(maxiter=max_iter, ftol=1e-9))
     d = jnp.asarray(r.x)
     # smoothed and plain probabilities at the optimum in one program (one pass over the samples)
-    final = jax.jit(lambda d: jax.lax.map(lambda p: (lambda g: (smooth_indicator(g, width), g < 0))(limit_state(d, p)),
-                                          samples, batch_size=min(batch_size, _n_samples(samples))))
-    sm, ind = final(d)
+    def both(d, p):
+        g = limit_state(d, p)
+        return smooth_indicator(g, width), g < 0
+
+    sm, ind = jax.jit(lambda d: _map(lambda p: both(d, p), samples, batch_size))(d)
     return RBDOResult(design=d, cost=c_vg(d)[0], probability=jnp.mean(sm), probability_indicator=jnp.mean(ind),
                       success=bool(r.success), message=str(r.message), iterations=int(r.nit))
