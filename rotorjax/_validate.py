@@ -31,7 +31,7 @@ import jax
 import jax.numpy as jnp
 from jax.core import Tracer  # type: ignore[attr-defined]
 
-__all__ = ["is_traced", "real", "check", "error_if", "finite", "positive", "nonnegative", "check_array",
+__all__ = ["is_traced", "host_f64", "device_array", "real", "check", "error_if", "finite", "positive", "nonnegative", "check_array",
            "integer", "show", "grid", "time_grid"]
 
 
@@ -41,6 +41,29 @@ def is_traced(x):
 
 
 _is_tracer = is_traced  # old private name, still used by a few modules
+
+
+def host_f64(x):
+    """``x`` as a float64 JAX array, converted on the host when it is concrete.
+
+    ``jnp.asarray`` of host data without a dtype, ``jnp.stack`` and ``jnp.zeros`` each compile a small XLA
+    program per shape (jax 0.10: ~10-20 ms apiece, ~25 of them in a model load and one Campbell); a numpy
+    conversion followed by ``jnp.asarray(..., dtype=float64)`` is a plain copy. Traced values and JAX
+    arrays go through ``jnp.asarray``.
+    """
+    if isinstance(x, jax.Array):        # tracers included
+        return jnp.asarray(x, dtype=jnp.float64)
+    if isinstance(x, (list, tuple)) and any(isinstance(v, Tracer) for v in x):
+        return jnp.stack([jnp.asarray(v, dtype=jnp.float64) for v in x])
+    if isinstance(x, (list, tuple)):    # concrete jax arrays among them are copied to the host
+        x = [np.asarray(v, dtype=np.float64) for v in x]
+    return jnp.asarray(np.asarray(x, dtype=np.float64), dtype=jnp.float64)
+
+
+def device_array(x):
+    """A concrete (host) array on the device, with its dtype, without the copy program of :func:`host_f64`."""
+    x = np.asarray(x)
+    return jnp.asarray(x, dtype=x.dtype)
 
 
 def show(value):

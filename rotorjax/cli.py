@@ -27,6 +27,7 @@ import sys
 import numpy as np
 
 from . import __version__
+from ._cli_figures import output_path as _output_path, save_plot as _save_plot
 from ._config import use_fast_cpu_compile
 from ._whirl import WHIRL_NAMES
 from . import analysis      # analyses are looked up on the package at call time (tests stub them there)
@@ -107,75 +108,6 @@ def _nonnegative_speeds(speeds, name):
     if speeds.size > 1 and np.any(np.diff(speeds) <= 0):
         raise ValueError(f"{name}: speeds must be strictly increasing")
     return speeds
-
-
-def _figure_of(obj):
-    """The matplotlib Figure behind what a plot function returned (Figure, Axes or a tuple)."""
-    if isinstance(obj, (tuple, list)):
-        for o in obj:
-            f = _figure_of(o)
-            if f is not None:
-                return f
-        return None
-    if hasattr(obj, "savefig"):
-        return obj
-    fig = getattr(obj, "figure", None)
-    if fig is not None and hasattr(fig, "savefig"):
-        return fig
-    get = getattr(obj, "get_figure", None)
-    return get() if callable(get) else None
-
-
-def _output_path(path, opt="-o"):
-    """Check an output path before any computation; return the path that will be written.
-
-    The folder must exist and be writable; the extension must be a format matplotlib writes (a path
-    without an extension gets ``.png``, and that is the name reported).
-    """
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise ValueError(f"{opt} {path}: the folder {folder} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"{opt} {path}: the folder {folder} is not writable")
-    if os.path.isdir(path):
-        raise ValueError(f"{opt} {path}: is a folder; give a file name such as {os.path.join(path, 'plot.png')}")
-    ext = os.path.splitext(path)[1].lower().lstrip(".")
-    if not ext:
-        return path + ".png"
-    import matplotlib
-    matplotlib.use("Agg")
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-    formats = FigureCanvasAgg(Figure()).get_supported_filetypes()
-    if ext not in formats:
-        raise ValueError(f"{opt} {path}: unknown image format '.{ext}'; use one of "
-                         + ", ".join("." + f for f in sorted(formats)))
-    return path
-
-
-def _save_plot(make_plot, path):
-    """Call ``make_plot()`` under the Agg backend and write the figure to ``path`` (checked by
-    :func:`_output_path`); a failed or empty write is an error, not "wrote"."""
-    import matplotlib
-    matplotlib.use("Agg")
-    from .plot import pyplot_free       # deferred: rotorjax.plot imports matplotlib, needed only to write a figure
-    with pyplot_free():                 # plain Figures: pyplot is not imported (~0.7 s)
-        out = make_plot()
-    fig = _figure_of(out)
-    if fig is None:                     # a plot function that drew on pyplot's current figure
-        import matplotlib.pyplot as plt
-        fig = plt.gcf()
-    try:
-        fig.savefig(path, dpi=150, bbox_inches="tight")
-    except OSError as e:
-        raise OSError(f"-o {path}: could not write the figure ({e.strerror or e})") from None
-    finally:
-        if "matplotlib.pyplot" in sys.modules:
-            sys.modules["matplotlib.pyplot"].close(fig)
-    if not os.path.isfile(path) or os.path.getsize(path) == 0:
-        raise OSError(f"-o {path}: the figure was not written (file missing or empty)")
-    print(f"wrote {path}")
 
 
 def _load(path):

@@ -24,7 +24,7 @@ LAYERS = [
     ("io", ("io",)),
     ("design, uq, signal", ("design", "uq", "signal")),
     ("plot", ("plot",)),
-    ("cli", ("cli", "_report")),
+    ("cli", ("cli", "_cli_figures", "_report")),
 ]
 # The one sanctioned upward import: a result's ``.plot()`` convenience method imports ``rotorjax.plot``
 # inside the method (deferring matplotlib); ``plot`` itself never imports ``analysis`` or ``design``.

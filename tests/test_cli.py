@@ -218,3 +218,11 @@ def test_python_dash_m(capsys, monkeypatch):
         runpy.run_module("rotorjax.cli", run_name="__main__", alter_sys=False)
     assert e.value.code == 0
     assert capsys.readouterr().out.strip() == f"rotorjax {rj.__version__}"
+
+
+def test_output_formats_known_without_matplotlib_are_ones_matplotlib_writes():
+    """The extensions -o accepts without importing matplotlib are all in the installed Agg canvas's list."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from rotorjax._cli_figures import AGG_FORMATS
+    assert AGG_FORMATS <= set(FigureCanvasAgg(Figure()).get_supported_filetypes())

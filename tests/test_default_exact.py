@@ -120,6 +120,30 @@ def test_fallback_and_result_code(monkeypatch):
     assert int(c.result) == RESULTS.residual_too_large
 
 
+def test_free_free_rotor_refines_its_rigid_body_modes_without_the_dense_fallback(monkeypatch):
+    """A free-free rotor (no bearings) above the dense size: the rigid-body pairs (lambda ~ 0, defective)
+    keep a round-off backward error and are not counted as having jumped modes, so no speed falls back to
+    the dense eig (it did at every speed: a 50-element sweep 30x slower); elastic modes equal dense eig."""
+    els = [rj.ShaftElement(L=0.1, outer_diameter=0.05, material=STEEL) for _ in range(16)]
+    r = rj.Rotor(els, disks=[rj.Disk.from_geometry(5, STEEL, 0.07, 0.28, 0.05)])
+    assert r.n_dof > cm.DENSE_MAX
+    sp = np.array([0.0, 500.0, 1000.0])
+    ref = rj.campbell(r, sp, 8, method="dense")
+
+    def no_dense(*args, **kwargs):
+        raise AssertionError("dense fallback used")
+    monkeypatch.setattr(cm, "_dense_start_jit", no_dense)
+    c = rj.campbell(r, sp, 8)
+    assert c.method == "refine"
+    res = np.asarray(c.residual)
+    assert np.all(np.isfinite(res)) and res.max() < 1e-13
+    rigid = np.asarray(ref.wd) == 0.0
+    assert rigid.sum(axis=1).min() >= 2 and np.array_equal(np.asarray(c.wd) == 0.0, rigid)
+    lam, lam_d = np.asarray(c.eigenvalues), np.asarray(ref.eigenvalues)
+    by_size = lambda z: np.take_along_axis(z, np.argsort(np.abs(z), axis=1), axis=1)     # noqa: E731
+    np.testing.assert_allclose(by_size(np.where(rigid, 0, lam)), by_size(np.where(rigid, 0, lam_d)), rtol=1e-8)
+
+
 def test_refined_gradients_match_dense_and_central_differences():
     r0 = compressor(10, cxx=80.0, kxy=2e5, kyx=-2e5)
     sp = jnp.array([300.0, 800.0])

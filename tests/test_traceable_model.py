@@ -312,3 +312,27 @@ def test_constructors_under_scan_and_jacfwd():
     np.testing.assert_allclose(np.asarray(k00), loop, rtol=1e-15)
     J = jax.jacfwd(lambda p: rj.assemble(sampled_rotor(p[0], p[1], p[2]), 50.0).K[0, 0])(jnp.array([0.05, 10.0, 1e6]))
     assert float(J[2]) == pytest.approx(1.0, rel=1e-12) and float(J[1]) == 0.0
+
+
+def test_building_a_concrete_model_compiles_no_xla_program():
+    """A model built from concrete numbers (the TOML example, with bearings, disks and nodal elements) is a
+    host computation: no XLA program is compiled (jnp.asarray/stack of host data compile one per shape)."""
+    from rotorjax.io import load_model
+    events = []
+
+    def listen(name, duration, **kwargs):
+        if name == "/jax/core/compile/backend_compile_duration":
+            events.append(duration)
+    jax.monitoring.register_event_duration_secs_listener(listen)
+    try:
+        rotor = load_model("examples/compressor.toml")
+        mat = rj.Material(E=211e9, rho=7810, nu=0.3)
+        rotor2 = rj.Rotor([rj.ShaftElement(L=0.25, outer_diameter=0.05, material=mat) for _ in range(4)],
+                          disks=[rj.Disk(2, m=20.0, Id=0.2, Ip=0.4)],
+                          nodal=[rj.NodalElement(1, K=np.eye(4) * 1e6)],
+                          bearings=[rj.Bearing(0, kxx=KTAB * 1e7, kyy=1e7, speeds=SPEEDS),
+                                    rj.Bearing(4, kxx=1e7, cxx=50.0)])
+    finally:
+        jax.monitoring.unregister_event_duration_listener(listen)
+    assert rotor.n_dof > 0 and rotor2.n_dof == 20
+    assert events == []

@@ -21,7 +21,7 @@ import jax
 import jax.numpy as jnp
 
 from .._pytree import Leaf, PyTree, pytree_dataclass, static_field
-from .._validate import check, finite, integer, nonnegative, positive, real
+from .._validate import check, finite, host_f64, integer, nonnegative, positive, real
 
 __all__ = ["Bearing", "Support", "BearingParams", "SupportParams", "bearing_coefficients", "bearing_blocks",
            "stack_bearings", "stack_supports", "COEFFICIENTS", "INTERPOLATIONS"]
@@ -251,16 +251,17 @@ class BearingParams(PyTree):
 
 
 def _pad_table(v, n, T, speeds=False):
-    """A length-``n`` table (or a scalar when n == 1) padded to length ``T`` (traceable)."""
-    v = jnp.atleast_1d(jnp.asarray(v, dtype=jnp.float64))
+    """A length-``n`` table (or a scalar when n == 1) padded to length ``T`` (traceable; numpy when concrete)."""
+    xp = jnp if isinstance(v, jax.Array) else np         # tracers are jax.Arrays
+    v = xp.atleast_1d(xp.asarray(v, dtype=xp.float64))
     if v.shape[0] == 1 and not speeds:       # a constant coefficient (of a constant or a tabulated bearing)
-        return jnp.broadcast_to(v, (T,))
+        return xp.broadcast_to(v, (T,))
     if T == n:
         return v
     if speeds:
-        step = jnp.arange(1, T - n + 1, dtype=jnp.float64)
-        return jnp.concatenate([v, v[-1] + step])
-    return jnp.concatenate([v, jnp.broadcast_to(v[-1:], (T - n,))])
+        step = xp.arange(1, T - n + 1, dtype=xp.float64)
+        return xp.concatenate([v, v[-1] + step])
+    return xp.concatenate([v, xp.broadcast_to(v[-1:], (T - n,))])
 
 
 def stack_bearings(bearings: "Sequence[Bearing | dict]", T: int | None = None) -> "BearingParams":
@@ -274,9 +275,9 @@ def stack_bearings(bearings: "Sequence[Bearing | dict]", T: int | None = None) -
         return BearingParams(**{f: z for f in COEFFICIENTS}, speeds=z, count=(), interpolation=(), mass_table=())
     cols = {}
     for f in COEFFICIENTS:
-        cols[f] = jnp.stack([_pad_table(r[f], n, T) for r, n in zip(rows, counts)])
-    cols["speeds"] = jnp.stack([_pad_table(0.0 if r["speeds"] is None else r["speeds"], n, T, speeds=True)
-                                for r, n in zip(rows, counts)])
+        cols[f] = host_f64([_pad_table(r[f], n, T) for r, n in zip(rows, counts)])
+    cols["speeds"] = host_f64([_pad_table(0.0 if r["speeds"] is None else r["speeds"], n, T, speeds=True)
+                               for r, n in zip(rows, counts)])
     mass_table = tuple(any(np.ndim(r[f]) == 1 for f in ("mxx", "mxy", "myx", "myy")) for r in rows)
     return BearingParams(**cols, count=counts, interpolation=tuple(r.get("interpolation", "linear") for r in rows),
                          mass_table=mass_table)
@@ -290,9 +291,7 @@ def concat_bearings(a, b):
 def stack_supports(supports):
     """Stack :class:`Support` s into one :class:`SupportParams`."""
     def col(f):
-        if not supports:
-            return jnp.zeros((0,))
-        return jnp.stack([jnp.asarray(getattr(s, f), dtype=jnp.float64) for s in supports])
+        return host_f64([getattr(s, f) for s in supports])
     return SupportParams(m=col("m"), kxx=col("kxx"), kyy=col("kyy"), cxx=col("cxx"), cyy=col("cyy"))
 
 

@@ -18,7 +18,7 @@ import jax.numpy as jnp
 
 from .._config import require_x64
 from .._pytree import Leaf, PyTree, pytree_dataclass, static_field
-from .._validate import check, finite, integer, is_traced, real
+from .._validate import check, finite, host_f64, integer, is_traced, real
 from .bearing import (COEFFICIENTS, Bearing, BearingParams, SupportParams, _pad_table, stack_bearings,
                       stack_supports, warn_duplicates)
 from .disk import Disk
@@ -111,7 +111,9 @@ def node_positions(topology: Topology, L: jax.Array) -> jax.Array:
     first = np.array([not any((esh[j], left[j]) == (esh[i], left[i]) for j in range(i)) for i in range(left.size)],
                      dtype=bool)
     A = (nsh[:, None] == esh[None, :]) & (left[None, :] < k[:, None]) & first[None, :]      # (n_nodes, n_el)
-    return jnp.asarray(A, dtype=jnp.float64) @ jnp.asarray(L, dtype=jnp.float64)
+    if is_traced(L):
+        return jnp.asarray(A, dtype=jnp.float64) @ jnp.asarray(L, dtype=jnp.float64)
+    return host_f64(A.astype(np.float64) @ np.asarray(L, dtype=np.float64))
 
 
 def _mean_area(s):
@@ -122,11 +124,7 @@ def _mean_area(s):
 
 def _stack(vals):
     """Stack scalars (concrete or traced) into a float64 array (n,)."""
-    if not vals:
-        return jnp.zeros((0,))
-    if is_traced(vals):
-        return jnp.stack([jnp.asarray(v, dtype=jnp.float64) for v in vals])
-    return jnp.asarray(np.asarray([np.asarray(v, dtype=np.float64) for v in vals]))
+    return host_f64(list(vals))
 
 
 @pytree_dataclass
@@ -497,10 +495,10 @@ def _build(elements, disks, bearings, nodal, fixed, speed_ratios):
         topo = dataclasses.replace(topo, node_position=tuple(np.asarray(node_positions(topo, shaft.L)).tolist()))
     dp = DiskParams(m=_stack([d.m for d in disks]), Id=_stack([d.Id for d in disks]),
                     Ip=_stack([d.Ip for d in disks]))
-    z4 = jnp.zeros((0, 4, 4))
-    nK = jnp.stack([jnp.asarray(n.K, jnp.float64) for n in nodal]) if nodal else z4
-    nC = jnp.stack([jnp.asarray(n.C, jnp.float64) for n in nodal]) if nodal else z4
-    nM = jnp.stack([jnp.asarray(n.M, jnp.float64) for n in nodal]) if nodal else z4
+    z4 = host_f64(np.zeros((0, 4, 4)))
+    nK = host_f64([n.K for n in nodal]) if nodal else z4
+    nC = host_f64([n.C for n in nodal]) if nodal else z4
+    nM = host_f64([n.M for n in nodal]) if nodal else z4
     return dict(shaft=shaft, disks=dp, bearings=stack_bearings(bearings), supports=stack_supports(supports),
-                nodal_K=nK, nodal_C=nC, nodal_M=nM, speed_ratios=jnp.asarray(speed_ratios, dtype=jnp.float64),
+                nodal_K=nK, nodal_C=nC, nodal_M=nM, speed_ratios=host_f64(speed_ratios),
                 topology=topo, names=Names(tuple(d.name for d in disks), tuple(b.name for b in bearings)))

@@ -15,7 +15,7 @@ import jax.numpy as jnp
 from ..._config import require_x64
 from ..._deprecate import renamed
 from ..._pytree import StaticArray, pytree_dataclass
-from ..._validate import grid
+from ..._validate import grid, host_f64, is_traced
 from ...units import from_rads
 from ._modes import unstable_mask
 from ._sweep import auto_batch, campbell_jit, campbell_refined, n_ritz, resolve_method, result_code, ritz_basis
@@ -199,7 +199,7 @@ def campbell(rotor, speeds, n_modes=12, basis=None, harmonics=None, batch=None, 
     """
     require_x64()
     grid("campbell.speeds", speeds)
-    speeds = jnp.atleast_1d(jnp.asarray(speeds, dtype=float))
+    speeds = jnp.atleast_1d(speeds) if is_traced(speeds) else host_f64(np.atleast_1d(speeds))  # host: no XLA copy
     check_basis("campbell.basis", rotor, basis)
     m = rotor.n_dof if basis is None else basis.shape[1]
     if not 1 <= int(n_modes) <= m:

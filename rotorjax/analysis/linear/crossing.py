@@ -28,6 +28,7 @@ import jax.numpy as jnp
 from ..._config import fast_compile_jit
 from ..._pytree import StaticArray
 from ..._results import RESULTS
+from ..._validate import device_array
 from ...linalg import eigenvalue_slope
 from ._eigen import RESIDUAL_TOL, full_model, refine_pairs
 from ._modes import _RIGID_TOL as RIGID_TOL, _select as select, normalise, whirl_of
@@ -179,14 +180,14 @@ def _crossing_root_jvp(solve, matrix, a, b, k, primals, tangents):
 ROOT_TOL = 1e-8
 
 
-def root_result(s, lam, a, b, k):
+def root_result(s, lam, a, b, k, xp=jnp):
     """:data:`rotorjax.RESULTS` code of a root: ``nonfinite`` or ``max_iterations_reached``
-    (residual above :data:`ROOT_TOL` relative), else ``successful`` (traceable)."""
-    g = a * jnp.real(lam) + b * jnp.imag(lam) - k * s
-    fin = jnp.isfinite(s) & jnp.isfinite(lam)
-    small = jnp.abs(g) <= ROOT_TOL * jnp.maximum(jnp.abs(lam) + jnp.abs(k * s), 1.0)
-    return jnp.where(~fin, RESULTS.nonfinite,
-                     jnp.where(small, RESULTS.successful, RESULTS.max_iterations_reached)).astype(jnp.int32)
+    (residual above :data:`ROOT_TOL` relative), else ``successful`` (traceable; ``xp=np`` for host arrays)."""
+    g = a * xp.real(lam) + b * xp.imag(lam) - k * s
+    fin = xp.isfinite(s) & xp.isfinite(lam)
+    small = xp.abs(g) <= ROOT_TOL * xp.maximum(xp.abs(lam) + xp.abs(k * s), 1.0)
+    return xp.where(~fin, int(RESULTS.nonfinite),
+                    xp.where(small, int(RESULTS.successful), int(RESULTS.max_iterations_reached))).astype(xp.int32)
 
 
 # ----------------------------------------------------------------------------- crossings on a Campbell grid
@@ -310,22 +311,21 @@ def solve_brackets(rotor, res, basis, brackets, a, b, k):
         # a large model (the sweep was refined on the full model): no dense eig in the crossing either
         lam0 = np.asarray(res.eigenvalues)[i, j]
         s, lam, rigid, whirl, resid = refine_full_v(
-            rotor, *(jnp.asarray(pad(v)) for v in (lo, hi, s0, g0, lam0)), jnp.asarray(pad(ref.T).T),
-            jnp.float64(a), jnp.float64(b), jnp.float64(k), StaticArray(ix), StaticArray(iy))
+            rotor, *(device_array(pad(v)) for v in (lo, hi, s0, g0, lam0)), device_array(pad(ref.T).T),
+            np.float64(a), np.float64(b), np.float64(k), StaticArray(ix), StaticArray(iy))
         ok = np.asarray(resid)[:nb] <= RESIDUAL_TOL
         if ok.all():
             return _roots(s, lam, rigid, whirl, j, nb, a, b, k)
-    s, lam, rigid, whirl = refine_v(linear_model(rotor, basis), jnp.asarray(pad(lo)), jnp.asarray(pad(hi)),
-                                    jnp.asarray(pad(s0)), jnp.asarray(pad(g0)), jnp.asarray(pad(ref.T).T),
-                                    jnp.float64(a), jnp.float64(b), jnp.float64(k), n_cand, StaticArray(ix),
-                                    StaticArray(iy))
+    s, lam, rigid, whirl = refine_v(linear_model(rotor, basis), *(device_array(pad(v)) for v in (lo, hi, s0, g0)),
+                                    device_array(pad(ref.T).T), np.float64(a), np.float64(b), np.float64(k), n_cand,
+                                    StaticArray(ix), StaticArray(iy))
     return _roots(s, lam, rigid, whirl, j, nb, a, b, k)
 
 
 def _roots(s, lam, rigid, whirl, j, nb, a, b, k):
     """The first ``nb`` refined roots as numpy arrays, with each root's :func:`root_result` code."""
     s, lam = np.asarray(s)[:nb], np.asarray(lam)[:nb]
-    code = np.asarray(root_result(jnp.asarray(s), jnp.asarray(lam), a, b, k))
+    code = root_result(s, lam, a, b, k, xp=np)      # numpy twin: host arrays, no XLA program
     return s, lam, np.asarray(rigid)[:nb], np.asarray(whirl)[:nb], j, code
 
 
