@@ -89,6 +89,7 @@ def main(argv=None):
     ap.add_argument("--batch", type=int, default=32, help="vmap batch (default 32)")
     ap.add_argument("--n-basis", type=int, default=30, help="undamped modes in the reduced basis (default 30)")
     ap.add_argument("--no-dask", action="store_true")
+    ap.add_argument("--dask-rounds", type=int, default=2, help="interleaved 1-/2-worker rounds (default 2)")
     ap.add_argument("--quick", action="store_true", help="512 samples, 3 ROSS samples, chunks of 128")
     a = ap.parse_args(argv)
     if a.quick:
@@ -126,20 +127,29 @@ def main(argv=None):
     rates = {}
     if not a.no_dask:
         from distributed import Client, LocalCluster
-        for w in (1, 2):
-            with LocalCluster(n_workers=w, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
-                    Client(cl) as client:
-                t0 = time.perf_counter()
-                uq.monte_carlo(fn, DISTRIBUTIONS, a.chunk * w, key, executor=client, **kw)   # compile per worker
-                t_warm = time.perf_counter() - t0
-                t0 = time.perf_counter()
-                rd = uq.monte_carlo(fn, DISTRIBUTIONS, a.n, key, executor=client, **kw)
-                t = time.perf_counter() - t0
-            same = np.array_equal(rd.outputs["wd"], r.outputs["wd"])
-            rates[w] = a.n / t
-            print(f"dask {w} worker(s): warm-up {t_warm:.1f} s; {a.n} samples in {t:.1f} s = {rates[w]:.1f} "
-                  f"samples/s; bit-identical to in-process: {same}", flush=True)
-        print(f"2 workers / 1 worker: {rates[2] / rates[1]:.2f}x (target >= 1.7x)", flush=True)
+        # one cluster of 2 worker processes (one thread each); "1 worker" restricts the tasks to the first
+        # (client.get_executor(workers=...)), so both rates come from the same processes, interleaved over
+        # rounds (the machine's speed drifts), after a warm-up run that compiles the program on both
+        with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+                Client(cl) as client:
+            first = list(client.scheduler_info()["workers"])[0]
+            executors = {1: client.get_executor(workers=[first], allow_other_workers=False), 2: client}
+            t0 = time.perf_counter()
+            uq.monte_carlo(fn, DISTRIBUTIONS, 2 * a.chunk, key, executor=client, **kw)
+            uq.monte_carlo(fn, DISTRIBUTIONS, a.chunk, key, executor=executors[1], **kw)
+            print(f"dask warm-up (compile on both workers): {time.perf_counter() - t0:.1f} s", flush=True)
+            times = {1: [], 2: []}
+            for _ in range(a.dask_rounds):
+                for w in (1, 2):
+                    t0 = time.perf_counter()
+                    rd = uq.monte_carlo(fn, DISTRIBUTIONS, a.n, key, executor=executors[w], **kw)
+                    times[w].append(time.perf_counter() - t0)
+                    same = np.array_equal(rd.outputs["wd"], r.outputs["wd"])
+                    print(f"dask {w} worker(s): {a.n} samples in {times[w][-1]:.1f} s = {a.n / times[w][-1]:.1f} "
+                          f"samples/s; bit-identical to in-process: {same}", flush=True)
+            rates = {w: a.n / min(t) for w, t in times.items()}
+        print(f"2 workers / 1 worker (best of {a.dask_rounds} interleaved rounds): {rates[2] / rates[1]:.2f}x "
+              f"(target >= 1.7x)", flush=True)
 
     exe = ross_python()
     if exe is None or a.ross <= 0:

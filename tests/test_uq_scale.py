@@ -31,7 +31,7 @@ def test_sharded_rotor_modal_bit_identical():
 def test_dask_local_cluster(tmp_path):
     """Two worker processes (one thread each): the same samples and outputs as in-process, bit for bit; a
     worker killed during its first task is replaced and the task retried; the model is serialised once;
-    the workers fill the persistent compilation cache."""
+    the workers fill the persistent compilation cache; a second run reuses each worker's compiled program."""
     distributed = pytest.importorskip("distributed")
     import jax
     import jax.numpy as jnp
@@ -50,7 +50,11 @@ def test_dask_local_cluster(tmp_path):
     model = Model(5.0)
     marker = str(tmp_path / "killed-once")
 
+    traces = tmp_path / "traces"
+
     def fn(p):
+        with open(traces, "a") as f:      # one line per trace, with the worker's pid
+            f.write(f"{os.getpid()}\n")
         if not os.path.exists(marker):    # runs at trace time on a worker: kill that worker once
             open(marker, "w").close()
             os._exit(1)
@@ -75,6 +79,10 @@ def test_dask_local_cluster(tmp_path):
     np.testing.assert_array_equal(res1.outputs, local.outputs)
     assert n_shipped == 1, n_shipped          # 8 chunks, one serialisation of the model (scatter)
     assert cache.is_dir() and any(cache.iterdir())
+    # the second run (same function and distributions) reused each worker's compiled program: no worker
+    # traced fn twice
+    pids = traces.read_text().split()
+    assert len(pids) == len(set(pids)), pids
 
 
 def test_rotor_pickles_for_worker_processes():

@@ -3,11 +3,12 @@
 Any executor works (``ThreadPoolExecutor``; ``ProcessPoolExecutor`` when ``fn`` pickles; Dask's
 ``client.get_executor()`` or a ``dask.distributed.Client`` itself).  With Dask the function and the
 distributions (the nominal model they close over) are scattered to every worker once
-(``client.scatter(..., broadcast=True)``); each task then carries only its chunk of germs (``chunk_size x
+(pickled once, ``client.scatter(..., broadcast=True)``); each task then carries only its chunk of germs (``chunk_size x
 d`` numbers) and returns its outputs.  Dask reschedules the task of a worker that dies, so a run completes
 with every chunk.  Workers compile the chunk program once per process and share a persistent XLA
 compilation cache on disk (``ROTORJAX_CACHE_DIR`` or the driver's ``jax_compilation_cache_dir``), so
-only the first worker on a machine pays the compile time.
+only the first worker on a machine pays the compile time; a worker that ran a payload with the same pickled
+bytes before (a second run of the same function) reuses its compiled program.
 
 Install the cluster engine with ``pip install rotorjax[dask]``; see ``docs/uq.md`` for Slurm
 (``dask-jobqueue``) and multi-GPU nodes.
@@ -15,6 +16,7 @@ Install the cluster engine with ``pip install rotorjax[dask]``; see ``docs/uq.md
 from __future__ import annotations
 
 import concurrent.futures as cf
+import hashlib
 import os
 
 import numpy as np
@@ -39,13 +41,19 @@ def dask_client_of(executor):
 
 
 def enable_compilation_cache(path):
-    """Point JAX's persistent compilation cache at ``path`` (if none is set in this process yet)."""
+    """Point JAX's persistent compilation cache at ``path`` (a worker's own folder, e.g. the one ``import
+    rotorjax`` chose, is replaced: the run's ``cache_dir`` is what all its workers share)."""
     import jax
-    if not path or jax.config.jax_compilation_cache_dir:
+    current = jax.config.jax_compilation_cache_dir
+    if not path or current == path:
         return
     os.makedirs(path, exist_ok=True)
     jax.config.update("jax_compilation_cache_dir", path)
     jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
+    if current:
+        # JAX opened the previous folder on its first compilation: start the cache again on the new one
+        from jax.experimental.compilation_cache import compilation_cache
+        compilation_cache.reset_cache()
 
 
 class _Payload:
@@ -56,12 +64,30 @@ class _Payload:
         self.devices, self.pad_to, self.cache_dir = devices, pad_to, cache_dir
 
 
+#: the payloads a worker has run, by digest of their pickled bytes (the last few): a later run with the same
+#: function and distributions gets back the same objects, so the chunk program compiled for the first run
+#: (cached per function object) is reused instead of traced and compiled again (8 s on the benchmark model)
+_KEPT: dict = {}
+
+
 def _task(payload, xi):
     """One chunk on a worker: ``(params, outputs, codes)`` as numpy arrays."""
     enable_compilation_cache(payload.cache_dir)
     import jax.numpy as jnp
     return evaluate(payload.fn, payload.joint, jnp.asarray(xi), payload.batch_size, payload.has_result,
                     payload.devices, pad_to=payload.pad_to)
+
+
+def _task_pickled(blob, digest, xi):
+    """:func:`_task` of a payload shipped as pickled bytes (Dask): unpickled once per worker and digest."""
+    payload = _KEPT.get(digest)
+    if payload is None:
+        import cloudpickle
+        payload = cloudpickle.loads(blob)
+        if len(_KEPT) >= 4:
+            _KEPT.pop(next(iter(_KEPT)))
+        _KEPT[digest] = payload
+    return _task(payload, xi)
 
 
 def _cache_dir():
@@ -93,8 +119,15 @@ def run_chunks(executor, fn, joint, chunks, batch_size=64, has_result=False, dev
                          f"got {type(executor).__name__}")
     payload = _Payload(fn, joint, batch_size, has_result, devices, pad_to, cache_dir or _cache_dir())
     if client is not None:
-        [payload] = client.scatter([payload], broadcast=True, hash=False)
-    futures = {ex.submit(_task, payload, np.asarray(xi)): i for i, xi in enumerate(chunks)}
+        # pickled once here: the bytes are scattered to every worker, and their digest lets a worker that
+        # ran the same payload before keep its objects (and so its compiled program)
+        import cloudpickle
+        blob = cloudpickle.dumps(payload)
+        digest = hashlib.sha256(blob).hexdigest()
+        [blob] = client.scatter([blob], broadcast=True, hash=False)
+        futures = {ex.submit(_task_pickled, blob, digest, np.asarray(xi)): i for i, xi in enumerate(chunks)}
+    else:
+        futures = {ex.submit(_task, payload, np.asarray(xi)): i for i, xi in enumerate(chunks)}
     parts = [None] * len(chunks)
     for f in cf.as_completed(futures):
         i = futures[f]
