@@ -11,6 +11,14 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 # fusions about 2x faster (rotorjax._config.CPU_COMPILE_OPTIONS); set before JAX starts its backend
 if "xla_cpu_use_fusion_emitters" not in os.environ.get("XLA_FLAGS", ""):
     os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " --xla_cpu_use_fusion_emitters=false").strip()
+# LLVM at -O0 for the suite's programs: XLA's own HLO passes and the floating-point semantics (no fast-math)
+# are unchanged, only the machine-code optimisation is skipped. The suite is compilation-bound: the
+# default-exact and design tests 154 -> 87 s on 2 workers (the compiled code of a large refined Campbell runs
+# about 3x slower, which no test here notices). The library, the CLI and the benchmarks keep XLA's default
+# level; ROTORJAX_TEST_XLA_OPT=default runs the suite at that level too.
+if os.environ.get("ROTORJAX_TEST_XLA_OPT", "0") != "default" \
+        and "xla_backend_optimization_level" not in os.environ.get("XLA_FLAGS", ""):
+    os.environ["XLA_FLAGS"] = (os.environ["XLA_FLAGS"] + " --xla_backend_optimization_level=0").strip()
 
 import jax  # noqa: E402
 
