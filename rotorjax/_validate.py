@@ -31,8 +31,8 @@ import jax
 import jax.numpy as jnp
 from jax.core import Tracer  # type: ignore[attr-defined]
 
-__all__ = ["is_traced", "host_f64", "device_array", "real", "check", "error_if", "finite", "positive", "nonnegative", "check_array",
-           "integer", "show", "grid", "time_grid"]
+__all__ = ["is_traced", "host_f64", "device_array", "real", "check", "error_if", "finite", "positive", "nonnegative",
+           "check_array", "integer", "show", "grid", "time_grid"]
 
 
 def is_traced(x):
@@ -61,7 +61,8 @@ def host_f64(x):
 
 
 def device_array(x):
-    """A concrete (host) array on the device, with its dtype, without the copy program of :func:`host_f64`."""
+    """A concrete (host) array on the device, keeping its dtype (complex, bool, int), with no XLA program
+    (as :func:`host_f64` for float64)."""
     x = np.asarray(x)
     return jnp.asarray(x, dtype=x.dtype)
 
