@@ -96,14 +96,22 @@ CPU_COMPILE_OPTIONS = {"xla_cpu_use_fusion_emitters": False}
 _FLAG = "--xla_cpu_use_fusion_emitters=false"
 
 
-def fast_compile_jit(fun, **jit_kwargs):
+#: added for programs that run once per call and do little work (assembly of the model matrices): LLVM's
+#: machine-code optimisation is skipped, which halves their compile time (the linear model of the 28-DOF
+#: example 0.5 -> 0.2 s) and costs microseconds of run time
+RUN_ONCE_OPTIONS = {"xla_backend_optimization_level": 0}
+
+
+def fast_compile_jit(fun, run_once=False, **jit_kwargs):
     """``jax.jit(fun, **jit_kwargs)`` compiled with :data:`CPU_COMPILE_OPTIONS` when called at top level.
 
     JAX accepts ``compiler_options`` on top-level calls only: a call with traced arguments (inside a user's
     ``jit``, ``grad`` or ``vmap``) or staged into an outer ``jit`` goes to the plain ``jax.jit`` (the outer
-    program's options apply).
+    program's options apply). ``run_once``: a program whose run time does not matter (it runs once per call
+    on small data) also gets :data:`RUN_ONCE_OPTIONS`.
     """
-    top = jax.jit(fun, compiler_options=CPU_COMPILE_OPTIONS, **jit_kwargs)
+    options = {**CPU_COMPILE_OPTIONS, **(RUN_ONCE_OPTIONS if run_once else {})}
+    top = jax.jit(fun, compiler_options=options, **jit_kwargs)
     nested = jax.jit(fun, **jit_kwargs)
 
     def call(*args, **kwargs):

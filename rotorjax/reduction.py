@@ -22,7 +22,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from ._config import require_x64
+from ._config import fast_compile_jit, require_x64
 from .model.assembly import assemble, bearing_port_matrix
 
 __all__ = ["guyan", "modal_basis",
@@ -106,7 +106,9 @@ def modal_basis(rotor, n_basis, speed=0.0, attachment=True, shift=None):
     return basis_stage2(rotor, jnp.asarray(speed, dtype=float), Phi, S, g, U, jnp.asarray(np.nonzero(keep)[0]))
 
 
-@functools.partial(jax.jit, static_argnums=2)
+# the two stages run once per basis (assembly, a symmetric eig, a few solves: LAPACK-bound): compiled with
+# rotorjax._config.RUN_ONCE_OPTIONS at top level
+@functools.partial(fast_compile_jit, run_once=True, static_argnums=2)
 def basis_stage1(rotor, speed, n_basis, P, shift):
     """First stage of :func:`modal_basis` (internal): the ``n_basis`` lowest undamped modes ``Phi`` at
     ``speed`` and the static shapes ``S`` of the load patterns ``P`` (rows) made M-orthogonal to them, with
@@ -133,7 +135,7 @@ def basis_stage1(rotor, speed, n_basis, P, shift):
     return Phi, S, g / size, U, ok
 
 
-@jax.jit
+@functools.partial(fast_compile_jit, run_once=True)
 def basis_stage2(rotor, speed, Phi, S, g, U, keep):
     """Second stage of :func:`modal_basis` (internal): the basis ``[Phi, S U_keep]`` with the kept static
     directions ``keep`` (indices into ``g``) scaled and mass-orthonormalised."""

@@ -224,7 +224,7 @@ def _assemble(rotor, speed):
                   speed=speed)
 
 
-_assemble_jit = fast_compile_jit(_assemble)
+_assemble_jit = fast_compile_jit(_assemble, run_once=True)
 
 
 def assemble(rotor: "Rotor", speed: float | jax.Array = 0.0) -> System:

@@ -96,7 +96,7 @@ def _linear_model_impl(rotor, basis):
                        T=T, n_full=rotor.n_dof), jnp.diagonal(M)
 
 
-_linear_model_jit = fast_compile_jit(_linear_model_impl)
+_linear_model_jit = fast_compile_jit(_linear_model_impl, run_once=True)
 
 
 def require_mass(rotor, basis=None, mass=True):

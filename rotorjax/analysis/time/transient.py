@@ -154,7 +154,7 @@ def _result_code(status, inaccurate):
 # 40-element SFD benchmark rotor 2x less compile time
 _plant_jit = fast_compile_jit(lambda rotor, unbalance, gvec, loads, basis, U_key, base=None: _plant(
                          rotor, unbalance, gvec, loads, basis, U_key.a, base),
-                            static_argnames=("U_key",))
+                            static_argnames=("U_key",), run_once=True)
 
 
 def _system(pl, bearings, elements, prof, unbalance, basis, q0, v0, th0, t0, dt_out, beta, gamma, newton_tol,
