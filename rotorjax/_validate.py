@@ -31,7 +31,7 @@ import jax
 import jax.numpy as jnp
 from jax.core import Tracer  # type: ignore[attr-defined]
 
-__all__ = ["is_traced", "host_f64", "device_array", "real", "check", "error_if", "finite", "positive", "nonnegative",
+__all__ = ["is_traced", "host_f64", "real", "check", "error_if", "finite", "positive", "nonnegative",
            "check_array", "integer", "show", "grid", "time_grid"]
 
 
@@ -58,13 +58,6 @@ def host_f64(x):
     if isinstance(x, (list, tuple)):    # concrete jax arrays among them are copied to the host
         x = [np.asarray(v, dtype=np.float64) for v in x]
     return jnp.asarray(np.asarray(x, dtype=np.float64), dtype=jnp.float64)
-
-
-def device_array(x):
-    """A concrete (host) array on the device, keeping its dtype (complex, bool, int), with no XLA program
-    (as :func:`host_f64` for float64)."""
-    x = np.asarray(x)
-    return jnp.asarray(x, dtype=x.dtype)
 
 
 def show(value):

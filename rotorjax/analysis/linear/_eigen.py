@@ -153,11 +153,7 @@ def _newton(M, D, K, lam, x, lay, steps):
         Tp = 2.0 * lam * M + D
         u = _blocktri.solve_once(_unflat(T, lay), _mv(Tp.astype(complex), x, lay), lay)
         s = jnp.vdot(c, u)
-        lam1, x1 = lam - 1.0 / s, u / s
-        # T(lam) exactly singular (a rigid-body mode at lam = 0 of a free-free rotor): lam is an eigenvalue
-        # to working precision and inverse iteration's step is infinite; keep the converged iterate
-        ok = jnp.isfinite(lam1) & jnp.all(jnp.isfinite(x1))
-        return jnp.where(ok, lam1, lam), jnp.where(ok, x1, x)
+        return lam - 1.0 / s, u / s
 
     lam, x = jax.lax.fori_loop(0, steps, body, (lam, x))
     return lam, x, c

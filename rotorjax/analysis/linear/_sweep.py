@@ -90,13 +90,14 @@ def _refined_impl(rotor, speeds, lam0, x0, ix, iy, steps):
     # rigid-body modes: |lambda| below the tolerance of modal_core, relative to sqrt(max |M^-1 K|) ~ w_max
     scale = jnp.sqrt(jnp.max(jnp.abs(jax.lax.stop_gradient(lam0)), axis=1, keepdims=True)
                      * jnp.max(jnp.abs(jax.lax.stop_gradient(lam0))))
-    rigid = jnp.abs(lam) < 1e-6 * scale
+    rigid_tol = 1e-6 * scale
+    rigid = jnp.abs(lam) < rigid_tol
     wd, wn, zeta, ld = modal_quantities(lam, rigid)
     # a pair that left its start (converged to another mode) counts as not converged
     # (a rigid-body start that stayed rigid has not: lambda ~ 0 of a free-free rotor is defective, and its
     # refined value wanders within the rigid tolerance with a backward error at round-off)
     far = jnp.abs(lam - lam0) > _START_TOL * jnp.maximum(jnp.abs(lam0), 1e-300)
-    far &= ~(rigid & (jnp.abs(lam0) < 1e-6 * scale))
+    far &= ~(rigid & (jnp.abs(lam0) < rigid_tol))
     res = jnp.where(far | ~jnp.isfinite(res), jnp.inf, res)
     return dict(eigenvalues=lam, wd=wd, wn=wn, damping_ratio=zeta, log_dec=ld, whirl=whirl, whirl_ratio=ratio,
                 modes=q, residual=res)

@@ -25,7 +25,6 @@ import jax.numpy as jnp
 
 from ..._config import require_x64
 from ..._excitation import excitation_label, excitations
-from ..._validate import device_array
 from ..._whirl import WHIRL_NAMES
 from .crossing import brackets, check_same_rotor, solve_brackets
 from ._modes import modal_quantities
@@ -150,7 +149,7 @@ def critical_speeds(rotor, campbell_result, harmonics=(1,), basis=None, whirl="a
         if r is None:
             continue
         s, lam, rigid, wh, j, code = r
-        wdv, _, zeta, ld = (np.asarray(x) for x in _quantities(device_array(lam), device_array(rigid)))
+        wdv, _, zeta, ld = (np.asarray(x) for x in _quantities(lam, rigid))
         for n in range(len(s)):
             if whirl == "excitation" and int(wh[n]) * direction < 0:
                 continue

@@ -28,7 +28,6 @@ import jax.numpy as jnp
 from ..._config import fast_compile_jit
 from ..._pytree import StaticArray
 from ..._results import RESULTS
-from ..._validate import device_array
 from ...linalg import eigenvalue_slope
 from ._eigen import RESIDUAL_TOL, full_model, refine_pairs
 from ._modes import _RIGID_TOL as RIGID_TOL, _select as select, normalise, whirl_of
@@ -311,14 +310,15 @@ def solve_brackets(rotor, res, basis, brackets, a, b, k):
         # a large model (the sweep was refined on the full model): no dense eig in the crossing either
         lam0 = np.asarray(res.eigenvalues)[i, j]
         s, lam, rigid, whirl, resid = refine_full_v(
-            rotor, *(device_array(pad(v)) for v in (lo, hi, s0, g0, lam0)), device_array(pad(ref.T).T),
+            rotor, *(pad(v) for v in (lo, hi, s0, g0, lam0)), pad(ref.T).T,
             np.float64(a), np.float64(b), np.float64(k), StaticArray(ix), StaticArray(iy))
         ok = np.asarray(resid)[:nb] <= RESIDUAL_TOL
         if ok.all():
             return _roots(s, lam, rigid, whirl, j, nb, a, b, k)
-    s, lam, rigid, whirl = refine_v(linear_model(rotor, basis), *(device_array(pad(v)) for v in (lo, hi, s0, g0)),
-                                    device_array(pad(ref.T).T), np.float64(a), np.float64(b), np.float64(k), n_cand,
-                                    StaticArray(ix), StaticArray(iy))
+    # host (numpy) arguments: a jit takes them as they are (jnp.asarray would compile a copy per shape)
+    s, lam, rigid, whirl = refine_v(linear_model(rotor, basis), *(pad(v) for v in (lo, hi, s0, g0)), pad(ref.T).T,
+                                    np.float64(a), np.float64(b), np.float64(k), n_cand, StaticArray(ix),
+                                    StaticArray(iy))
     return _roots(s, lam, rigid, whirl, j, nb, a, b, k)
 
 
