@@ -92,7 +92,14 @@ enable_compilation_cache()
 #: elements, Newton iterations, mode tracking) several times slower than the classic emitters, with no gain in
 #: run time for kernels this small. Measured on the 2-core machine (loaded, interleaved runs): first transient of
 #: the 40-element SFD benchmark rotor 55 -> 28 s, the README main job 109 -> 67 s and 83 -> 50 s.
-CPU_COMPILE_OPTIONS = {"xla_cpu_use_fusion_emitters": False}
+#: LLVM's optimisation level 1 instead of XLA's default 3: the programs' run time is LAPACK (eig, LU), banded
+#: solves and scans whose loop bodies O3 does not speed up, while its machine-code passes are a third of the
+#: compile. Measured on the quiet 2-core machine, first call compile at level 3 -> 1: the 28-DOF Campbell
+#: 1.38 -> 0.79 s and its critical speeds 0.73 -> 0.43 s, unbalance response 0.93 -> 0.65 s; 100 elements
+#: Campbell 4.9 -> 3.6 s. Run time unchanged within the noise (28 DOF 1.06 -> 0.99 ms/speed; 100 elements
+#: 6.0 -> 5.7 ms/speed; a 5,000-step Newmark transient 0.170 -> 0.184 s full, 0.090 -> 0.087 s reduced).
+#: Floating-point semantics are unchanged (no fast-math at any level); dense-path results are bitwise equal.
+CPU_COMPILE_OPTIONS = {"xla_cpu_use_fusion_emitters": False, "xla_backend_optimization_level": 1}
 _FLAG = "--xla_cpu_use_fusion_emitters=false"
 
 
@@ -108,9 +115,12 @@ def fast_compile_jit(fun, run_once=False, **jit_kwargs):
     JAX accepts ``compiler_options`` on top-level calls only: a call with traced arguments (inside a user's
     ``jit``, ``grad`` or ``vmap``) or staged into an outer ``jit`` goes to the plain ``jax.jit`` (the outer
     program's options apply). ``run_once``: a program whose run time does not matter (it runs once per call
-    on small data) also gets :data:`RUN_ONCE_OPTIONS`.
+    on small data) also gets :data:`RUN_ONCE_OPTIONS`. An option that ``$XLA_FLAGS`` names (read when the
+    function is wrapped, i.e. at import) is left to the flag: ``--xla_backend_optimization_level=3`` restores
+    XLA's default level for every program.
     """
-    options = {**CPU_COMPILE_OPTIONS, **(RUN_ONCE_OPTIONS if run_once else {})}
+    options = {k: v for k, v in {**CPU_COMPILE_OPTIONS, **(RUN_ONCE_OPTIONS if run_once else {})}.items()
+               if k not in os.environ.get("XLA_FLAGS", "")}
     top = jax.jit(fun, compiler_options=options, **jit_kwargs)
     nested = jax.jit(fun, **jit_kwargs)
 
@@ -129,6 +139,7 @@ def fast_compile_jit(fun, run_once=False, **jit_kwargs):
     call.__wrapped__ = fun
     call.__doc__ = fun.__doc__
     call._cache_size = lambda: top._cache_size() + nested._cache_size()  # type: ignore[attr-defined]  (tests)
+    call.compiler_options = options  # type: ignore[attr-defined]
     return call
 
 

@@ -91,3 +91,28 @@ def test_batched_lapack_in_a_gradient_program_does_not_deadlock():
     before, after = out.stdout.split("POOL_OK")[1].split()
     assert before == after == str(len(os.sched_getaffinity(0)))
     assert _config.avoid_lapack_pool_deadlock() is False          # installed once, backend running: no-op
+
+
+def test_fast_compile_jit_options_and_results(monkeypatch):
+    """The options of a top-level call; an option ``$XLA_FLAGS`` names is left to the flag; the results equal
+    plain ``jax.jit`` at top level, inside an outer ``jit`` and under ``grad``."""
+    import jax.numpy as jnp
+
+    def f(x):
+        return jnp.sin(x) * jnp.sum(x ** 2)
+
+    monkeypatch.setenv("XLA_FLAGS", "--xla_cpu_use_fusion_emitters=false")
+    g = _config.fast_compile_jit(f)
+    assert g.compiler_options == {"xla_backend_optimization_level": 1}
+    assert _config.fast_compile_jit(f, run_once=True).compiler_options == {"xla_backend_optimization_level": 0}
+    monkeypatch.setenv("XLA_FLAGS", "")
+    assert _config.fast_compile_jit(f).compiler_options == _config.CPU_COMPILE_OPTIONS
+    monkeypatch.setenv("XLA_FLAGS", "--xla_backend_optimization_level=3 --xla_cpu_use_fusion_emitters=true")
+    assert _config.fast_compile_jit(f, run_once=True).compiler_options == {}
+
+    x = jnp.linspace(0.1, 1.0, 7)
+    ref = jax.jit(f)(x)
+    # LLVM's level may change the machine code of sin (vectorised or not): round-off, not bitwise
+    assert jnp.allclose(g(x), ref, rtol=1e-15, atol=0)
+    assert jnp.allclose(jax.jit(lambda v: g(v))(x), ref, rtol=1e-15, atol=0)
+    assert jnp.allclose(jax.grad(lambda v: g(v).sum())(x), jax.grad(lambda v: f(v).sum())(x), rtol=1e-14)
