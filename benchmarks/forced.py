@@ -111,7 +111,12 @@ def backward_error(rotor, speeds, X, f0):
     for W, x in zip(speeds, np.asarray(X)):
         D, b = K - W * W * M + 1j * W * (C + W * G), W * W * f0
         r = np.linalg.norm(D @ x - b, np.inf)
-        worst = max(worst, r / (np.linalg.norm(D, np.inf) * np.linalg.norm(x, np.inf) + np.linalg.norm(b, np.inf)))
+        scale = np.linalg.norm(D, np.inf) * np.linalg.norm(x, np.inf) + np.linalg.norm(b, np.inf)
+        if scale == 0.0:          # at rest: no unbalance force, no response (r = 0 exactly)
+            if r != 0.0:
+                return float("inf")
+            continue
+        worst = max(worst, r / scale)
     return float(worst)
 
 

@@ -239,17 +239,23 @@ refine_v = fast_compile_jit(refine_all, static_argnums=(9, 10, 11))
 _FULL_STEPS = 3      # eigenpair Newton steps per crossing iterate on the full model (warm start: quadratic)
 
 
+@jax.jit
+def _full_pair(fm, s, lam, x):
+    """One pair refined at speed ``s`` from ``(lam, x)`` and its speed derivative ``d lambda / d Omega``. A jit
+    of its own: the Newton loop and the final evaluation of :func:`refine_full` share one traced program
+    (tracing it twice cost 0.8 s of the first 50-element ``critical_speeds``)."""
+    f = lambda t: refine_pairs(fm, t, lam[None], x[:, None], steps=_FULL_STEPS)
+    (l, v, r), (dl, _, _) = jax.jvp(f, (s,), (jnp.ones_like(s),))
+    return l[0], v[:, 0], r[0], dl[0]
+
+
 def refine_full(fm, lo, hi, s0, g_lo, lam0, x0, a, b, k, ix, iy):
     """The crossing on the full model of a large rotor, no dense eig: each iterate's eigenpair is refined by
     Newton's method on the banded quadratic eigenproblem (:func:`rotorjax.analysis.linear._eigen.refine_pairs`,
     warm-started from the previous iterate's pair), and ``d lambda / d Omega`` is that pair's implicit
     derivative (left eigenvector, Andrew, Chu & Lancaster 1993 eq. 2.4). Same safeguarded Newton as
     :func:`refine`; returns ``s, lam, rigid, whirl, residual``."""
-
-    def pair(s, lam, x):
-        f = lambda t: refine_pairs(fm, t, lam[None], x[:, None], steps=_FULL_STEPS)
-        (l, v, r), (dl, _, _) = jax.jvp(f, (s,), (jnp.ones_like(s),))
-        return l[0], v[:, 0], r[0], dl[0]
+    pair = functools.partial(_full_pair, fm)
 
     def evaluate(s, aux):
         lam, x, _, dlam = pair(s, *aux)
