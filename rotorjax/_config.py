@@ -97,8 +97,11 @@ enable_compilation_cache()
 #: compile. Measured on the quiet 2-core machine, first call compile at level 3 -> 1: the 28-DOF Campbell
 #: 1.38 -> 0.79 s and its critical speeds 0.73 -> 0.43 s, unbalance response 0.93 -> 0.65 s; 100 elements
 #: Campbell 4.9 -> 3.6 s. Run time unchanged within the noise (28 DOF 1.06 -> 0.99 ms/speed; 100 elements
-#: 6.0 -> 5.7 ms/speed; a 5,000-step Newmark transient 0.170 -> 0.184 s full, 0.090 -> 0.087 s reduced).
-#: Floating-point semantics are unchanged (no fast-math at any level); dense-path results are bitwise equal.
+#: 6.0 -> 5.7 ms/speed; a 5,000-step Newmark transient 0.170 -> 0.184 s full, 0.090 -> 0.087 s reduced),
+#: except the 50-element unbalance response, 0.18 -> 0.20-0.22 ms/speed in two runs (100 elements unchanged).
+#: No fast-math at any level: results agree to round-off (the benchmark rotors' dense-path Campbell, unbalance
+#: response and critical speeds were bitwise equal, the refined 50-element Campbell within 7.5e-11 relative,
+#: under its 1e-9 agreement with dense eig; an elementwise sin may differ in its last bits).
 CPU_COMPILE_OPTIONS = {"xla_cpu_use_fusion_emitters": False, "xla_backend_optimization_level": 1}
 _FLAG = "--xla_cpu_use_fusion_emitters=false"
 

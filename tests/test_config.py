@@ -113,6 +113,6 @@ def test_fast_compile_jit_options_and_results(monkeypatch):
     x = jnp.linspace(0.1, 1.0, 7)
     ref = jax.jit(f)(x)
     # LLVM's level may change the machine code of sin (vectorised or not): round-off, not bitwise
-    assert jnp.allclose(g(x), ref, rtol=1e-15, atol=0)
-    assert jnp.allclose(jax.jit(lambda v: g(v))(x), ref, rtol=1e-15, atol=0)
+    assert jnp.allclose(g(x), ref, rtol=1e-14, atol=0)
+    assert jnp.allclose(jax.jit(lambda v: g(v))(x), ref, rtol=1e-14, atol=0)
     assert jnp.allclose(jax.grad(lambda v: g(v).sum())(x), jax.grad(lambda v: f(v).sum())(x), rtol=1e-14)
