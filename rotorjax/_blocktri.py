@@ -225,7 +225,6 @@ def solve_once(blocks, rhs, lay, pivot=False):
     r = _to_bvec(rhs.astype(jnp.result_type(D.dtype, rhs.dtype)), lay)
     if lay.nb == 1:
         return _from_bvec(_mm(inv(D[0]), r[0])[None], lay)
-    S0i = inv(D[0])
 
     def fwd(carry, inp):
         Wp, zp = carry
@@ -235,13 +234,16 @@ def solve_once(blocks, rhs, lay, pivot=False):
         W = _mm(Si, Uk)
         return (W, z), (W, z)
 
-    Upad = jnp.concatenate([U[1:], jnp.zeros_like(U[:1])])
-    W0, z0 = _mm(S0i, U[0]), _mm(S0i, r[0])
-    _, (Ws, zs) = jax.lax.scan(fwd, (W0, z0), (D[1:], L, Upad, r[1:]))
-    W = jnp.concatenate([W0[None], Ws[:-1]])
-    z = jnp.concatenate([z0[None], zs])
+    # every block in the one scan (L_{-1} = 0, U_{N-1} = 0): the unrolled inverse is traced once, not twice
+    Lpad, Upad = _shifted(L, U)
+    dt = jnp.result_type(D, L, U, r)
+    _, (Ws, z) = jax.lax.scan(fwd, (jnp.zeros(D.shape[1:], dt), jnp.zeros(r.shape[1:], dt)), (D, Lpad, Upad, r))
+    return _back_substitute(Ws[:-1], z, lay)
 
-    return _back_substitute(W, z, lay)
+
+def _shifted(L, U):
+    """``(L_{k-1}, U_k)`` for every block row ``k``: a zero block before ``L`` and after ``U``."""
+    return jnp.concatenate([jnp.zeros_like(L[:1]), L]), jnp.concatenate([U, jnp.zeros_like(U[:1])])
 
 
 def factor(blocks):
@@ -251,18 +253,18 @@ def factor(blocks):
     sub-diagonal blocks. A singular ``S_k`` gives non-finite entries (check the solution).
     """
     D, L, U = blocks
-    S0i = _inv_small(D[0])
     if D.shape[0] == 1:
-        return S0i[None], U, L
+        return _inv_small(D[0])[None], U, L
 
     def step(Wprev, inp):
-        Dk, Lk, Uk = inp                         # D_k, L_{k-1}, U_k (U_k of the last block: zeros)
+        Dk, Lk, Uk = inp                         # D_k, L_{k-1}, U_k (L_{-1}, U_{N-1}: zeros)
         Si = _inv_small(Dk - _mm(Lk, Wprev))
-        return _mm(Si, Uk), (Si, _mm(Si, Uk))
+        W = _mm(Si, Uk)
+        return W, (Si, W)
 
-    Upad = jnp.concatenate([U[1:], jnp.zeros_like(U[:1])])
-    _, (Sis, Ws) = jax.lax.scan(step, _mm(S0i, U[0]), (D[1:], L, Upad))
-    return jnp.concatenate([S0i[None], Sis]), jnp.concatenate([(_mm(S0i, U[0]))[None], Ws[:-1]]), L
+    Lpad, Upad = _shifted(L, U)
+    _, (Sis, Ws) = jax.lax.scan(step, jnp.zeros(D.shape[1:], jnp.result_type(D, L, U)), (D, Lpad, Upad))
+    return Sis, Ws[:-1], L
 
 
 def _back_substitute(W, z, lay):
@@ -289,8 +291,6 @@ def solve(fac, rhs, lay):
         zk = _mm(Sik, rk - _mm(Lk, prev))
         return zk, zk
 
-    z0 = _mm(Sinv[0], r[0])
-    _, zs = jax.lax.scan(fwd, z0, (Sinv[1:], L, r[1:]))
-    z = jnp.concatenate([z0[None], zs])
-
+    Lpad = jnp.concatenate([jnp.zeros_like(L[:1]), L])
+    _, z = jax.lax.scan(fwd, jnp.zeros(r.shape[1:], jnp.result_type(r, L)), (Sinv, Lpad, r))
     return _back_substitute(W, z, lay)

@@ -13,7 +13,7 @@ ROOT = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
 # families are layers of their own: linear (frequency domain) -> time (time domain, which uses the unbalance
 # and the state space of linear) -> base (moving base, which runs transients and Campbell diagrams).
 LAYERS = [
-    ("ground floor", ("_config", "_pytree", "_validate", "_limits", "_results", "_banded", "_blocktri",
+    ("ground floor", ("_config", "_pytree", "_validate", "_limits", "_results", "_banded", "_blocktri", "_extended",
                       "_excitation", "_whirl", "_deprecate", "_autodiff", "units", "linalg", "progress")),
     ("model", ("model",)),
     ("forces, reduction", ("forces", "reduction")),

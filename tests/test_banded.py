@@ -138,3 +138,50 @@ def test_banded_flags_singular_point_and_gradient_equals_dense():
     g_band = jax.grad(amp)(1e7, "auto")
     g_dense = jax.grad(amp)(1e7, "dense")
     assert abs(g_band - g_dense) <= 1e-8 * abs(g_dense)
+
+
+@pytest.mark.parametrize("level", [0, 1, 3])
+def test_extended_residual_is_correctly_rounded(level):
+    """rotorjax._extended.residual against exact rational arithmetic, at LLVM levels 0, 1 (the library's) and 3
+    (a contracted FMA broke Dekker's product at levels >= 1 before the split-product form)."""
+    from fractions import Fraction as F
+    from rotorjax import _extended
+    rng = np.random.default_rng(7)
+    n, k = 6, 2
+    A = rng.normal(size=(n, n)) + 1j * rng.normal(size=(n, n))
+    y = rng.normal(size=(n, k)) + 1j * rng.normal(size=(n, k))
+    b = (A @ y) * (1 + 1e-13)                         # the residual cancels 13 digits
+    Y = np.broadcast_to(y[None], (n, n, k))
+    r = np.asarray(jax.jit(_extended.residual, compiler_options={"xla_backend_optimization_level": level})(A, Y, b))
+
+    def exact(i, c):
+        re, im = F(b[i, c].real), F(b[i, c].imag)
+        for j in range(n):
+            a, x = A[i, j], y[j, c]
+            re -= F(a.real) * F(x.real) - F(a.imag) * F(x.imag)
+            im -= F(a.real) * F(x.imag) + F(a.imag) * F(x.real)
+        return complex(float(re), float(im))
+
+    ref = np.array([[exact(i, c) for c in range(k)] for i in range(n)])
+    assert np.max(np.abs(r - ref)) <= 4e-16 * np.max(np.abs(ref))
+    plain = b - A @ y                                 # working precision: wrong in the leading digits
+    assert np.max(np.abs(plain - ref)) > 1e-3 * np.max(np.abs(ref))
+
+
+def test_banded_and_dense_agree_to_round_off_through_a_lightly_damped_resonance():
+    """Refinement with double-double residuals: both LUs return the solution of the same equilibrated matrix
+    to round-off, where unrefined they differ by about cond * eps (here above 1e-10)."""
+    steel = STEEL
+    els = [rj.ShaftElement(L=0.05, outer_diameter=0.05, material=steel) for _ in range(20)]
+    rotor = rj.Rotor(els, disks=[rj.Disk(node=10, m=20.0, Ip=0.2, Id=0.1)],
+                     bearings=[rj.Bearing(node=0, kxx=2e6, kyy=2e6, cxx=5.0, cyy=5.0),
+                               rj.Bearing(node=20, kxx=2e6, kyy=2e6, cxx=5.0, cyy=5.0)])
+    assert band_structure(rotor.topology) is not None
+    crit = rj.critical_speeds(rotor, rj.campbell(rotor, np.linspace(0.0, 1000.0, 41), n_modes=4))[0].speed
+    speeds = crit * (1 + np.linspace(-2e-3, 2e-3, 41))
+    unb = [Unbalance(node=10, amount=1e-4, phase=0.0)]
+    a = unbalance_response(rotor, speeds, unb)
+    b = unbalance_response(rotor, speeds, unb, method="dense")
+    assert np.finfo(float).eps / float(np.min(np.asarray(a.rcond))) > 1e-10        # ill-conditioned enough
+    ref = np.asarray(b.response)
+    assert np.max(np.abs(np.asarray(a.response) - ref)) <= 1e-13 * np.max(np.abs(ref))

@@ -3,7 +3,11 @@
 ``D = K(W) - w^2 M + i w (C(W) + W G)`` (hydropower thesis 2022 eq. 6-10 in second-order form).  Each point is
 equilibrated (``D -> S D S``, ``S = diag(|K| + w^2 |M| + w |C|)^{-1/2}``), LU-factorised once and its
 1-norm reciprocal condition number estimated from the same factors with one extra right-hand side
-(Dixon 1983: ``||A^-1||_1 >= ||A^-1 r||_1 / ||r||_1`` for a fixed random unimodular ``r``).
+(Dixon 1983: ``||A^-1||_1 >= ||A^-1 r||_1 / ||r||_1`` for a fixed random unimodular ``r``). The solution
+is refined once with the residual accumulated in double-double (:mod:`rotorjax._extended`; Higham 2002,
+Theorem 12.1): it is then the solution of the equilibrated matrix to round-off rather than to
+``cond * eps``, so the banded and the dense factorisation agree to about 1e-16 even at a lightly damped
+resonance (1e-9 unrefined; measured on the 50- and 100-element benchmark rotors, ``benchmarks/forced.py``).
 
 Two factorisations, chosen per topology:
 
@@ -23,7 +27,7 @@ import numpy as np
 import jax
 import jax.numpy as jnp
 
-from ... import _banded
+from ... import _banded, _extended
 from ...model.assembly import port_bearing_blocks, index_maps, bearing_port_matrix
 from .state_space import reduced_parts
 
@@ -153,9 +157,22 @@ def _point_dense(parts, Kb, Cb, Zb, W, w, B):
         Zs = ss[np.where(r >= 0, r, n)] * ss[np.where(c >= 0, c, n)] * Zb
         Ds = Ds.at[r[mask], c[mask]].add(Zs[mask])
     lu = jax.scipy.linalg.lu_factor(Ds)
-    Y = jax.scipy.linalg.lu_solve(lu, jnp.concatenate([s[:, None] * B, jnp.asarray(_probe(n))[:, None]], axis=1))
+    solve = lambda R: jax.scipy.linalg.lu_solve(lu, R)
+    rhs = s[:, None] * B
+    Y = solve(jnp.concatenate([rhs, jnp.asarray(_probe(n))[:, None]], axis=1))
     anorm = jnp.max(jnp.sum(jnp.abs(jax.lax.stop_gradient(Ds)), axis=0))
-    return s[:, None] * Y[:, :-1], _rcond(anorm, Y[:, -1])
+    X = _refine(solve, Ds, lambda Z: jnp.broadcast_to(Z[None], (n,) + Z.shape), rhs, Y[:, :-1])
+    return s[:, None] * X, _rcond(anorm, Y[:, -1])
+
+
+def _refine(solve, A, gather, rhs, Y):
+    """One step of iterative refinement with the residual in double-double (:mod:`rotorjax._extended`): the
+    solution of the (equilibrated) matrix to about ``eps`` instead of ``cond eps``, so that the banded and the
+    dense LU agree to round-off (Higham 2002, Theorem 12.1). ``gather(Y)``: ``(n, w, k)``, the entry of ``Y``
+    each stored entry of ``A`` multiplies. The correction is not differentiated: it changes the solution by
+    about ``cond eps``, the derivative of the LU solve stands."""
+    A, Y0 = jax.lax.stop_gradient(A), jax.lax.stop_gradient(Y)
+    return Y + jax.lax.stop_gradient(solve(_extended.residual(A, gather(Y0), jax.lax.stop_gradient(rhs))))
 
 
 def _point_banded(parts, Kb, Cb, Zb, W, w, B):
@@ -180,9 +197,12 @@ def _point_banded(parts, Kb, Cb, Zb, W, w, B):
         Ds = Ds.at[rr, jj].add(s[r[m]] * s[c[m]] * Zb[m])
     factors = _banded.lu_factor(Ds, kl, ku)
     rhs = jnp.concatenate([(s[:, None] * B[perm]), jnp.asarray(_probe(n))[:, None]], axis=1)
-    Y = _banded.lu_solve(factors, rhs, kl, ku)
+    solve = lambda R: _banded.lu_solve(factors, R, kl, ku)
+    Y = solve(rhs)
     anorm = jnp.max(_banded.column_abs_sums(jax.lax.stop_gradient(Ds), kl, ku))
-    X = (s[:, None] * Y[:, :-1])[inv]
+    cidx, okc = np.where(ok, col, 0), ok[:, :, None]
+    Yr = _refine(solve, Ds, lambda Z: jnp.where(okc, Z[cidx], 0.0), rhs[:, :-1], Y[:, :-1])
+    X = (s[:, None] * Yr)[inv]
     return X, _rcond(anorm, Y[:, -1])
 
 
