@@ -60,8 +60,9 @@ def residual(A, Y, b):
     ----------
     A : (n, w) complex or real
         The matrix by rows in any row-term layout: a dense matrix (``w = n``) or band storage.
-    Y : (n, w, k)
-        The solution entry each term multiplies (gathered by the caller; zero where ``A`` has no entry).
+    Y : (n, w, k) or (w, k)
+        The solution entry each term multiplies (gathered by the caller; zero where ``A`` has no entry), or,
+        for a dense ``A``, the solution itself (term ``j`` of every row multiplies ``Y[j]``).
     b : (n, k)
         Right-hand sides.
 
@@ -82,14 +83,15 @@ def residual(A, Y, b):
 
     def column(carry, x):      # one stored column of A (a scan: measured faster than a pairwise tree)
         re, im = carry
-        arj, aij, yrj, yij = x                               # (n,), (n,), (n, k), (n, k)
+        arj, aij, yrj, yij = x                               # (n,), (n,), (n, k) or (k,)
         re = add(add(re, -arj[:, None], yrj), aij[:, None], yij)          # - (ar yr - ai yi)
         im = add(add(im, -arj[:, None], yij), -aij[:, None], yrj)         # - (ar yi + ai yr)
         return (re, im), None
 
     zero = jnp.zeros(b.shape, jnp.real(b).dtype)
     start = ((jnp.real(b), zero), (jnp.imag(b) if cplx else zero, zero))
-    xs = (ar.T, ai.T, jnp.moveaxis(yr, 1, 0), jnp.moveaxis(yi, 1, 0))
+    cols = (lambda v: v) if Y.ndim == 2 else (lambda v: jnp.moveaxis(v, 1, 0))   # (w, k) rows share Y[j]
+    xs = (ar.T, ai.T, cols(yr), cols(yi))
     (re, im), _ = jax.lax.scan(column, start, xs)
     r_re = re[0] + re[1]
     return r_re + 1j * (im[0] + im[1]) if cplx else r_re
