@@ -10,8 +10,8 @@ of the same matrix to round-off.
 The residual is built from exact products and sums of float64 numbers (error-free transformations):
 Dekker's 1971 split product (the split made by masking bits) and Knuth's 1969 two-sum, accumulated as a
 double-double (Ogita, Rump & Oishi 2005, Algorithm 4.3 "Dot2"), written so that an FMA the compiler
-contracts a product into cannot change a result. The products
-must not overflow (``|a| < 2^996``), which holds for equilibrated matrices.
+contracts a product into cannot change a result. The products must stay finite, which holds for
+equilibrated matrices.
 """
 from __future__ import annotations
 

@@ -164,6 +164,9 @@ def test_extended_residual_is_correctly_rounded(level):
 
     ref = np.array([[exact(i, c) for c in range(k)] for i in range(n)])
     assert np.max(np.abs(r - ref)) <= 4e-16 * np.max(np.abs(ref))
+    # the dense form: term j of every row multiplies y[j]
+    r2 = np.asarray(jax.jit(_extended.residual, compiler_options={"xla_backend_optimization_level": level})(A, y, b))
+    np.testing.assert_array_equal(r2, r)
     plain = b - A @ y                                 # working precision: wrong in the leading digits
     assert np.max(np.abs(plain - ref)) > 1e-3 * np.max(np.abs(ref))
 

@@ -4,10 +4,11 @@
 equilibrated (``D -> S D S``, ``S = diag(|K| + w^2 |M| + w |C|)^{-1/2}``), LU-factorised once and its
 1-norm reciprocal condition number estimated from the same factors with one extra right-hand side
 (Dixon 1983: ``||A^-1||_1 >= ||A^-1 r||_1 / ||r||_1`` for a fixed random unimodular ``r``). The solution
-of the full model is refined once with the residual accumulated in double-double (:mod:`rotorjax._extended`; Higham 2002,
-Theorem 12.1): it is then the solution of the equilibrated matrix to round-off rather than to
-``cond * eps``, so the banded and the dense factorisation agree to about 1e-16 even at a lightly damped
-resonance (1e-9 unrefined; measured on the 50- and 100-element benchmark rotors, ``benchmarks/forced.py``).
+of the full model is refined once with the residual accumulated in double-double
+(:mod:`rotorjax._extended`; Higham 2002, Theorem 12.1): it is then the solution of the equilibrated matrix
+to round-off rather than to ``cond * eps``, so the banded and the dense factorisation agree to about 1e-16
+even at a lightly damped resonance (1e-9 unrefined; measured on the 50- and 100-element benchmark rotors,
+``benchmarks/forced.py``).
 
 Two factorisations, chosen per topology:
 
@@ -170,8 +171,9 @@ def _refine(solve, A, gather, rhs, Y):
     """One step of iterative refinement with the residual in double-double (:mod:`rotorjax._extended`): the
     solution of the (equilibrated) matrix to about ``eps`` instead of ``cond eps``, so that the banded and the
     dense LU agree to round-off (Higham 2002, Theorem 12.1). ``gather(Y)``: ``(n, w, k)``, the entry of ``Y``
-    each stored entry of ``A`` multiplies (dense ``A``: ``Y`` itself, see :func:`rotorjax._extended.residual`). The correction is not differentiated: it changes the solution by
-    about ``cond eps``, the derivative of the LU solve stands."""
+    each stored entry of ``A`` multiplies (dense ``A``: ``Y`` itself, see :func:`rotorjax._extended.residual`).
+    The correction is not differentiated: it changes the solution by about ``cond eps``, the derivative of the
+    LU solve stands."""
     A, Y0 = jax.lax.stop_gradient(A), jax.lax.stop_gradient(Y)
     return Y + jax.lax.stop_gradient(solve(_extended.residual(A, gather(Y0), jax.lax.stop_gradient(rhs))))
 
