@@ -48,8 +48,12 @@ def split_product(a, b):
     product of split halves is exact, so contracting it into a sum changes nothing.
     """
     a, b = jnp.broadcast_arrays(a, b)
-    ah, al = _split(a)
-    bh, bl = _split(b)
+    return _parts(_split(a), _split(b))
+
+
+def _parts(a, b):
+    """The four products of split numbers ``a = (ah, al)``, ``b = (bh, bl)`` (see :func:`split_product`)."""
+    (ah, al), (bh, bl) = a, b
     return ah * bh, ah * bl, al * bh, al * bl
 
 
@@ -74,9 +78,9 @@ def residual(A, Y, b):
     ar, ai = jnp.real(A), jnp.imag(A) if cplx else jnp.zeros_like(jnp.real(A))
     yr, yi = jnp.real(Y), jnp.imag(Y) if cplx else jnp.zeros_like(jnp.real(Y))
 
-    def add(acc, a, b):        # acc (hi, lo) += a b, the four parts each added by an exact two-sum
+    def add(acc, a, b):        # acc (hi, lo) += a b for split a, b: the four parts each by an exact two-sum
         hi, lo = acc
-        for t in split_product(a, b):
+        for t in _parts(a, b):
             hi, e = two_sum(hi, t)
             lo = lo + e
         return hi, lo
@@ -84,8 +88,12 @@ def residual(A, Y, b):
     def column(carry, x):      # one stored column of A (a scan: measured faster than a pairwise tree)
         re, im = carry
         arj, aij, yrj, yij = x                               # (n,), (n,), (n, k) or (k,)
-        re = add(add(re, -arj[:, None], yrj), aij[:, None], yij)          # - (ar yr - ai yi)
-        im = add(add(im, -arj[:, None], yij), -aij[:, None], yrj)         # - (ar yi + ai yr)
+        # each factor split once (masking commutes with negation: split(-a) = -split(a), exactly)
+        ar_, ai_ = _split(arj[:, None]), _split(aij[:, None])
+        yr_, yi_ = _split(yrj), _split(yij)
+        neg = lambda h: (-h[0], -h[1])
+        re = add(add(re, neg(ar_), yr_), ai_, yi_)                       # - (ar yr - ai yi)
+        im = add(add(im, neg(ar_), yi_), neg(ai_), yr_)                  # - (ar yi + ai yr)
         return (re, im), None
 
     zero = jnp.zeros(b.shape, jnp.real(b).dtype)
